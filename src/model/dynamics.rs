@@ -1,0 +1,121 @@
+//! Eqs (9)-(14): the torques on the tool and the forcing of the activated oscillator.
+
+use super::inputs::{Harmonic, Inputs};
+use super::params::{Derived, Params};
+
+/// The most harmonic terms a forcing can hold: one per input.
+pub const MAX_HARMONICS: usize = 4;
+
+/// The forcing of Eq (9) over an interval, F(tau) = T_e(tau) - T_a:
+/// f0 + f1 tau + f2 tau^2 / 2 plus harmonic terms (those of equal frequency merged).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Forcing {
+    pub poly: [f64; 3],
+    pub harmonics: [Harmonic; MAX_HARMONICS],
+    pub n_harmonics: usize,
+}
+
+impl Forcing {
+    fn add_harmonic(&mut self, scale: f64, h: &Harmonic) {
+        if h.is_zero() || scale == 0.0 {
+            return;
+        }
+        let (a, b) = (scale * h.a, scale * h.b);
+        for slot in &mut self.harmonics[..self.n_harmonics] {
+            if slot.omega == h.omega {
+                slot.a += a;
+                slot.b += b;
+                return;
+            }
+        }
+        self.harmonics[self.n_harmonics] = Harmonic { omega: h.omega, a, b };
+        self.n_harmonics += 1;
+    }
+
+    /// F = T_e - T_a with T_e of Eq (11): r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b.
+    pub fn new(p: &Params, d: &Derived, u: &Inputs) -> Self {
+        let (r_i, m_b) = (d.r_i, p.M_b);
+        let mut f = Forcing {
+            poly: [
+                r_i * m_b * u.U_t.c[2] + p.I_b * u.Phi_t.c[2] + r_i * u.W_b.c[0] + u.T_b.c[0] - d.T_a,
+                r_i * u.W_b.c[1] + u.T_b.c[1],
+                r_i * u.W_b.c[2] + u.T_b.c[2],
+            ],
+            ..Default::default()
+        };
+        // The second derivative of a harmonic is -omega^2 times itself.
+        let w2 = |h: &Harmonic| -h.omega * h.omega;
+        f.add_harmonic(r_i * m_b * w2(&u.U_t.harmonic), &u.U_t.harmonic);
+        f.add_harmonic(p.I_b * w2(&u.Phi_t.harmonic), &u.Phi_t.harmonic);
+        f.add_harmonic(r_i, &u.W_b.harmonic);
+        f.add_harmonic(1.0, &u.T_b.harmonic);
+        f
+    }
+
+    pub fn harmonics(&self) -> &[Harmonic] {
+        &self.harmonics[..self.n_harmonics]
+    }
+
+    /// F, F', F'' at tau.
+    #[inline]
+    pub fn eval(&self, tau: f64) -> [f64; 3] {
+        let [f0, f1, f2] = self.poly;
+        let mut out = [f0 + tau * (f1 + 0.5 * tau * f2), f1 + tau * f2, f2];
+        for h in self.harmonics() {
+            let [v, dv, ddv, _] = h.eval(tau);
+            out[0] += v;
+            out[1] += dv;
+            out[2] += ddv;
+        }
+        out
+    }
+
+    /// F and its first N - 1 derivatives at tau.
+    pub fn derivatives<const N: usize>(&self, tau: f64) -> [f64; N] {
+        let mut out = [0.0; N];
+        let [f0, f1, f2] = self.poly;
+        let poly = [f0 + tau * (f1 + 0.5 * tau * f2), f1 + tau * f2, f2];
+        for (o, p) in out.iter_mut().zip(poly) {
+            *o = p;
+        }
+        for h in self.harmonics() {
+            let [v, dv, ..] = h.eval(tau);
+            let (mut even, mut odd) = (v, dv);
+            for n in (0..N).step_by(2) {
+                out[n] += even;
+                if n + 1 < N {
+                    out[n + 1] += odd;
+                }
+                even *= -h.omega * h.omega;
+                odd *= -h.omega * h.omega;
+            }
+        }
+        out
+    }
+
+    /// F' at tau only.
+    #[inline]
+    pub fn rate(&self, tau: f64) -> f64 {
+        let mut r = self.poly[1] + tau * self.poly[2];
+        for h in self.harmonics() {
+            r += h.eval(tau)[1];
+        }
+        r
+    }
+
+    /// The shortest period of the harmonic terms, or infinity.
+    pub fn shortest_period(&self) -> f64 {
+        self.harmonics()
+            .iter()
+            .filter(|h| h.omega != 0.0)
+            .map(|h| std::f64::consts::TAU / h.omega.abs())
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// Internal torque of Eq (12): T_i = T_a + D_b alpha r_i dPhi_dot + K_b alpha r_i dPhi.
+#[allow(non_snake_case)]
+#[inline]
+pub fn T_i(d: &Derived, dPhi: f64, dPhi_dot: f64) -> f64 {
+    d.T_a + d.c * dPhi_dot + d.k * dPhi
+}

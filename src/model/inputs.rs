@@ -1,0 +1,205 @@
+//! The inputs of the tool over a time interval, in a form the solver integrates exactly.
+//!
+//! Each input is a [`Signal`]: a quadratic in tau = t - t0 (value, first and second derivative at
+//! t0) plus at most one harmonic term. That covers the FMI input model (values and input
+//! derivatives over a communication step) and the paper's loading (constant plus harmonic)
+//! without approximation.
+
+/// a cos(omega tau) + b sin(omega tau).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Harmonic {
+    pub omega: f64,
+    pub a: f64,
+    pub b: f64,
+}
+
+impl Harmonic {
+    pub const ZERO: Self = Self {
+        omega: 0.0,
+        a: 0.0,
+        b: 0.0,
+    };
+
+    /// amp sin(omega t + phase) in absolute time t, written relative to the anchor t0.
+    pub fn sine(amp: f64, omega: f64, phase: f64, t0: f64) -> Self {
+        let (s, c) = (omega * t0 + phase).sin_cos();
+        Self {
+            omega,
+            a: amp * s,
+            b: amp * c,
+        }
+    }
+
+    pub fn is_zero(&self) -> bool {
+        self.a == 0.0 && self.b == 0.0
+    }
+
+    /// The value and its first three derivatives at tau.
+    #[inline]
+    pub fn eval(&self, tau: f64) -> [f64; 4] {
+        if self.is_zero() {
+            return [0.0; 4];
+        }
+        let w = self.omega;
+        let (s, c) = (w * tau).sin_cos();
+        let f = self.a * c + self.b * s;
+        let df = w * (self.b * c - self.a * s);
+        [f, df, -w * w * f, -w * w * df]
+    }
+
+    /// The same term re-anchored at tau0 (so that it reads a' cos(omega s) + b' sin(omega s), s = tau - tau0).
+    pub fn shifted(&self, tau0: f64) -> Self {
+        let [f, df, ..] = self.eval(tau0);
+        let b = if self.omega == 0.0 { 0.0 } else { df / self.omega };
+        Self {
+            omega: self.omega,
+            a: f,
+            b,
+        }
+    }
+}
+
+/// An input over an interval: c0 + c1 tau + c2 tau^2 / 2 + harmonic(tau), tau = t - t0.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Signal {
+    /// Value, first and second derivative of the polynomial part at the anchor.
+    pub c: [f64; 3],
+    pub harmonic: Harmonic,
+}
+
+impl Signal {
+    pub const ZERO: Self = Self {
+        c: [0.0; 3],
+        harmonic: Harmonic::ZERO,
+    };
+
+    pub const fn constant(value: f64) -> Self {
+        Self {
+            c: [value, 0.0, 0.0],
+            harmonic: Harmonic::ZERO,
+        }
+    }
+
+    /// A quadratic given by its value, rate and (constant) second derivative at the anchor.
+    pub const fn quadratic(value: f64, d1: f64, d2: f64) -> Self {
+        Self {
+            c: [value, d1, d2],
+            harmonic: Harmonic::ZERO,
+        }
+    }
+
+    /// The value and its first two derivatives at tau.
+    #[inline]
+    pub fn eval(&self, tau: f64) -> [f64; 3] {
+        let [h, dh, ddh, _] = self.harmonic.eval(tau);
+        [
+            self.c[0] + tau * (self.c[1] + 0.5 * tau * self.c[2]) + h,
+            self.c[1] + tau * self.c[2] + dh,
+            self.c[2] + ddh,
+        ]
+    }
+
+    /// The same signal re-anchored at tau0.
+    pub fn shifted(&self, tau0: f64) -> Self {
+        let p = Signal {
+            c: self.c,
+            harmonic: Harmonic::ZERO,
+        }
+        .eval(tau0);
+        Self {
+            c: p,
+            harmonic: self.harmonic.shifted(tau0),
+        }
+    }
+
+    pub fn is_finite(&self) -> bool {
+        self.c.iter().all(|v| v.is_finite())
+            && [self.harmonic.omega, self.harmonic.a, self.harmonic.b]
+                .iter()
+                .all(|v| v.is_finite())
+    }
+}
+
+/// The four inputs of the tool over an interval starting at the anchor time.
+#[allow(non_snake_case)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Inputs {
+    /// Rotation of the top section Phi_t [rad].
+    pub Phi_t: Signal,
+    /// Axial displacement of the top section U_t [m], positive downwards.
+    pub U_t: Signal,
+    /// Weight on bit W_b [N], the axial load of the rock on the bit, positive upwards on the bit.
+    pub W_b: Signal,
+    /// Torque on bit T_b [N m], the rock's resisting torque.
+    pub T_b: Signal,
+}
+
+impl Inputs {
+    /// The same inputs re-anchored at tau0.
+    pub fn shifted(&self, tau0: f64) -> Self {
+        Self {
+            Phi_t: self.Phi_t.shifted(tau0),
+            U_t: self.U_t.shifted(tau0),
+            W_b: self.W_b.shifted(tau0),
+            T_b: self.T_b.shifted(tau0),
+        }
+    }
+
+    pub fn is_finite(&self) -> bool {
+        self.Phi_t.is_finite() && self.U_t.is_finite() && self.W_b.is_finite() && self.T_b.is_finite()
+    }
+}
+
+/// A loading known in closed form for all time: it gives its exact [`Inputs`] anchored at any t0.
+pub trait Loading {
+    fn inputs_at(&self, t0: f64) -> Inputs;
+}
+
+/// The loading of Section 4: Phi_t = Omega_t t, U_t = 0, W_b = W_0 + W_1 sin(w t),
+/// T_b = T_0 + T_1 sin(w t).
+#[allow(non_snake_case)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HarmonicLoading {
+    /// Top rotation speed [rad/s] (pi in the paper).
+    pub Omega_t: f64,
+    /// Top axial speed [m/s] (0 in the paper).
+    pub V_t: f64,
+    pub W_0: f64,
+    pub W_1: f64,
+    pub T_0: f64,
+    pub T_1: f64,
+    /// Angular frequency of the bit loads [rad/s] (2 pi in the paper).
+    pub omega: f64,
+}
+
+impl HarmonicLoading {
+    /// Phi_t = pi t, U_t = 0, W_b = 1e4 (8 + sin 2 pi t) N, T_b = 1e3 (8 + sin 2 pi t) N m.
+    pub const fn paper() -> Self {
+        Self {
+            Omega_t: std::f64::consts::PI,
+            V_t: 0.0,
+            W_0: 8e4,
+            W_1: 1e4,
+            T_0: 8e3,
+            T_1: 1e3,
+            omega: 2.0 * std::f64::consts::PI,
+        }
+    }
+}
+
+impl Loading for HarmonicLoading {
+    fn inputs_at(&self, t0: f64) -> Inputs {
+        Inputs {
+            Phi_t: Signal::quadratic(self.Omega_t * t0, self.Omega_t, 0.0),
+            U_t: Signal::quadratic(self.V_t * t0, self.V_t, 0.0),
+            W_b: Signal {
+                c: [self.W_0, 0.0, 0.0],
+                harmonic: Harmonic::sine(self.W_1, self.omega, 0.0, t0),
+            },
+            T_b: Signal {
+                c: [self.T_0, 0.0, 0.0],
+                harmonic: Harmonic::sine(self.T_1, self.omega, 0.0, t0),
+            },
+        }
+    }
+}

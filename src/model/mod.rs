@@ -1,0 +1,13 @@
+//! The anti stick-slip tool of "Internal Mechanics of Anti Stick-Slip Tool", Sections 2-3.
+//! Pure physics: no FFI and no FMI words.
+
+pub mod dynamics;
+pub mod inputs;
+pub mod params;
+pub mod solver;
+pub mod state;
+
+pub use inputs::{Harmonic, HarmonicLoading, Inputs, Loading, Signal};
+pub use params::{Derived, ParamError, Params};
+pub use solver::{Memory, Outputs, SolveError, Tool};
+pub use state::{Event, EventCounts, EventKind, ToolState};

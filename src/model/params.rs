@@ -1,0 +1,206 @@
+//! Table 2 of the paper, its validation and the derived constants of Section 3.
+
+use std::fmt;
+
+/// The physical parameters of the tool (Table 2) and gravity.
+///
+/// Names follow the paper so that code and paper can be read side by side.
+#[allow(non_snake_case)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    /// Mass of the BHA below the ASST, M_b [kg].
+    pub M_b: f64,
+    /// Inertia of the BHA below the ASST, I_b [kg m^2].
+    pub I_b: f64,
+    /// Axial spring stiffness, K_b [N/m].
+    pub K_b: f64,
+    /// Axial damping, D_b [N s/m].
+    pub D_b: f64,
+    /// Lead angle of the helical spline, theta [rad].
+    pub theta: f64,
+    /// Static pre-load of the spring, P [N] (Eq 2).
+    pub P: f64,
+    /// Mean radius of the spline thread, r_s [m].
+    pub r_s: f64,
+    /// Friction coefficient of the thread, mu [-].
+    pub mu: f64,
+    /// Gravity, g [m/s^2].
+    pub g: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self::table2()
+    }
+}
+
+/// A parameter set that has no physical meaning, with the parameter, its value and the allowed range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamError {
+    pub name: &'static str,
+    pub value: f64,
+    pub allowed: String,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "parameter {} = {} is invalid: allowed {}",
+            self.name, self.value, self.allowed
+        )
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// Constants derived from [`Params`] (Section 2 and Eqs 4, 8, 9, 13).
+#[allow(non_snake_case)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Derived {
+    /// Constraint constant alpha = r_s tan(theta) [m/rad] (Eq 1, Table 2's 0.081 m).
+    pub alpha: f64,
+    /// Friction angle phi_mu = atan(mu) [rad] (Eq 4).
+    pub phi_mu: f64,
+    /// Effective radius of the internal constraint r_i = r_s tan(theta - phi_mu) [m] (Eq 8).
+    pub r_i: f64,
+    /// Equivalent inertia M_eq = M_b alpha r_i + I_b [kg m^2] (Eq 9).
+    pub M_eq: f64,
+    /// Rotational damping of Eq (9): D_b alpha r_i [N m s/rad].
+    pub c: f64,
+    /// Rotational stiffness of Eq (9): K_b alpha r_i [N m/rad].
+    pub k: f64,
+    /// Activation torque T_a = r_i (P + M_b g) [N m] (Eq 13).
+    pub T_a: f64,
+    /// Undamped natural frequency of the activated tool sqrt(k / M_eq) [rad/s].
+    pub omega_n: f64,
+    /// Damping ratio c / (2 sqrt(k M_eq)) [-].
+    pub zeta: f64,
+}
+
+impl Params {
+    /// Parameter names in the order of Table 2, then gravity.
+    pub const NAMES: [&'static str; 9] = ["M_b", "I_b", "K_b", "D_b", "theta", "P", "r_s", "mu", "g"];
+
+    /// Table 2 of the paper, with g = 9.81 m/s^2.
+    pub const fn table2() -> Self {
+        Self {
+            M_b: 1.11e4,
+            I_b: 60.8,
+            K_b: 9.5e5,
+            D_b: 0.0,
+            theta: std::f64::consts::FRAC_PI_4,
+            P: 1e5,
+            r_s: 0.081,
+            mu: 0.19,
+            g: 9.81,
+        }
+    }
+
+    /// The value of the parameter named as in the paper.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        Some(match name {
+            "M_b" => self.M_b,
+            "I_b" => self.I_b,
+            "K_b" => self.K_b,
+            "D_b" => self.D_b,
+            "theta" => self.theta,
+            "P" => self.P,
+            "r_s" => self.r_s,
+            "mu" => self.mu,
+            "g" => self.g,
+            _ => return None,
+        })
+    }
+
+    /// Sets the parameter named as in the paper; `None` for an unknown name.
+    /// The value is checked by [`Params::validate`], not here, so that sets may pass through
+    /// meaningless intermediate combinations.
+    pub fn set(&mut self, name: &str, value: f64) -> Option<()> {
+        let slot = match name {
+            "M_b" => &mut self.M_b,
+            "I_b" => &mut self.I_b,
+            "K_b" => &mut self.K_b,
+            "D_b" => &mut self.D_b,
+            "theta" => &mut self.theta,
+            "P" => &mut self.P,
+            "r_s" => &mut self.r_s,
+            "mu" => &mut self.mu,
+            "g" => &mut self.g,
+            _ => return None,
+        };
+        *slot = value;
+        Some(())
+    }
+
+    /// Checks that the set has physical meaning and returns the derived constants.
+    ///
+    /// Rejected: any non-finite value; non-positive M_b, I_b, K_b, r_s; negative D_b, P, mu, g;
+    /// theta outside (atan(mu), pi/2), where r_i = r_s tan(theta - phi_mu) would be <= 0 or alpha
+    /// infinite.
+    #[allow(non_snake_case)]
+    pub fn validate(&self) -> Result<Derived, ParamError> {
+        let err = |name: &'static str, value: f64, allowed: &str| ParamError {
+            name,
+            value,
+            allowed: allowed.to_string(),
+        };
+        for name in Self::NAMES {
+            let v = self.get(name).unwrap_or(f64::NAN);
+            if !v.is_finite() {
+                return Err(err(name, v, "a finite number"));
+            }
+        }
+        for (name, v) in [
+            ("M_b", self.M_b),
+            ("I_b", self.I_b),
+            ("K_b", self.K_b),
+            ("r_s", self.r_s),
+        ] {
+            if v <= 0.0 {
+                return Err(err(name, v, "> 0"));
+            }
+        }
+        for (name, v) in [("D_b", self.D_b), ("P", self.P), ("mu", self.mu), ("g", self.g)] {
+            if v < 0.0 {
+                return Err(err(name, v, ">= 0"));
+            }
+        }
+        let phi_mu = self.mu.atan();
+        if !(self.theta > phi_mu && self.theta < std::f64::consts::FRAC_PI_2) {
+            return Err(err(
+                "theta",
+                self.theta,
+                &format!("in (atan(mu), pi/2) = ({phi_mu}, {})", std::f64::consts::FRAC_PI_2),
+            ));
+        }
+        let alpha = self.r_s * self.theta.tan();
+        let r_i = self.r_s * (self.theta - phi_mu).tan();
+        let M_eq = self.M_b * alpha * r_i + self.I_b;
+        let c = self.D_b * alpha * r_i;
+        let k = self.K_b * alpha * r_i;
+        let T_a = r_i * (self.P + self.M_b * self.g);
+        let d = Derived {
+            alpha,
+            phi_mu,
+            r_i,
+            M_eq,
+            c,
+            k,
+            T_a,
+            omega_n: (k / M_eq).sqrt(),
+            zeta: c / (2.0 * (k * M_eq).sqrt()),
+        };
+        // Extreme but finite inputs can still overflow a product.
+        for (name, v) in [("M_b", d.M_eq), ("K_b", d.k), ("D_b", d.c), ("P", d.T_a)] {
+            if !v.is_finite() || (name != "D_b" && name != "P" && v <= 0.0) {
+                return Err(err(
+                    name,
+                    self.get(name).unwrap_or(f64::NAN),
+                    "a magnitude whose derived constants are finite and positive",
+                ));
+            }
+        }
+        Ok(d)
+    }
+}

@@ -1,0 +1,804 @@
+//! Exact advance of the tool over an interval, with every switch of Table 1 located inside it.
+//!
+//! Between events the activated tool is the linear oscillator of Eq (9) in x = dPhi:
+//!
+//! ```text
+//! M_eq x'' + c x' + k x = F(tau),   F = T_e - T_a,   c = D_b alpha r_i,   k = K_b alpha r_i
+//! ```
+//!
+//! and the forcing is a quadratic plus harmonic terms (see [`Forcing`]). Its solution is the sum of
+//! a particular solution, found by undetermined coefficients, and the free response
+//! e^{-sigma s} (y0 C(s) + w S(s)), so x, x', x'' and x''' are known in closed form at any instant.
+//! Events are the roots of F (activation), x' (turn) and x (return). Each is bracketed on a grid
+//! of cells much shorter than every period involved, with a check of the derivative's sign so that
+//! a pair of roots cannot hide inside a cell, and refined by safeguarded Newton iteration to
+//! rounding level. The trajectory restarts from the event in the new state, inside the interval.
+
+use super::dynamics::{self, Forcing, MAX_HARMONICS};
+use super::inputs::{Harmonic, Inputs};
+use super::params::{Derived, ParamError, Params};
+use super::state::{Event, EventCounts, EventKind, ToolState};
+
+/// Cells per shortest period used to bracket roots.
+const CELLS_PER_PERIOD: f64 = 16.0;
+/// A guard against a trajectory that switches without end (it cannot with positive masses and
+/// stiffness, but no input may make the solver spin).
+pub const MAX_EVENTS_PER_ADVANCE: usize = 100_000;
+
+/// Why an advance was refused.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SolveError {
+    /// h was not a finite positive number.
+    BadStep(f64),
+    /// The inputs held a NaN or an infinity.
+    NonFiniteInputs,
+    /// The solution left the range of f64 (absurd inputs over a long interval).
+    NonFiniteState { t: f64 },
+    /// More than [`MAX_EVENTS_PER_ADVANCE`] events in one advance.
+    TooManyEvents { t: f64 },
+}
+
+impl std::fmt::Display for SolveError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::BadStep(h) => write!(f, "step size h = {h} is not a finite positive number"),
+            Self::NonFiniteInputs => write!(f, "the inputs hold a NaN or an infinity"),
+            Self::NonFiniteState { t } => write!(f, "the solution is no longer finite at t = {t} s"),
+            Self::TooManyEvents { t } => {
+                write!(f, "more than {MAX_EVENTS_PER_ADVANCE} events in one step, at t = {t} s")
+            }
+        }
+    }
+}
+
+impl std::error::Error for SolveError {}
+
+/// The particular solution of Eq (9) for a [`Forcing`]: q0 + q1 tau + q2 tau^2 / 2 plus one
+/// term per harmonic of the forcing.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Particular {
+    q: [f64; 3],
+    /// Non-resonant terms A cos + B sin, or (resonance, c = 0 and omega = omega_n) tau (A cos + B sin).
+    terms: [(Harmonic, bool); MAX_HARMONICS],
+    n: usize,
+}
+
+impl Particular {
+    fn new(d: &Derived, f: &Forcing) -> Self {
+        let (m, c, k) = (d.M_eq, d.c, d.k);
+        let [f0, f1, f2] = f.poly;
+        let q2 = f2 / k;
+        let q1 = (f1 - c * q2) / k;
+        let q0 = (f0 - m * q2 - c * q1) / k;
+        let mut p = Particular {
+            q: [q0, q1, q2],
+            ..Default::default()
+        };
+        for h in f.harmonics() {
+            let w = h.omega;
+            let kk = k - m * w * w;
+            let cc = c * w;
+            let det = kk * kk + cc * cc;
+            p.terms[p.n] = if det > (1e-12 * k) * (1e-12 * k) {
+                (
+                    Harmonic {
+                        omega: w,
+                        a: (kk * h.a - cc * h.b) / det,
+                        b: (kk * h.b + cc * h.a) / det,
+                    },
+                    false,
+                )
+            } else {
+                // Undamped resonance: x_p = tau (A cos + B sin) with 2 m omega (B cos - A sin) = a cos + b sin.
+                (
+                    Harmonic {
+                        omega: w,
+                        a: -h.b / (2.0 * m * w),
+                        b: h.a / (2.0 * m * w),
+                    },
+                    true,
+                )
+            };
+            p.n += 1;
+        }
+        p
+    }
+
+    /// x_p, x_p', x_p'', x_p''' at tau.
+    #[inline]
+    fn eval(&self, tau: f64) -> [f64; 4] {
+        let [q0, q1, q2] = self.q;
+        let mut out = [q0 + tau * (q1 + 0.5 * tau * q2), q1 + tau * q2, q2, 0.0];
+        for (h, resonant) in &self.terms[..self.n] {
+            let s = h.eval(tau);
+            if *resonant {
+                out[0] += tau * s[0];
+                out[1] += s[0] + tau * s[1];
+                out[2] += 2.0 * s[1] + tau * s[2];
+                out[3] += 3.0 * s[2] + tau * s[3];
+            } else {
+                for i in 0..4 {
+                    out[i] += s[i];
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The free response e^{-sigma s} (y0 C(s) + w S(s)), where C and S solve u'' = -lambda u with
+/// C(0) = 1, C'(0) = 0, S(0) = 0, S'(0) = 1 and lambda = k/m - sigma^2 (cos and sin for the
+/// under-damped tool, 1 and s when critically damped, cosh and sinh when over-damped).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Free {
+    sigma: f64,
+    lambda: f64,
+    /// sqrt(|lambda|).
+    root: f64,
+}
+
+impl Free {
+    fn new(d: &Derived) -> Self {
+        let sigma = d.c / (2.0 * d.M_eq);
+        let lambda = d.k / d.M_eq - sigma * sigma;
+        Self {
+            sigma,
+            lambda,
+            root: lambda.abs().sqrt(),
+        }
+    }
+
+    /// (e^{-sigma s} C(s), e^{-sigma s} S(s)), without overflow in the over-damped case.
+    #[inline]
+    fn basis(&self, s: f64) -> (f64, f64) {
+        if self.lambda > 0.0 {
+            let e = (-self.sigma * s).exp();
+            let (sn, cs) = (self.root * s).sin_cos();
+            (e * cs, e * sn / self.root)
+        } else if self.lambda < 0.0 {
+            let p = ((self.root - self.sigma) * s).exp();
+            let q = (-(self.root + self.sigma) * s).exp();
+            (0.5 * (p + q), 0.5 * (p - q) / self.root)
+        } else {
+            let e = (-self.sigma * s).exp();
+            (e, e * s)
+        }
+    }
+
+    /// The shortest time scale of the free response: its period, or 2 pi / omega_n when it does
+    /// not oscillate.
+    fn period(&self, d: &Derived) -> f64 {
+        std::f64::consts::TAU / if self.lambda > 0.0 { self.root } else { d.omega_n }
+    }
+}
+
+/// Derivatives of x kept at the start of a segment for its Taylor series.
+const TAYLOR_TERMS: usize = 8;
+/// The Taylor series serves while (tau - tau_s) * omega_max stays below this; its truncation error
+/// there is below 1e-36 relative.
+const TAYLOR_REACH: f64 = 1e-4;
+
+/// An activated stretch: x(tau) = x_p(tau) + free response started at tau_s.
+///
+/// Near its start the closed form loses digits to cancellation (x_p and the free response are
+/// each much larger than the motion since tau_s), which could fake a sign change of dPhi_dot just
+/// after an event. There the segment uses its Taylor series instead, built from the exact
+/// derivatives at tau_s by Eq (9) differentiated: x^(n+2) = (F^(n) - c x^(n+1) - k x^(n)) / M_eq.
+#[derive(Clone, Copy, Debug)]
+struct Segment {
+    tau_s: f64,
+    y0: f64,
+    w: f64,
+    /// x^(n)(tau_s) / n!.
+    taylor: [f64; TAYLOR_TERMS],
+    reach: f64,
+}
+
+/// Everything about the tool's motion that the outputs need at one instant.
+#[allow(non_snake_case)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Outputs {
+    pub t: f64,
+    pub Phi_t: f64,
+    pub U_t: f64,
+    pub W_b: f64,
+    pub T_b: f64,
+    /// Rotation of the lower part Phi_b = Phi_t - dPhi [rad].
+    pub Phi_b: f64,
+    /// Axial displacement of the lower part U_b = U_t - dU [m], positive downwards.
+    pub U_b: f64,
+    /// Angular velocity of the lower part [rad/s].
+    pub omega_b: f64,
+    /// Axial velocity of the lower part [m/s], positive downwards.
+    pub v_b: f64,
+    pub dPhi: f64,
+    pub dU: f64,
+    pub dPhi_dot: f64,
+    pub dU_dot: f64,
+    /// Relative acceleration dPhi'' of Eq (14) [rad/s^2].
+    pub dPhi_ddot: f64,
+    /// External torque of Eq (11) [N m].
+    pub T_e: f64,
+    /// Internal torque of Eq (12) [N m].
+    pub T_i: f64,
+    /// Activation torque of Eq (13) [N m].
+    pub T_a: f64,
+    /// Torque the top section passes to the lower part through the spline, I_b Phi_b'' + T_b
+    /// (Eq 7) [N m], positive in the sense of rotation. The lower part acts on the top with its
+    /// opposite.
+    pub T_top: f64,
+    /// Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6) [N],
+    /// positive downwards. The lower part acts on the top with its opposite.
+    pub F_top: f64,
+    pub state: ToolState,
+}
+
+/// The restorable memory of a [`Tool`]: plain values, enough to continue identically.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Memory {
+    pub t: f64,
+    pub t_in: f64,
+    pub inputs: Inputs,
+    pub active: bool,
+    pub x: f64,
+    pub v: f64,
+    pub counts: EventCounts,
+}
+
+/// The anti stick-slip tool: parameters, the current inputs and the relative motion.
+#[derive(Clone, Debug)]
+pub struct Tool {
+    p: Params,
+    d: Derived,
+    free: Free,
+    /// Current time [s].
+    t: f64,
+    /// Anchor time of `inputs`, `forcing` and `part` (tau = t - t_in).
+    t_in: f64,
+    inputs: Inputs,
+    forcing: Forcing,
+    part: Particular,
+    /// Grid cell for bracketing roots [s].
+    cell: f64,
+    /// The fastest rate of the motion and the forcing [rad/s].
+    omega_max: f64,
+    active: bool,
+    /// dPhi [rad].
+    x: f64,
+    /// dPhi_dot [rad/s].
+    v: f64,
+    counts: EventCounts,
+    events: Vec<Event>,
+}
+
+#[inline]
+fn sign_after(values: &[f64]) -> f64 {
+    for &v in values {
+        if v > 0.0 {
+            return 1.0;
+        }
+        if v < 0.0 {
+            return -1.0;
+        }
+    }
+    0.0
+}
+
+/// Safeguarded Newton iteration for the root of f in (lo, hi], with f > 0 just after lo and
+/// f(hi) <= 0 (after normalisation); `f` gives (f, f'). The result is the first representable
+/// point found where f <= 0, so the event has happened there and the new state is consistent.
+fn refine(f: impl Fn(f64) -> (f64, f64), mut lo: f64, mut hi: f64) -> f64 {
+    let tol = 4.0 * f64::EPSILON * lo.abs().max(hi.abs()).max(1.0);
+    let mut x = 0.5 * (lo + hi);
+    for _ in 0..200 {
+        let (fx, dfx) = f(x);
+        if fx > 0.0 {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        if hi - lo <= tol {
+            return hi;
+        }
+        let newton = x - fx / dfx;
+        let next = if newton > lo && newton < hi {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
+        if (next - x).abs() <= tol {
+            x = next;
+            break;
+        }
+        x = next;
+    }
+    // Newton has converged from one side: step to the side where the event has happened.
+    let mut step = tol;
+    while x < hi {
+        if f(x).0 <= 0.0 {
+            return x;
+        }
+        x = (x + step).min(hi);
+        step *= 2.0;
+    }
+    hi
+}
+
+/// The first tau in (lo, hi] where g reaches <= 0, given g > 0 just after lo; `g` gives g, g', g''.
+/// Cells of length `cell`: a sign change at their ends is a root, and so is a minimum inside a cell
+/// (g' from - to +) where g <= 0, which catches a pair of close roots between two samples.
+fn first_root(g: impl Fn(f64) -> [f64; 3], lo: f64, hi: f64, cell: f64) -> Option<f64> {
+    let mut a = lo;
+    let mut ga = g(a);
+    while a < hi {
+        let b = if hi - a > 1.5 * cell { a + cell } else { hi };
+        let gb = g(b);
+        if gb[0] <= 0.0 {
+            return Some(refine(
+                |s| {
+                    let r = g(s);
+                    (r[0], r[1])
+                },
+                a,
+                b,
+            ));
+        }
+        if ga[1] < 0.0 && gb[1] > 0.0 {
+            let m = refine(
+                |s| {
+                    let r = g(s);
+                    (-r[1], -r[2])
+                },
+                a,
+                b,
+            );
+            if g(m)[0] <= 0.0 {
+                return Some(refine(
+                    |s| {
+                        let r = g(s);
+                        (r[0], r[1])
+                    },
+                    a,
+                    m,
+                ));
+            }
+        }
+        a = b;
+        ga = gb;
+    }
+    None
+}
+
+impl Tool {
+    /// A tool at rest (non-activated) at time `t0`, under `inputs` anchored at `t0`. If T_e > T_a
+    /// already, it activates at once (level-triggered activation).
+    pub fn new(p: Params, t0: f64, inputs: Inputs) -> Result<Self, ParamError> {
+        let d = p.validate()?;
+        let free = Free::new(&d);
+        let mut tool = Tool {
+            p,
+            d,
+            free,
+            t: t0,
+            t_in: t0,
+            inputs,
+            forcing: Forcing::default(),
+            part: Particular::default(),
+            cell: 0.0,
+            omega_max: 0.0,
+            active: false,
+            x: 0.0,
+            v: 0.0,
+            counts: EventCounts::default(),
+            events: Vec::new(),
+        };
+        tool.load_inputs(inputs);
+        tool.trigger_at_rest(false);
+        Ok(tool)
+    }
+
+    /// Restores a tool from its [`Memory`].
+    pub fn restore(p: Params, m: &Memory) -> Result<Self, ParamError> {
+        let mut tool = Self::new(p, m.t_in, m.inputs)?;
+        tool.events.clear();
+        tool.t = m.t;
+        tool.active = m.active;
+        tool.x = m.x;
+        tool.v = m.v;
+        tool.counts = m.counts;
+        Ok(tool)
+    }
+
+    pub fn memory(&self) -> Memory {
+        Memory {
+            t: self.t,
+            t_in: self.t_in,
+            inputs: self.inputs,
+            active: self.active,
+            x: self.x,
+            v: self.v,
+            counts: self.counts,
+        }
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.p
+    }
+
+    pub fn derived(&self) -> &Derived {
+        &self.d
+    }
+
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    pub fn counts(&self) -> EventCounts {
+        self.counts
+    }
+
+    /// The events since the last drain, in time order.
+    pub fn events(&self) -> &[Event] {
+        &self.events
+    }
+
+    pub fn drain_events(&mut self) -> std::vec::Drain<'_, Event> {
+        self.events.drain(..)
+    }
+
+    /// The inputs currently in force, anchored at the current time.
+    pub fn inputs_now(&self) -> Inputs {
+        self.inputs.shifted(self.t - self.t_in)
+    }
+
+    fn load_inputs(&mut self, inputs: Inputs) {
+        self.t_in = self.t;
+        self.inputs = inputs;
+        self.forcing = Forcing::new(&self.p, &self.d, &inputs);
+        self.part = Particular::new(&self.d, &self.forcing);
+        self.cell = self.free.period(&self.d).min(self.forcing.shortest_period()) / CELLS_PER_PERIOD;
+        let fastest_forcing = self
+            .forcing
+            .harmonics()
+            .iter()
+            .map(|h| h.omega.abs())
+            .fold(0.0, f64::max);
+        self.omega_max = (self.free.sigma + self.free.root)
+            .max(self.d.omega_n)
+            .max(fastest_forcing);
+    }
+
+    /// New inputs from the current time on, anchored at it.
+    ///
+    /// With `impulse`, a jump of the top velocities against the inputs in force is a kinematic
+    /// impulse: Eq (9) integrated over the jump gives
+    /// M_eq d(dPhi_dot) = I_b dOmega_t + r_i M_b dV_t. Without it, the relative motion is kept and
+    /// only the top's kinematics change (a corrected estimate of the top velocity, not an event).
+    pub fn set_inputs(&mut self, inputs: Inputs, impulse: bool) -> Result<(), SolveError> {
+        if !inputs.is_finite() {
+            return Err(SolveError::NonFiniteInputs);
+        }
+        let old = self.inputs_now();
+        self.load_inputs(inputs);
+        if impulse {
+            let d_omega = inputs.Phi_t.eval(0.0)[1] - old.Phi_t.eval(0.0)[1];
+            let d_vel = inputs.U_t.eval(0.0)[1] - old.U_t.eval(0.0)[1];
+            let dv = (self.p.I_b * d_omega + self.d.r_i * self.p.M_b * d_vel) / self.d.M_eq;
+            if dv != 0.0 {
+                self.apply_relative_velocity_jump(dv);
+            }
+        }
+        if !self.active {
+            self.trigger_at_rest(false);
+        }
+        Ok(())
+    }
+
+    fn push(&mut self, t: f64, kind: EventKind, from: ToolState, to: ToolState, dphi_dot: f64) {
+        self.counts.record(kind);
+        self.events.push(Event {
+            t,
+            kind,
+            from,
+            to,
+            dPhi: self.x,
+            dPhi_dot: dphi_dot,
+        });
+    }
+
+    fn apply_relative_velocity_jump(&mut self, dv: f64) {
+        let t = self.t;
+        if !self.active {
+            if dv > 0.0 {
+                self.active = true;
+                self.v = dv;
+                self.push(
+                    t,
+                    EventKind::Activation,
+                    ToolState::NonActivated,
+                    ToolState::Compression,
+                    0.0,
+                );
+            }
+            return;
+        }
+        let before = self.v;
+        self.v += dv;
+        if self.x <= 0.0 && self.v < 0.0 {
+            self.return_to_rest(t, before);
+        } else if before * self.v < 0.0 {
+            let (from, to) = if before > 0.0 {
+                (ToolState::Compression, ToolState::Expansion)
+            } else {
+                (ToolState::Expansion, ToolState::Compression)
+            };
+            self.push(t, EventKind::Turn, from, to, before);
+        }
+    }
+
+    fn return_to_rest(&mut self, t: f64, dphi_dot: f64) {
+        self.x = 0.0;
+        self.push(
+            t,
+            EventKind::Return,
+            ToolState::Expansion,
+            ToolState::NonActivated,
+            dphi_dot,
+        );
+        self.x = 0.0;
+        self.v = 0.0;
+        self.active = false;
+        self.trigger_at_rest(true);
+    }
+
+    /// Level-triggered activation at the current instant: T_e > T_a just after it.
+    fn trigger_at_rest(&mut self, after_return: bool) {
+        let f = self.forcing.eval(self.t - self.t_in);
+        if sign_after(&f) > 0.0 {
+            self.active = true;
+            self.x = 0.0;
+            self.v = 0.0;
+            let kind = if after_return {
+                EventKind::Reactivation
+            } else {
+                EventKind::Activation
+            };
+            self.push(self.t, kind, ToolState::NonActivated, ToolState::Compression, 0.0);
+        }
+    }
+
+    /// x, x', x'', x''' of a segment at tau.
+    #[inline]
+    fn eval_segment(&self, seg: &Segment, tau: f64) -> [f64; 4] {
+        let s = tau - seg.tau_s;
+        if s < seg.reach {
+            // Horner for x and its first three derivatives from the scaled Taylor coefficients.
+            let c = &seg.taylor;
+            let mut out = [0.0; 4];
+            for (order, o) in out.iter_mut().enumerate() {
+                let mut acc = 0.0;
+                for n in (order..TAYLOR_TERMS).rev() {
+                    let mut coef = c[n];
+                    for j in 0..order {
+                        coef *= (n - j) as f64;
+                    }
+                    acc = acc * s + coef;
+                }
+                *o = acc;
+            }
+            return out;
+        }
+        let (ec, es) = self.free.basis(s);
+        let y = seg.y0 * ec + seg.w * es;
+        let dy = seg.w * ec - self.free.lambda * seg.y0 * es - self.free.sigma * y;
+        let m = self.d.M_eq;
+        let ddy = -(self.d.c * dy + self.d.k * y) / m;
+        let dddy = -(self.d.c * ddy + self.d.k * dy) / m;
+        let p = self.part.eval(tau);
+        [p[0] + y, p[1] + dy, p[2] + ddy, p[3] + dddy]
+    }
+
+    fn segment(&self, tau: f64) -> Segment {
+        let p = self.part.eval(tau);
+        let y0 = self.x - p[0];
+        let w0 = self.v - p[1];
+        let (m, c, k) = (self.d.M_eq, self.d.c, self.d.k);
+        let f = self.forcing.derivatives::<TAYLOR_TERMS>(tau);
+        let mut d = [0.0; TAYLOR_TERMS];
+        d[0] = self.x;
+        d[1] = self.v;
+        for n in 0..TAYLOR_TERMS - 2 {
+            d[n + 2] = (f[n] - c * d[n + 1] - k * d[n]) / m;
+        }
+        let mut fact = 1.0;
+        for (n, dn) in d.iter_mut().enumerate() {
+            if n > 1 {
+                fact *= n as f64;
+            }
+            *dn /= fact;
+        }
+        Segment {
+            tau_s: tau,
+            y0,
+            w: w0 + self.free.sigma * y0,
+            taylor: d,
+            reach: TAYLOR_REACH / self.omega_max,
+        }
+    }
+
+    /// Advances the tool by h: [`Tool::advance_to`] `(t + h)`.
+    pub fn advance(&mut self, h: f64) -> Result<(), SolveError> {
+        self.advance_to(self.t + h)
+    }
+
+    /// Advances the tool to `t_end` under the inputs in force (extrapolated from their anchor),
+    /// locating and carrying out every event inside the interval. The time afterwards is exactly
+    /// `t_end`: a caller that keeps time as t0 + n h accumulates no rounding here.
+    pub fn advance_to(&mut self, t_end: f64) -> Result<(), SolveError> {
+        let h = t_end - self.t;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(SolveError::BadStep(h));
+        }
+        let tau_end = t_end - self.t_in;
+        let mut tau = self.t - self.t_in;
+        let mut n_events = 0usize;
+        let cell = self.cell;
+        while tau < tau_end {
+            n_events += 1;
+            if n_events > MAX_EVENTS_PER_ADVANCE {
+                return Err(SolveError::TooManyEvents { t: self.t });
+            }
+            if !self.active {
+                // Non-activated (Eq 15): wait for T_e > T_a.
+                let forcing = &self.forcing;
+                let root = first_root(
+                    |s| {
+                        let f = forcing.eval(s);
+                        [-f[0], -f[1], -f[2]]
+                    },
+                    tau,
+                    tau_end,
+                    cell,
+                );
+                match root {
+                    Some(ta) => {
+                        tau = ta;
+                        self.t = self.t_in + ta;
+                        self.active = true;
+                        self.x = 0.0;
+                        self.v = 0.0;
+                        self.push(
+                            self.t,
+                            EventKind::Activation,
+                            ToolState::NonActivated,
+                            ToolState::Compression,
+                            0.0,
+                        );
+                    }
+                    None => break,
+                }
+                continue;
+            }
+            // Activated (Eq 16): look for the next turn, and for a return before it.
+            let seg = self.segment(tau);
+            // The sign of dPhi_dot just after tau, from Eq (14) and its derivative, evaluated
+            // directly so that rounding in the closed form cannot flip it.
+            let [f, df, _] = self.forcing.eval(tau);
+            let (m, c, k) = (self.d.M_eq, self.d.c, self.d.k);
+            let acc = (f - c * self.v - k * self.x) / m;
+            let jerk = (df - c * acc - k * self.v) / m;
+            let sgn = match sign_after(&[self.v, acc, jerk]) {
+                0.0 => 1.0,
+                s => s,
+            };
+            if sgn < 0.0 && self.x <= 0.0 {
+                self.return_to_rest(self.t, self.v);
+                continue;
+            }
+            let turn = first_root(
+                |s| {
+                    let r = self.eval_segment(&seg, s);
+                    [sgn * r[1], sgn * r[2], sgn * r[3]]
+                },
+                tau,
+                tau_end,
+                cell,
+            );
+            let stop = turn.unwrap_or(tau_end);
+            if sgn < 0.0 {
+                let end = self.eval_segment(&seg, stop);
+                if end[0] <= 0.0 {
+                    let tr = refine(
+                        |s| {
+                            let r = self.eval_segment(&seg, s);
+                            (r[0], r[1])
+                        },
+                        tau,
+                        stop,
+                    );
+                    let at = self.eval_segment(&seg, tr);
+                    tau = tr;
+                    self.t = self.t_in + tr;
+                    self.return_to_rest(self.t, at[1]);
+                    continue;
+                }
+            }
+            let at = self.eval_segment(&seg, stop);
+            tau = stop;
+            self.x = at[0];
+            self.v = at[1];
+            if let Some(tt) = turn {
+                self.t = self.t_in + tt;
+                self.v = 0.0;
+                let (from, to) = if sgn > 0.0 {
+                    (ToolState::Compression, ToolState::Expansion)
+                } else {
+                    (ToolState::Expansion, ToolState::Compression)
+                };
+                self.push(self.t, EventKind::Turn, from, to, 0.0);
+            }
+            if !(self.x.is_finite() && self.v.is_finite()) {
+                return Err(SolveError::NonFiniteState { t: self.t_in + tau });
+            }
+        }
+        self.t = t_end;
+        if self.active && !(self.x.is_finite() && self.v.is_finite()) {
+            return Err(SolveError::NonFiniteState { t: t_end });
+        }
+        Ok(())
+    }
+
+    /// The state holding just after the current time (Table 1).
+    pub fn state(&self) -> ToolState {
+        if !self.active {
+            return ToolState::NonActivated;
+        }
+        let tau = self.t - self.t_in;
+        let f = self.forcing.eval(tau);
+        let a = (f[0] - self.d.c * self.v - self.d.k * self.x) / self.d.M_eq;
+        match sign_after(&[self.v, a]) {
+            s if s > 0.0 => ToolState::Compression,
+            s if s < 0.0 => ToolState::Expansion,
+            _ => ToolState::TransientEquilibrium,
+        }
+    }
+
+    /// All outputs at the current time.
+    pub fn outputs(&self) -> Outputs {
+        let tau = self.t - self.t_in;
+        let [phi_t, omega_t, alpha_t] = self.inputs.Phi_t.eval(tau);
+        let [u_t, v_t, a_t] = self.inputs.U_t.eval(tau);
+        let w_b = self.inputs.W_b.eval(tau)[0];
+        let t_b = self.inputs.T_b.eval(tau)[0];
+        let f = self.forcing.eval(tau)[0];
+        let d = &self.d;
+        let (x, v) = (self.x, self.v);
+        let acc = if self.active {
+            (f - d.c * v - d.k * x) / d.M_eq
+        } else {
+            0.0
+        };
+        Outputs {
+            t: self.t,
+            Phi_t: phi_t,
+            U_t: u_t,
+            W_b: w_b,
+            T_b: t_b,
+            Phi_b: phi_t - x,
+            U_b: u_t - d.alpha * x,
+            omega_b: omega_t - v,
+            v_b: v_t - d.alpha * v,
+            dPhi: x,
+            dU: d.alpha * x,
+            dPhi_dot: v,
+            dU_dot: d.alpha * v,
+            dPhi_ddot: acc,
+            T_e: f + d.T_a,
+            T_i: dynamics::T_i(d, x, v),
+            T_a: d.T_a,
+            T_top: self.p.I_b * (alpha_t - acc) + t_b,
+            F_top: self.p.M_b * (a_t - d.alpha * acc) - self.p.M_b * self.p.g + w_b,
+            state: self.state(),
+        }
+    }
+}

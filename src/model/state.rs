@@ -1,0 +1,93 @@
+//! The four states of Table 1 and the events that switch between them (Section 3.2).
+
+/// The four states of Table 1. The discriminant is the integer the outputs carry.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum ToolState {
+    /// dPhi = 0, dPhi_dot = 0: the two parts move as a rigid body (Eq 15).
+    #[default]
+    NonActivated = 0,
+    /// dPhi_dot > 0: the bit lags the top and retracts (Eq 16).
+    Compression = 1,
+    /// dPhi_dot = 0 with dPhi > 0: the instant of a turn, or a lasting equilibrium.
+    TransientEquilibrium = 2,
+    /// dPhi_dot < 0: the bit leads the top and the spring extends the tool again.
+    Expansion = 3,
+}
+
+impl ToolState {
+    /// The state code of the outputs: 0 non-activated, 1 compression, 2 transient equilibrium,
+    /// 3 expansion.
+    pub const fn code(self) -> i32 {
+        self as i32
+    }
+
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::NonActivated => "non-activated",
+            Self::Compression => "compression",
+            Self::TransientEquilibrium => "transient equilibrium",
+            Self::Expansion => "expansion",
+        }
+    }
+}
+
+/// What happened at an event.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum EventKind {
+    /// Non-activated to compression: T_e rose above T_a (Eqs 11, 13).
+    Activation,
+    /// dPhi_dot changed sign with dPhi > 0: the tool passed through transient equilibrium
+    /// (compression to expansion, or expansion to compression as in Figure 9).
+    Turn,
+    /// dPhi reached 0 while expanding: plastic stop, the tool is non-activated again.
+    Return,
+    /// T_e > T_a at the instant of a return: the tool activates again from rest at once.
+    Reactivation,
+}
+
+impl EventKind {
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Activation => "activation",
+            Self::Turn => "turn",
+            Self::Return => "return",
+            Self::Reactivation => "reactivation",
+        }
+    }
+}
+
+/// One located switch of state.
+#[allow(non_snake_case)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Event {
+    /// Exact time of the event [s].
+    pub t: f64,
+    pub kind: EventKind,
+    pub from: ToolState,
+    pub to: ToolState,
+    /// dPhi at the event [rad] (for a turn: the extreme deflection reached).
+    pub dPhi: f64,
+    /// dPhi_dot just before the event [rad/s] (for a return: the speed the plastic stop removes).
+    pub dPhi_dot: f64,
+}
+
+/// Counters of events since the start; a master at any step size sees every event through them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct EventCounts {
+    pub activations: u64,
+    pub turns: u64,
+    pub returns: u64,
+    pub reactivations: u64,
+}
+
+impl EventCounts {
+    pub fn record(&mut self, kind: EventKind) {
+        match kind {
+            EventKind::Activation => self.activations += 1,
+            EventKind::Turn => self.turns += 1,
+            EventKind::Return => self.returns += 1,
+            EventKind::Reactivation => self.reactivations += 1,
+        }
+    }
+}
