@@ -4,10 +4,12 @@
 pub mod dynamics;
 pub mod inputs;
 pub mod params;
+pub mod scenario;
 pub mod solver;
 pub mod state;
 
 pub use inputs::{Harmonic, HarmonicLoading, Inputs, Loading, Signal};
 pub use params::{Derived, ParamError, Params};
+pub use scenario::{SCENARIOS, Scenario, scenario};
 pub use solver::{Memory, Outputs, SolveError, Tool};
 pub use state::{Event, EventCounts, EventKind, ToolState};
