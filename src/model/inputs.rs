@@ -41,6 +41,10 @@ impl Harmonic {
             return [0.0; 4];
         }
         let w = self.omega;
+        if tau == 0.0 {
+            // At the anchor, where every step starts.
+            return [self.a, w * self.b, -w * w * self.a, -w * w * w * self.b];
+        }
         let (s, c) = (w * tau).sin_cos();
         let f = self.a * c + self.b * s;
         let df = w * (self.b * c - self.a * s);
@@ -189,16 +193,23 @@ impl HarmonicLoading {
 
 impl Loading for HarmonicLoading {
     fn inputs_at(&self, t0: f64) -> Inputs {
+        // sin(w t) = sin(w t0) cos(w tau) + cos(w t0) sin(w tau).
+        let (s, c) = (self.omega * t0).sin_cos();
+        let sine = |amp: f64| Harmonic {
+            omega: self.omega,
+            a: amp * s,
+            b: amp * c,
+        };
         Inputs {
             Phi_t: Signal::quadratic(self.Omega_t * t0, self.Omega_t, 0.0),
             U_t: Signal::quadratic(self.V_t * t0, self.V_t, 0.0),
             W_b: Signal {
                 c: [self.W_0, 0.0, 0.0],
-                harmonic: Harmonic::sine(self.W_1, self.omega, 0.0, t0),
+                harmonic: sine(self.W_1),
             },
             T_b: Signal {
                 c: [self.T_0, 0.0, 0.0],
-                harmonic: Harmonic::sine(self.T_1, self.omega, 0.0, t0),
+                harmonic: sine(self.T_1),
             },
         }
     }

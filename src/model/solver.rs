@@ -60,11 +60,27 @@ struct Particular {
     q: [f64; 3],
     /// Non-resonant terms A cos + B sin, or (resonance, c = 0 and omega = omega_n) tau (A cos + B sin).
     terms: [(Harmonic, bool); MAX_HARMONICS],
+    /// The frequency response used for each term, by frequency.
+    gains: [(f64, Gain); MAX_HARMONICS],
     n: usize,
 }
 
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Gain {
+    Regular { re: f64, im: f64 },
+    Resonant { inv_2mw: f64 },
+}
+
+impl Default for Gain {
+    fn default() -> Self {
+        Gain::Regular { re: 0.0, im: 0.0 }
+    }
+}
+
 impl Particular {
-    fn new(d: &Derived, f: &Forcing) -> Self {
+    /// The particular solution for `f`. The frequency responses of `previous` are reused for the
+    /// harmonics whose frequency has not changed, which is every step of a steady loading.
+    fn new(d: &Derived, f: &Forcing, previous: &Particular) -> Self {
         let (m, c, k) = (d.M_eq, d.c, d.k);
         let [f0, f1, f2] = f.poly;
         let q2 = f2 / k;
@@ -74,34 +90,54 @@ impl Particular {
             q: [q0, q1, q2],
             ..Default::default()
         };
-        for h in f.harmonics() {
+        for (i, h) in f.harmonics().iter().enumerate() {
             let w = h.omega;
-            let kk = k - m * w * w;
-            let cc = c * w;
-            let det = kk * kk + cc * cc;
-            p.terms[p.n] = if det > (1e-12 * k) * (1e-12 * k) {
-                (
+            let gain = match previous.gains.get(i) {
+                Some(&(omega, g)) if i < previous.n && omega == w => g,
+                _ => Self::gain(d, w),
+            };
+            p.gains[i] = (w, gain);
+            p.terms[i] = match gain {
+                // A cos + B sin with (k - m w^2) A + c w B = a and (k - m w^2) B - c w A = b.
+                Gain::Regular { re, im } => (
                     Harmonic {
                         omega: w,
-                        a: (kk * h.a - cc * h.b) / det,
-                        b: (kk * h.b + cc * h.a) / det,
+                        a: re * h.a - im * h.b,
+                        b: re * h.b + im * h.a,
                     },
                     false,
-                )
-            } else {
-                // Undamped resonance: x_p = tau (A cos + B sin) with 2 m omega (B cos - A sin) = a cos + b sin.
-                (
+                ),
+                // Undamped resonance: x_p = tau (A cos + B sin) with 2 m w (B cos - A sin) = a cos + b sin.
+                Gain::Resonant { inv_2mw } => (
                     Harmonic {
                         omega: w,
-                        a: -h.b / (2.0 * m * w),
-                        b: h.a / (2.0 * m * w),
+                        a: -h.b * inv_2mw,
+                        b: h.a * inv_2mw,
                     },
                     true,
-                )
+                ),
             };
             p.n += 1;
         }
         p
+    }
+
+    /// The oscillator's response to a harmonic of frequency w: 1 / (k - m w^2 + i c w).
+    fn gain(d: &Derived, w: f64) -> Gain {
+        let (m, c, k) = (d.M_eq, d.c, d.k);
+        let kk = k - m * w * w;
+        let cc = c * w;
+        let det = kk * kk + cc * cc;
+        if det > (1e-12 * k) * (1e-12 * k) {
+            Gain::Regular {
+                re: kk / det,
+                im: cc / det,
+            }
+        } else {
+            Gain::Resonant {
+                inv_2mw: 1.0 / (2.0 * m * w),
+            }
+        }
     }
 
     /// x_p, x_p', x_p'', x_p''' at tau.
@@ -152,7 +188,11 @@ impl Free {
     #[inline]
     fn basis(&self, s: f64) -> (f64, f64) {
         if self.lambda > 0.0 {
-            let e = (-self.sigma * s).exp();
+            let e = if self.sigma == 0.0 {
+                1.0
+            } else {
+                (-self.sigma * s).exp()
+            };
             let (sn, cs) = (self.root * s).sin_cos();
             (e * cs, e * sn / self.root)
         } else if self.lambda < 0.0 {
@@ -324,49 +364,57 @@ fn refine(f: impl Fn(f64) -> (f64, f64), mut lo: f64, mut hi: f64) -> f64 {
     hi
 }
 
-/// The first tau in (lo, hi] where g reaches <= 0, given g > 0 just after lo; `g` gives g, g', g''.
-/// Cells of length `cell`: a sign change at their ends is a root, and so is a minimum inside a cell
-/// (g' from - to +) where g <= 0, which catches a pair of close roots between two samples.
-fn first_root(g: impl Fn(f64) -> [f64; 3], lo: f64, hi: f64, cell: f64) -> Option<f64> {
+/// What a root search found.
+enum Search {
+    /// The first root.
+    Root(f64),
+    /// No root up to `hi`; the values of `g` there, to continue from.
+    Clear([f64; 4]),
+}
+
+/// The first tau in (lo, hi] where sgn g[idx] reaches <= 0, given it is > 0 just after lo. `g`
+/// gives a function and its derivatives: g[idx], g[idx + 1], g[idx + 2] are the function, its
+/// slope and its curvature; `at_lo` is g(lo). Cells of length `cell`: a sign change at their ends
+/// is a root, and so is a minimum inside a cell (slope from - to +) where the function is <= 0,
+/// which catches a pair of close roots between two samples.
+fn first_root(
+    g: impl Fn(f64) -> [f64; 4],
+    idx: usize,
+    sgn: f64,
+    lo: f64,
+    hi: f64,
+    cell: f64,
+    at_lo: [f64; 4],
+) -> Search {
+    let n = |r: [f64; 4], i: usize| sgn * r[idx + i];
+    let value = |s: f64| {
+        let r = g(s);
+        (n(r, 0), n(r, 1))
+    };
+    let slope = |s: f64| {
+        let r = g(s);
+        (-n(r, 1), -n(r, 2))
+    };
     let mut a = lo;
-    let mut ga = g(a);
-    while a < hi {
+    let mut ga = at_lo;
+    loop {
         let b = if hi - a > 1.5 * cell { a + cell } else { hi };
         let gb = g(b);
-        if gb[0] <= 0.0 {
-            return Some(refine(
-                |s| {
-                    let r = g(s);
-                    (r[0], r[1])
-                },
-                a,
-                b,
-            ));
+        if n(gb, 0) <= 0.0 {
+            return Search::Root(refine(value, a, b));
         }
-        if ga[1] < 0.0 && gb[1] > 0.0 {
-            let m = refine(
-                |s| {
-                    let r = g(s);
-                    (-r[1], -r[2])
-                },
-                a,
-                b,
-            );
-            if g(m)[0] <= 0.0 {
-                return Some(refine(
-                    |s| {
-                        let r = g(s);
-                        (r[0], r[1])
-                    },
-                    a,
-                    m,
-                ));
+        if n(ga, 1) < 0.0 && n(gb, 1) > 0.0 {
+            let m = refine(slope, a, b);
+            if value(m).0 <= 0.0 {
+                return Search::Root(refine(value, a, m));
             }
+        }
+        if b >= hi {
+            return Search::Clear(gb);
         }
         a = b;
         ga = gb;
     }
-    None
 }
 
 impl Tool {
@@ -454,18 +502,22 @@ impl Tool {
     fn load_inputs(&mut self, inputs: Inputs) {
         self.t_in = self.t;
         self.inputs = inputs;
-        self.forcing = Forcing::new(&self.p, &self.d, &inputs);
-        self.part = Particular::new(&self.d, &self.forcing);
-        self.cell = self.free.period(&self.d).min(self.forcing.shortest_period()) / CELLS_PER_PERIOD;
-        let fastest_forcing = self
-            .forcing
-            .harmonics()
-            .iter()
-            .map(|h| h.omega.abs())
-            .fold(0.0, f64::max);
-        self.omega_max = (self.free.sigma + self.free.root)
-            .max(self.d.omega_n)
-            .max(fastest_forcing);
+        let forcing = Forcing::new(&self.p, &self.d, &inputs);
+        let same_frequencies = forcing.n_harmonics == self.forcing.n_harmonics
+            && forcing
+                .harmonics()
+                .iter()
+                .zip(self.forcing.harmonics())
+                .all(|(a, b)| a.omega == b.omega);
+        if !same_frequencies || self.cell == 0.0 {
+            self.cell = self.free.period(&self.d).min(forcing.shortest_period()) / CELLS_PER_PERIOD;
+            let fastest_forcing = forcing.harmonics().iter().map(|h| h.omega.abs()).fold(0.0, f64::max);
+            self.omega_max = (self.free.sigma + self.free.root)
+                .max(self.d.omega_n)
+                .max(fastest_forcing);
+        }
+        self.part = Particular::new(&self.d, &forcing, &self.part);
+        self.forcing = forcing;
     }
 
     /// New inputs from the current time on, anchored at it.
@@ -478,7 +530,7 @@ impl Tool {
         if !inputs.is_finite() {
             return Err(SolveError::NonFiniteInputs);
         }
-        let old = self.inputs_now();
+        let old = if impulse { self.inputs_now() } else { inputs };
         self.load_inputs(inputs);
         if impulse {
             let d_omega = inputs.Phi_t.eval(0.0)[1] - old.Phi_t.eval(0.0)[1];
@@ -651,17 +703,12 @@ impl Tool {
             if !self.active {
                 // Non-activated (Eq 15): wait for T_e > T_a.
                 let forcing = &self.forcing;
-                let root = first_root(
-                    |s| {
-                        let f = forcing.eval(s);
-                        [-f[0], -f[1], -f[2]]
-                    },
-                    tau,
-                    tau_end,
-                    cell,
-                );
-                match root {
-                    Some(ta) => {
+                let g = |s: f64| {
+                    let [f, df, ddf] = forcing.eval(s);
+                    [f, df, ddf, 0.0]
+                };
+                match first_root(g, 0, -1.0, tau, tau_end, cell, g(tau)) {
+                    Search::Root(ta) => {
                         tau = ta;
                         self.t = self.t_in + ta;
                         self.active = true;
@@ -675,19 +722,20 @@ impl Tool {
                             0.0,
                         );
                     }
-                    None => break,
+                    Search::Clear(_) => break,
                 }
                 continue;
             }
             // Activated (Eq 16): look for the next turn, and for a return before it.
             let seg = self.segment(tau);
-            // The sign of dPhi_dot just after tau, from Eq (14) and its derivative, evaluated
-            // directly so that rounding in the closed form cannot flip it.
+            // x, dPhi_dot, and from Eq (14) and its derivative the relative acceleration and jerk,
+            // evaluated directly so that rounding in the closed form cannot flip their signs.
             let [f, df, _] = self.forcing.eval(tau);
             let (m, c, k) = (self.d.M_eq, self.d.c, self.d.k);
             let acc = (f - c * self.v - k * self.x) / m;
             let jerk = (df - c * acc - k * self.v) / m;
-            let sgn = match sign_after(&[self.v, acc, jerk]) {
+            let start = [self.x, self.v, acc, jerk];
+            let sgn = match sign_after(&start[1..]) {
                 0.0 => 1.0,
                 s => s,
             };
@@ -695,40 +743,35 @@ impl Tool {
                 self.return_to_rest(self.t, self.v);
                 continue;
             }
-            let turn = first_root(
-                |s| {
-                    let r = self.eval_segment(&seg, s);
-                    [sgn * r[1], sgn * r[2], sgn * r[3]]
-                },
-                tau,
-                tau_end,
-                cell,
-            );
-            let stop = turn.unwrap_or(tau_end);
-            if sgn < 0.0 {
-                let end = self.eval_segment(&seg, stop);
-                if end[0] <= 0.0 {
-                    let tr = refine(
-                        |s| {
-                            let r = self.eval_segment(&seg, s);
-                            (r[0], r[1])
-                        },
-                        tau,
-                        stop,
-                    );
-                    let at = self.eval_segment(&seg, tr);
-                    tau = tr;
-                    self.t = self.t_in + tr;
-                    self.return_to_rest(self.t, at[1]);
-                    continue;
-                }
+            let g = |s: f64| self.eval_segment(&seg, s);
+            let (stop, turn, at) = match first_root(g, 1, sgn, tau, tau_end, cell, start) {
+                Search::Root(tt) => (tt, true, g(tt)),
+                Search::Clear(at) => (tau_end, false, at),
+            };
+            if sgn < 0.0 && at[0] <= 0.0 {
+                // dPhi reaches 0 before the turn: x is monotone here, so one bracket holds the root.
+                let tr = refine(
+                    |s| {
+                        let r = g(s);
+                        (r[0], r[1])
+                    },
+                    tau,
+                    stop,
+                );
+                let v_stop = g(tr)[1];
+                tau = tr;
+                self.t = self.t_in + tr;
+                self.return_to_rest(self.t, v_stop);
+                continue;
             }
-            let at = self.eval_segment(&seg, stop);
             tau = stop;
             self.x = at[0];
             self.v = at[1];
-            if let Some(tt) = turn {
-                self.t = self.t_in + tt;
+            if !(self.x.is_finite() && self.v.is_finite()) {
+                return Err(SolveError::NonFiniteState { t: self.t_in + tau });
+            }
+            if turn {
+                self.t = self.t_in + stop;
                 self.v = 0.0;
                 let (from, to) = if sgn > 0.0 {
                     (ToolState::Compression, ToolState::Expansion)
@@ -736,9 +779,6 @@ impl Tool {
                     (ToolState::Expansion, ToolState::Compression)
                 };
                 self.push(self.t, EventKind::Turn, from, to, 0.0);
-            }
-            if !(self.x.is_finite() && self.v.is_finite()) {
-                return Err(SolveError::NonFiniteState { t: self.t_in + tau });
             }
         }
         self.t = t_end;
