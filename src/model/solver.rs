@@ -196,6 +196,12 @@ impl Free {
             let (sn, cs) = (self.root * s).sin_cos();
             (e * cs, e * sn / self.root)
         } else if self.lambda < 0.0 {
+            let bs = self.root * s;
+            if bs.abs() < 1.0 {
+                // Near critical damping: sinh keeps its digits where the exponentials would cancel.
+                let e = (-self.sigma * s).exp();
+                return (e * bs.cosh(), e * bs.sinh() / self.root);
+            }
             let p = ((self.root - self.sigma) * s).exp();
             let q = (-(self.root + self.sigma) * s).exp();
             (0.5 * (p + q), 0.5 * (p - q) / self.root)
@@ -839,6 +845,171 @@ impl Tool {
             T_top: self.p.I_b * (alpha_t - acc) + t_b,
             F_top: self.p.M_b * (a_t - d.alpha * acc) - self.p.M_b * self.p.g + w_b,
             state: self.state(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::inputs::Signal;
+
+    fn derived(d_b: f64, k_b: f64) -> Derived {
+        let mut p = Params::table2();
+        p.D_b = d_b;
+        p.K_b = k_b;
+        p.validate().unwrap()
+    }
+
+    fn forcing(d: &Derived) -> Forcing {
+        let mut f = Forcing {
+            poly: [120.0, -35.0, 8.0],
+            ..Default::default()
+        };
+        f.harmonics[0] = Harmonic {
+            omega: 2.0 * std::f64::consts::PI,
+            a: 300.0,
+            b: -700.0,
+        };
+        f.harmonics[1] = Harmonic {
+            omega: d.omega_n * 1.7,
+            a: -50.0,
+            b: 20.0,
+        };
+        f.n_harmonics = 2;
+        f
+    }
+
+    /// The residual of Eq (9), M_eq x'' + c x' + k x - F, relative to the size of its terms.
+    fn residual(d: &Derived, x: [f64; 4], f: f64) -> f64 {
+        let terms = [d.M_eq * x[2], d.c * x[1], d.k * x[0], f];
+        let scale = terms.iter().map(|t| t.abs()).fold(1e-300, f64::max);
+        (terms[0] + terms[1] + terms[2] - terms[3]).abs() / scale
+    }
+
+    #[test]
+    fn particular_solution_satisfies_eq_9() {
+        // Undamped, lightly damped and over-damped (D_b large) tools.
+        for d_b in [0.0, 2e4, 5e6] {
+            let d = derived(d_b, 9.5e5);
+            let f = forcing(&d);
+            let p = Particular::new(&d, &f, &Particular::default());
+            for tau in [0.0, 0.013, 0.37, 2.9] {
+                let x = p.eval(tau);
+                assert!(residual(&d, x, f.eval(tau)[0]) < 1e-12, "D_b {d_b} tau {tau}");
+                // The third derivative agrees with the derivative of Eq (9): m x''' + c x'' + k x' = F'.
+                let r = d.M_eq * x[3] + d.c * x[2] + d.k * x[1] - f.rate(tau);
+                assert!(
+                    r.abs() < 1e-9 * (d.k * x[1].abs() + f.rate(tau).abs() + 1.0),
+                    "jerk D_b {d_b}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn resonant_forcing_has_a_growing_particular_solution() {
+        let d = derived(0.0, 9.5e5);
+        let mut f = Forcing {
+            poly: [0.0; 3],
+            ..Default::default()
+        };
+        f.harmonics[0] = Harmonic {
+            omega: d.omega_n,
+            a: 10.0,
+            b: 4.0,
+        };
+        f.n_harmonics = 1;
+        let p = Particular::new(&d, &f, &Particular::default());
+        assert!(p.terms[0].1, "exact resonance must take the secular form");
+        for tau in [0.5, 3.0, 40.0] {
+            assert!(residual(&d, p.eval(tau), f.eval(tau)[0]) < 1e-11);
+        }
+    }
+
+    #[test]
+    fn free_response_solves_the_homogeneous_equation_from_its_initial_values() {
+        // Under-damped, critically damped (c^2 = 4 k m) and over-damped.
+        let d0 = derived(0.0, 9.5e5);
+        let critical = 2.0 * (d0.k * d0.M_eq).sqrt() / (d0.alpha * d0.r_i);
+        for d_b in [0.0, 3e4, critical, 4.0 * critical] {
+            let d = derived(d_b, 9.5e5);
+            let free = Free::new(&d);
+            let (y0, v0) = (0.3, -1.1);
+            let w = v0 + free.sigma * y0;
+            let y = |s: f64| {
+                let (ec, es) = free.basis(s);
+                y0 * ec + w * es
+            };
+            assert!((y(0.0) - y0).abs() < 1e-15);
+            let hstep = 1e-5;
+            for s in [0.0, 0.2, 1.3] {
+                let (ym, yc, yp) = (y(s - hstep), y(s), y(s + hstep));
+                let dy = (yp - ym) / (2.0 * hstep);
+                let ddy = (yp - 2.0 * yc + ym) / (hstep * hstep);
+                let scale = d.k * yc.abs() + d.M_eq * ddy.abs() + 1e-3;
+                assert!(
+                    (d.M_eq * ddy + d.c * dy + d.k * yc).abs() < 1e-4 * scale,
+                    "D_b {d_b} s {s}"
+                );
+                if s == 0.0 {
+                    // Central difference: truncation error h^2 y''' / 6, below 1e-7 for these rates.
+                    assert!((dy - v0).abs() < 1e-6, "initial rate D_b {d_b}: {dy}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn shifted_signals_evaluate_as_the_original() {
+        let s = Signal {
+            c: [1.5, -0.25, 3.0],
+            harmonic: Harmonic {
+                omega: 7.0,
+                a: 0.4,
+                b: -1.2,
+            },
+        };
+        for (tau0, ds) in [(0.3, 0.0), (0.3, 0.11), (2.0, 1.7)] {
+            let a = s.eval(tau0 + ds);
+            let b = s.shifted(tau0).eval(ds);
+            for i in 0..3 {
+                assert!((a[i] - b[i]).abs() < 1e-12 * (1.0 + a[i].abs()), "{tau0} {ds} {i}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_pair_of_close_roots_inside_one_cell_is_found() {
+        // g = (tau - 0.5)^2 - 1e-8 dips below zero on (0.5 - 1e-4, 0.5 + 1e-4), far inside one cell.
+        let g = |t: f64| [(t - 0.5) * (t - 0.5) - 1e-8, 2.0 * (t - 0.5), 2.0, 0.0];
+        match first_root(g, 0, 1.0, 0.0, 1.0, 1.0, g(0.0)) {
+            Search::Root(t) => assert!((t - (0.5 - 1e-4)).abs() < 1e-14, "root {t}"),
+            Search::Clear(_) => panic!("the dip below zero was missed"),
+        }
+        // A tangency that stays positive is not a root.
+        let g = |t: f64| [(t - 0.5) * (t - 0.5) + 1e-12, 2.0 * (t - 0.5), 2.0, 0.0];
+        assert!(matches!(first_root(g, 0, 1.0, 0.0, 1.0, 1.0, g(0.0)), Search::Clear(_)));
+    }
+
+    #[test]
+    fn taylor_start_and_closed_form_agree_where_they_meet() {
+        let p = Params::table2();
+        let loading = crate::model::HarmonicLoading::paper();
+        use crate::model::Loading;
+        let mut tool = Tool::new(p, 0.0, loading.inputs_at(0.0)).unwrap();
+        tool.advance_to(0.3).unwrap();
+        let tau = tool.t - tool.t_in;
+        let seg = tool.segment(tau);
+        let s = seg.reach;
+        let taylor = tool.eval_segment(&seg, tau + s * (1.0 - 1e-9));
+        let closed = tool.eval_segment(&seg, tau + s * (1.0 + 1e-9));
+        for i in 0..3 {
+            let scale = taylor[i].abs().max(1e-3);
+            assert!(
+                (taylor[i] - closed[i]).abs() < 1e-8 * scale,
+                "derivative {i}: {taylor:?} vs {closed:?}"
+            );
         }
     }
 }
