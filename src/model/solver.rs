@@ -713,7 +713,14 @@ impl Tool {
                     let [f, df, ddf] = forcing.eval(s);
                     [f, df, ddf, 0.0]
                 };
-                match first_root(g, 0, -1.0, tau, tau_end, cell, g(tau)) {
+                let at_lo = g(tau);
+                let found = if sign_after(&at_lo[..3]) > 0.0 {
+                    // Already above T_a (a restored or hand-made state): level-triggered, now.
+                    Search::Root(tau)
+                } else {
+                    first_root(g, 0, -1.0, tau, tau_end, cell, at_lo)
+                };
+                match found {
                     Search::Root(ta) => {
                         tau = ta;
                         self.t = self.t_in + ta;
