@@ -14,6 +14,8 @@
 //! a pair of roots cannot hide inside a cell, and refined by safeguarded Newton iteration to
 //! rounding level. The trajectory restarts from the event in the new state, inside the interval.
 
+use std::cell::OnceCell;
+
 use super::dynamics::{self, Forcing, MAX_HARMONICS};
 use super::inputs::{Harmonic, Inputs};
 use super::params::{Derived, ParamError, Params};
@@ -230,13 +232,15 @@ const TAYLOR_REACH: f64 = 1e-4;
 /// each much larger than the motion since tau_s), which could fake a sign change of dPhi_dot just
 /// after an event. There the segment uses its Taylor series instead, built from the exact
 /// derivatives at tau_s by Eq (9) differentiated: x^(n+2) = (F^(n) - c x^(n+1) - k x^(n)) / M_eq.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 struct Segment {
     tau_s: f64,
     y0: f64,
     w: f64,
-    /// x^(n)(tau_s) / n!.
-    taylor: [f64; TAYLOR_TERMS],
+    x0: f64,
+    v0: f64,
+    /// x^(n)(tau_s) / n!, computed the first time an evaluation falls within reach.
+    taylor: OnceCell<[f64; TAYLOR_TERMS]>,
     reach: f64,
 }
 
@@ -631,7 +635,7 @@ impl Tool {
         let s = tau - seg.tau_s;
         if s < seg.reach {
             // Horner for x and its first three derivatives from the scaled Taylor coefficients.
-            let c = &seg.taylor;
+            let c = seg.taylor.get_or_init(|| self.taylor(seg));
             let mut out = [0.0; 4];
             for (order, o) in out.iter_mut().enumerate() {
                 let mut acc = 0.0;
@@ -660,11 +664,24 @@ impl Tool {
         let p = self.part.eval(tau);
         let y0 = self.x - p[0];
         let w0 = self.v - p[1];
+        Segment {
+            tau_s: tau,
+            x0: self.x,
+            v0: self.v,
+            y0,
+            w: w0 + self.free.sigma * y0,
+            taylor: OnceCell::new(),
+            reach: TAYLOR_REACH / self.omega_max,
+        }
+    }
+
+    /// x^(n)(tau_s) / n! for a segment: x^(n+2) = (F^(n) - c x^(n+1) - k x^(n)) / M_eq.
+    fn taylor(&self, seg: &Segment) -> [f64; TAYLOR_TERMS] {
         let (m, c, k) = (self.d.M_eq, self.d.c, self.d.k);
-        let f = self.forcing.derivatives::<TAYLOR_TERMS>(tau);
+        let f = self.forcing.derivatives::<TAYLOR_TERMS>(seg.tau_s);
         let mut d = [0.0; TAYLOR_TERMS];
-        d[0] = self.x;
-        d[1] = self.v;
+        d[0] = seg.x0;
+        d[1] = seg.v0;
         for n in 0..TAYLOR_TERMS - 2 {
             d[n + 2] = (f[n] - c * d[n + 1] - k * d[n]) / m;
         }
@@ -675,13 +692,7 @@ impl Tool {
             }
             *dn /= fact;
         }
-        Segment {
-            tau_s: tau,
-            y0,
-            w: w0 + self.free.sigma * y0,
-            taylor: d,
-            reach: TAYLOR_REACH / self.omega_max,
-        }
+        d
     }
 
     /// Advances the tool by h: [`Tool::advance_to`] `(t + h)`.
