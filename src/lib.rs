@@ -4,3 +4,4 @@
 //! * [`fmi2`]: the FMI 2.0 Co-Simulation layer, generic over a small model trait.
 
 pub mod model;
+pub mod run;

@@ -1,0 +1,208 @@
+//! `asst`: runs the scenarios of Section 4 of the paper and writes CSV, events and plots.
+//!
+//! ```text
+//! asst list
+//! asst run figure7 --out out/ [--dt 0.001] [--t-end 5] [--set NAME=VALUE ...] [--no-plots]
+//! ```
+//!
+//! Every argument is checked before anything is written; a bad one gets a one-line error on
+//! stderr and exit code 2, and the output directory is left untouched. Files are written under
+//! temporary names and renamed into place only when all of them are complete.
+
+#[path = "asst/plot.rs"]
+mod plot;
+
+use std::fs;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use asst::model::{Params, SCENARIOS};
+use asst::run::{self, LOADING_NAMES, RunResult, RunSpec};
+use clap::{Parser, Subcommand};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "asst",
+    version,
+    about = "Anti stick-slip tool: run the scenarios of Section 4 of the paper",
+    arg_required_else_help = true
+)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand, Debug)]
+enum Cmd {
+    /// List the named scenarios.
+    List,
+    /// Run a named scenario and write DIR/<scenario>.csv, DIR/<scenario>_events.json and
+    /// DIR/<scenario>.png.
+    Run {
+        /// Scenario name: figure7, figure8a, figure8b, figure8c or figure9 (see `asst list`).
+        scenario: String,
+        /// Output directory (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Output step [s]; rows at i * dt for i = 0, 1, ... while i * dt <= t_end.
+        #[arg(long, default_value_t = 1e-3, value_parser = positive, allow_hyphen_values = true)]
+        dt: f64,
+        /// End time [s] (default: the scenario's, 5 s).
+        #[arg(long, value_parser = positive, allow_hyphen_values = true)]
+        t_end: Option<f64>,
+        /// Override a parameter (M_b I_b K_b D_b theta P r_s mu g) or the loading
+        /// (Omega_t V_t W_0 W_1 T_0 T_1 omega: Phi_t = Omega_t t, U_t = V_t t,
+        /// W_b = W_0 + W_1 sin(omega t), T_b = T_0 + T_1 sin(omega t)). Repeatable.
+        #[arg(long = "set", value_name = "NAME=VALUE", value_parser = set_arg)]
+        set: Vec<(String, f64)>,
+        /// Write only the CSV and the events, no PNG.
+        #[arg(long)]
+        no_plots: bool,
+    },
+}
+
+fn positive(text: &str) -> Result<f64, String> {
+    match run::parse_number("value", text) {
+        Ok(v) if v > 0.0 => Ok(v),
+        _ => Err("allowed a finite number > 0".to_string()),
+    }
+}
+
+fn set_arg(text: &str) -> Result<(String, f64), String> {
+    run::parse_set(text).map_err(|e| e.to_string())
+}
+
+/// One line, whatever clap or the I/O layer had to say.
+fn one_line(text: &str) -> String {
+    text.lines()
+        .take_while(|l| !l.starts_with("Usage:"))
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("For more information") && !l.starts_with("tip:"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn fail(code: u8, msg: &str) -> ExitCode {
+    let msg = one_line(msg);
+    if msg.starts_with("error:") {
+        eprintln!("{msg}");
+    } else {
+        eprintln!("error: {msg}");
+    }
+    ExitCode::from(code)
+}
+
+fn list() {
+    println!("{:<10} {:>6}  description", "scenario", "t_end");
+    for s in SCENARIOS {
+        println!("{:<10} {:>5}s  {}", s.name, s.t_end, s.description);
+    }
+    println!();
+    println!("parameters for --set: {}", Params::NAMES.join(" "));
+    println!("loading for --set:    {}", LOADING_NAMES.join(" "));
+}
+
+/// A file written under a temporary name in the output directory, renamed when all are done.
+struct Pending {
+    tmp: PathBuf,
+    dest: PathBuf,
+}
+
+fn write_outputs(dir: &Path, result: &RunResult, plots: bool) -> Result<Vec<PathBuf>, String> {
+    let name = result.spec.scenario.name;
+    fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let pid = std::process::id();
+    let pending = |file: String| Pending {
+        tmp: dir.join(format!(".asst-tmp-{pid}-{file}")),
+        dest: dir.join(file),
+    };
+    let mut files = vec![pending(format!("{name}.csv")), pending(format!("{name}_events.json"))];
+    if plots {
+        files.push(pending(format!("{name}.png")));
+    }
+    let create = |p: &Path| {
+        fs::File::create(p)
+            .map(BufWriter::new)
+            .map_err(|e| format!("cannot write {}: {e}", p.display()))
+    };
+    fn io(p: &Path) -> impl Fn(std::io::Error) -> String + '_ {
+        move |e| format!("cannot write {}: {e}", p.display())
+    }
+    let outcome = (|| {
+        run::write_csv(create(&files[0].tmp)?, &result.rows).map_err(io(&files[0].dest))?;
+        run::write_events_json(create(&files[1].tmp)?, &result.events).map_err(io(&files[1].dest))?;
+        if plots {
+            let png = plot::figure_png(result).map_err(|e| format!("cannot plot {}: {e}", files[2].dest.display()))?;
+            fs::write(&files[2].tmp, png).map_err(io(&files[2].dest))?;
+        }
+        for f in &files {
+            fs::rename(&f.tmp, &f.dest).map_err(|e| format!("cannot write {}: {e}", f.dest.display()))?;
+        }
+        Ok(())
+    })();
+    match outcome {
+        Ok(()) => Ok(files.into_iter().map(|f| f.dest).collect()),
+        Err(e) => {
+            for f in &files {
+                let _ = fs::remove_file(&f.tmp);
+            }
+            Err(e)
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help, --version
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => return fail(2, &e.to_string()),
+    };
+    match cli.cmd {
+        Cmd::List => {
+            list();
+            ExitCode::SUCCESS
+        }
+        Cmd::Run {
+            scenario,
+            out,
+            dt,
+            t_end,
+            set,
+            no_plots,
+        } => {
+            let spec = match RunSpec::new(&scenario, dt, t_end, &set) {
+                Ok(spec) => spec,
+                Err(e) => return fail(2, &e.to_string()),
+            };
+            if out.exists() && !out.is_dir() {
+                return fail(2, &format!("--out {} exists and is not a directory", out.display()));
+            }
+            let result = match run::run(&spec) {
+                Ok(r) => r,
+                Err(e) => return fail(1, &e.to_string()),
+            };
+            match write_outputs(&out, &result, !no_plots) {
+                Ok(files) => {
+                    println!(
+                        "{}: {} rows (dt = {} s, t_end = {} s), {} events",
+                        spec.scenario.name,
+                        result.rows.len(),
+                        spec.dt,
+                        spec.time(spec.n),
+                        result.events.len()
+                    );
+                    for f in files {
+                        println!("wrote {}", f.display());
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(1, &e),
+            }
+        }
+    }
+}

@@ -1,0 +1,347 @@
+//! Runs a named scenario of Section 4 with parameter and loading overrides, and writes its results.
+//!
+//! This is the library half of the `asst` command line: scenario + overrides -> rows + events,
+//! and the exact text formats of the CSV and the events JSON. Tests, benches and the FMU's tests
+//! reuse it; it knows nothing of plotting or of the command-line parser.
+//!
+//! The driving loop is the one of the model's documentation: output every `dt`, time kept as
+//! `i * dt` (never accumulated), `tool.advance_to(t)` and then `tool.set_inputs(loading.inputs_at(t))`
+//! without impulse. For the paper's loading (constant plus harmonic, exact at any anchor) the
+//! re-anchoring changes nothing but rounding.
+
+use std::fmt::{self, Write as _};
+use std::io::{self, Write};
+
+use crate::model::{
+    Event, HarmonicLoading, Loading, Outputs, ParamError, Params, SCENARIOS, Scenario, SolveError, Tool, scenario,
+};
+
+/// The CSV header, in the column order of [`write_csv`].
+pub const CSV_HEADER: &str = "time,Phi_t,U_t,W_b,T_b,Phi_b,U_b,omega_b,v_b,dPhi,dU,T_e,T_i,T_a,state";
+
+/// The parameters of [`HarmonicLoading`] that `--set` accepts, beside [`Params::NAMES`].
+pub const LOADING_NAMES: [&str; 7] = ["Omega_t", "V_t", "W_0", "W_1", "T_0", "T_1", "omega"];
+
+/// The most output rows a run may produce (5 s at 1 ms is 5001); beyond it a typo such as
+/// `--dt 1e-12` would fill the disk.
+pub const MAX_ROWS: f64 = 1e8;
+
+/// Why a run was refused or failed. Every message is one line and names the culprit.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunError {
+    UnknownScenario(String),
+    /// `--set` text without `=`.
+    BadSetSyntax(String),
+    UnknownParameter(String),
+    /// The value of `name` is not a finite number.
+    NotANumber {
+        name: String,
+        text: String,
+    },
+    InvalidParam(ParamError),
+    InvalidLoading {
+        name: &'static str,
+        value: f64,
+    },
+    BadDt(f64),
+    BadTEnd(f64),
+    TooManyRows {
+        dt: f64,
+        t_end: f64,
+    },
+    Solve(SolveError),
+}
+
+impl fmt::Display for RunError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::UnknownScenario(s) => {
+                let names: Vec<&str> = SCENARIOS.iter().map(|s| s.name).collect();
+                write!(f, "unknown scenario '{s}' (known: {})", names.join(", "))
+            }
+            Self::BadSetSyntax(s) => write!(f, "'{s}' is not of the form NAME=VALUE"),
+            Self::UnknownParameter(s) => write!(
+                f,
+                "unknown parameter '{s}' (known: {}, {})",
+                Params::NAMES.join(", "),
+                LOADING_NAMES.join(", ")
+            ),
+            Self::NotANumber { name, text } => write!(f, "value '{text}' of {name} is not a finite number"),
+            Self::InvalidParam(e) => write!(f, "{e}"),
+            Self::InvalidLoading { name, value } => {
+                write!(
+                    f,
+                    "loading parameter {name} = {value} is invalid: allowed a finite number"
+                )
+            }
+            Self::BadDt(v) => write!(f, "output step dt = {v} is invalid: allowed a finite number > 0"),
+            Self::BadTEnd(v) => write!(f, "end time t_end = {v} is invalid: allowed a finite number > 0"),
+            Self::TooManyRows { dt, t_end } => write!(
+                f,
+                "t_end / dt = {t_end} / {dt} gives more than {MAX_ROWS:e} output rows: choose a larger dt"
+            ),
+            Self::Solve(e) => write!(f, "the solver stopped: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+impl From<ParamError> for RunError {
+    fn from(e: ParamError) -> Self {
+        Self::InvalidParam(e)
+    }
+}
+
+impl From<SolveError> for RunError {
+    fn from(e: SolveError) -> Self {
+        Self::Solve(e)
+    }
+}
+
+/// Parses a number the way the command line accepts it: finite only (`f64::from_str` would also
+/// take "NaN" and "inf").
+pub fn parse_number(name: &str, text: &str) -> Result<f64, RunError> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(RunError::NotANumber {
+            name: name.to_string(),
+            text: text.to_string(),
+        }),
+    }
+}
+
+/// Parses `NAME=VALUE` with a known NAME and a finite VALUE. Whether the value has physical
+/// meaning is checked by [`Params::validate`] once all overrides are applied.
+pub fn parse_set(text: &str) -> Result<(String, f64), RunError> {
+    let (name, value) = text
+        .split_once('=')
+        .ok_or_else(|| RunError::BadSetSyntax(text.to_string()))?;
+    let name = name.trim();
+    if !Params::NAMES.contains(&name) && !LOADING_NAMES.contains(&name) {
+        return Err(RunError::UnknownParameter(name.to_string()));
+    }
+    Ok((name.to_string(), parse_number(name, value)?))
+}
+
+fn loading_slot<'a>(l: &'a mut HarmonicLoading, name: &str) -> Option<(&'static str, &'a mut f64)> {
+    Some(match name {
+        "Omega_t" => ("Omega_t", &mut l.Omega_t),
+        "V_t" => ("V_t", &mut l.V_t),
+        "W_0" => ("W_0", &mut l.W_0),
+        "W_1" => ("W_1", &mut l.W_1),
+        "T_0" => ("T_0", &mut l.T_0),
+        "T_1" => ("T_1", &mut l.T_1),
+        "omega" => ("omega", &mut l.omega),
+        _ => return None,
+    })
+}
+
+/// The value of a loading parameter by name.
+pub fn loading_get(l: &HarmonicLoading, name: &str) -> Option<f64> {
+    let mut copy = *l;
+    loading_slot(&mut copy, name).map(|(_, v)| *v)
+}
+
+/// A scenario with its overrides applied and checked, ready to run: nothing can be refused
+/// after this but a solver failure.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunSpec {
+    pub scenario: Scenario,
+    /// Output step [s].
+    pub dt: f64,
+    /// Number of output steps: rows are at i * dt for i in 0..=n.
+    pub n: u64,
+}
+
+impl RunSpec {
+    /// Looks up the scenario by name, applies the overrides in order, and checks everything:
+    /// the parameters (Params::validate), the loading (finite), dt and t_end (finite, > 0).
+    /// `t_end = None` keeps the scenario's own end time.
+    pub fn new(name: &str, dt: f64, t_end: Option<f64>, sets: &[(String, f64)]) -> Result<Self, RunError> {
+        let mut s = scenario(name).ok_or_else(|| RunError::UnknownScenario(name.to_string()))?;
+        for (k, v) in sets {
+            if s.params.set(k, *v).is_some() {
+                continue;
+            }
+            match loading_slot(&mut s.loading, k) {
+                Some((_, slot)) => *slot = *v,
+                None => return Err(RunError::UnknownParameter(k.clone())),
+            }
+        }
+        s.params.validate()?;
+        for name in LOADING_NAMES {
+            let v = loading_get(&s.loading, name).unwrap_or(f64::NAN);
+            if !v.is_finite() {
+                return Err(RunError::InvalidLoading { name, value: v });
+            }
+        }
+        if let Some(t) = t_end {
+            s.t_end = t;
+        }
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(RunError::BadDt(dt));
+        }
+        if !(s.t_end.is_finite() && s.t_end > 0.0) {
+            return Err(RunError::BadTEnd(s.t_end));
+        }
+        let steps = s.t_end / dt;
+        if steps >= MAX_ROWS {
+            return Err(RunError::TooManyRows { dt, t_end: s.t_end });
+        }
+        // The last row is the last multiple of dt not beyond t_end, forgiving the rounding of
+        // t_end / dt (5 / 0.001 = 5000.000000000001).
+        let n = (steps * (1.0 + 4.0 * f64::EPSILON)).floor() as u64;
+        Ok(Self { scenario: s, dt, n })
+    }
+
+    /// Time of output row i.
+    pub fn time(&self, i: u64) -> f64 {
+        i as f64 * self.dt
+    }
+}
+
+/// The result of a run: one row of outputs per output step (including t = 0) and all events.
+#[derive(Clone, Debug)]
+pub struct RunResult {
+    pub spec: RunSpec,
+    pub rows: Vec<Outputs>,
+    pub events: Vec<Event>,
+}
+
+/// Runs the spec: the tool starts at rest at t = 0 under the loading (level-triggered
+/// activation at once if T_e > T_a), then the driving loop of the module documentation.
+pub fn run(spec: &RunSpec) -> Result<RunResult, RunError> {
+    let s = &spec.scenario;
+    let mut tool = Tool::new(s.params, 0.0, s.loading.inputs_at(0.0))?;
+    let mut rows = Vec::with_capacity(spec.n as usize + 1);
+    let mut events: Vec<Event> = tool.drain_events().collect();
+    rows.push(tool.outputs());
+    for i in 1..=spec.n {
+        let t = spec.time(i);
+        tool.advance_to(t)?;
+        tool.set_inputs(s.loading.inputs_at(t), false)?;
+        events.extend(tool.drain_events());
+        rows.push(tool.outputs());
+    }
+    Ok(RunResult {
+        spec: *spec,
+        rows,
+        events,
+    })
+}
+
+/// A float with 17 significant digits: enough to read back the same f64.
+fn num(out: &mut String, v: f64) {
+    let _ = write!(out, "{v:.16e}");
+}
+
+/// Writes the CSV: [`CSV_HEADER`], then one row per output step, floats with 17 significant
+/// digits and the state as its integer code (0 non-activated, 1 compression, 2 transient
+/// equilibrium, 3 expansion).
+pub fn write_csv<W: Write>(mut w: W, rows: &[Outputs]) -> io::Result<()> {
+    let mut line = String::with_capacity(400);
+    writeln!(w, "{CSV_HEADER}")?;
+    for o in rows {
+        line.clear();
+        for (k, v) in [
+            o.t, o.Phi_t, o.U_t, o.W_b, o.T_b, o.Phi_b, o.U_b, o.omega_b, o.v_b, o.dPhi, o.dU, o.T_e, o.T_i, o.T_a,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if k > 0 {
+                line.push(',');
+            }
+            num(&mut line, v);
+        }
+        let _ = writeln!(line, ",{}", o.state.code());
+        w.write_all(line.as_bytes())?;
+    }
+    w.flush()
+}
+
+/// Writes the events as a JSON list of `{"t", "kind", "from", "to", "dPhi", "dPhi_dot"}`, one
+/// object a line; floats in the shortest form that reads back the same f64 (always finite: the
+/// solver refuses non-finite states).
+pub fn write_events_json<W: Write>(mut w: W, events: &[Event]) -> io::Result<()> {
+    let mut s = String::from("[");
+    for (k, e) in events.iter().enumerate() {
+        s.push_str(if k == 0 { "\n  " } else { ",\n  " });
+        let _ = write!(
+            s,
+            "{{\"t\": {:e}, \"kind\": \"{}\", \"from\": {}, \"to\": {}, \"dPhi\": {:e}, \"dPhi_dot\": {:e}}}",
+            e.t,
+            e.kind.name(),
+            e.from.code(),
+            e.to.code(),
+            e.dPhi,
+            e.dPhi_dot
+        );
+    }
+    s.push_str(if events.is_empty() { "]\n" } else { "\n]\n" });
+    w.write_all(s.as_bytes())?;
+    w.flush()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parse_set_accepts_params_and_loading_and_rejects_the_rest() {
+        assert_eq!(parse_set("M_b=2e4").unwrap(), ("M_b".to_string(), 2e4));
+        assert_eq!(parse_set("omega = 3").unwrap(), ("omega".to_string(), 3.0));
+        assert!(matches!(parse_set("M_b"), Err(RunError::BadSetSyntax(_))));
+        assert!(matches!(parse_set("X=1"), Err(RunError::UnknownParameter(_))));
+        for bad in ["M_b=abc", "M_b=NaN", "M_b=inf", "M_b=-inf", "M_b="] {
+            assert!(matches!(parse_set(bad), Err(RunError::NotANumber { .. })), "{bad}");
+        }
+    }
+
+    #[test]
+    fn spec_rejects_meaningless_values_by_name() {
+        let set = |k: &str, v: f64| vec![(k.to_string(), v)];
+        let e = RunSpec::new("figure7", 1e-3, None, &set("M_b", -1.0)).unwrap_err();
+        assert!(e.to_string().contains("M_b"), "{e}");
+        let e = RunSpec::new("figure7", 1e-3, None, &set("theta", 2.0)).unwrap_err();
+        assert!(e.to_string().contains("theta"), "{e}");
+        assert!(matches!(
+            RunSpec::new("figure7", 0.0, None, &[]),
+            Err(RunError::BadDt(_))
+        ));
+        assert!(matches!(
+            RunSpec::new("figure7", 1e-3, Some(-1.0), &[]),
+            Err(RunError::BadTEnd(_))
+        ));
+        assert!(matches!(
+            RunSpec::new("figure7", 1e-3, Some(f64::NAN), &[]),
+            Err(RunError::BadTEnd(_))
+        ));
+        assert!(matches!(
+            RunSpec::new("figure10", 1e-3, None, &[]),
+            Err(RunError::UnknownScenario(_))
+        ));
+        assert!(matches!(
+            RunSpec::new("figure7", 1e-12, None, &[]),
+            Err(RunError::TooManyRows { .. })
+        ));
+    }
+
+    #[test]
+    fn overrides_reach_params_and_loading() {
+        let sets = vec![("P".to_string(), 1.25e5), ("W_1".to_string(), 2e4)];
+        let spec = RunSpec::new("figure7", 1e-3, Some(2.0), &sets).unwrap();
+        assert_eq!(spec.scenario.params.P, 1.25e5);
+        assert_eq!(spec.scenario.loading.W_1, 2e4);
+        assert_eq!(spec.scenario.t_end, 2.0);
+        assert_eq!(spec.n, 2000);
+    }
+
+    #[test]
+    fn row_count_counts_the_last_multiple_of_dt() {
+        assert_eq!(RunSpec::new("figure7", 1e-3, None, &[]).unwrap().n, 5000);
+        assert_eq!(RunSpec::new("figure7", 0.3, Some(1.0), &[]).unwrap().n, 3);
+        assert_eq!(RunSpec::new("figure7", 0.1, Some(0.3), &[]).unwrap().n, 3);
+    }
+}
