@@ -1,0 +1,246 @@
+"""Writes fmu/documentation/index.html from modelDescription.xml and a Figure 7 run.
+
+The variable tables are generated from the XML that the FMU ships (itself generated from the
+crate's one variable table), so the page cannot drift from the binary. The Figure 7 plot is the
+model library's exact solution (`asst run figure7`), embedded as a PNG.
+
+usage: python python/gen_docs.py [--xml modelDescription/modelDescription.xml] [--out fmu/documentation]
+"""
+
+from __future__ import annotations
+
+import argparse
+import base64
+import html
+import io
+import pathlib
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "python"))
+
+CAUSALITY_ORDER = ["input", "output", "parameter", "calculatedParameter", "local", "independent"]
+SECTION_TITLES = {
+    "input": "Inputs",
+    "output": "Outputs",
+    "parameter": "Parameters",
+    "calculatedParameter": "Calculated parameters",
+    "local": "Local variables",
+    "independent": "Independent variable",
+}
+
+
+def variables(xml_path) -> tuple[dict, list[dict]]:
+    """The model's attributes and its variables with name, vr, causality, variability, type, unit."""
+    root = ET.parse(xml_path).getroot()
+    units = {}
+    for st in root.iterfind("TypeDefinitions/SimpleType"):
+        for child in st:
+            if child.get("unit"):
+                units[st.get("name")] = child.get("unit")
+    out = []
+    for sv in root.iterfind("ModelVariables/ScalarVariable"):
+        typ = next(iter(sv))
+        unit = typ.get("unit") or units.get(typ.get("declaredType") or "", "")
+        out.append(
+            dict(
+                name=sv.get("name"),
+                vr=sv.get("valueReference"),
+                causality=sv.get("causality", "local"),
+                variability=sv.get("variability", "continuous"),
+                type=typ.tag,
+                unit=unit,
+                start=typ.get("start", ""),
+                min=typ.get("min", ""),
+                max=typ.get("max", ""),
+                description=sv.get("description", ""),
+            )
+        )
+    attrs = dict(root.attrib)
+    de = root.find("DefaultExperiment")
+    attrs["experiment"] = dict(de.attrib) if de is not None else {}
+    return attrs, out
+
+
+def figure7_png() -> bytes:
+    from asst_fmu import SCENARIOS, Derived, read_csv
+    from asst_plot import plot_run
+
+    for cand in (
+        ROOT / "target" / "x86_64-unknown-linux-gnu" / "release" / "asst",
+        ROOT / "target" / "release" / "asst",
+    ):
+        if cand.is_file():
+            cmd = [str(cand)]
+            break
+    else:
+        cmd = ["cargo", "run", "--quiet", "--release", "--bin", "asst", "--"]
+    with tempfile.TemporaryDirectory() as tmp:
+        subprocess.run(cmd + ["run", "figure7", "--out", tmp], check=True, cwd=ROOT, timeout=600)
+        res = read_csv(pathlib.Path(tmp) / "figure7.csv")
+    sc = SCENARIOS["figure7"]
+    buf = io.BytesIO()
+    plot_run(res, buf, "Figure 7: Table 2, 1 ms output (exact solution of the model library)", Derived.of(sc.params).T_a)
+    return buf.getvalue()
+
+
+def table(vars_: list[dict]) -> str:
+    rows = []
+    for v in vars_:
+        rng = ""
+        if v["min"] or v["max"]:
+            rng = f"[{html.escape(v['min'] or '-inf')}, {html.escape(v['max'] or 'inf')}]"
+        rows.append(
+            "<tr>"
+            f"<td><code>{html.escape(v['name'])}</code></td><td>{v['vr']}</td>"
+            f"<td>{html.escape(v['causality'])}</td><td>{html.escape(v['variability'])}</td>"
+            f"<td>{html.escape(v['type'])}</td><td>{html.escape(v['unit'])}</td>"
+            f"<td>{html.escape(v['start'])}</td><td>{rng}</td><td>{html.escape(v['description'])}</td>"
+            "</tr>"
+        )
+    head = (
+        "<tr><th>name</th><th>vr</th><th>causality</th><th>variability</th><th>type</th>"
+        "<th>unit</th><th>start</th><th>range</th><th>description</th></tr>"
+    )
+    return f"<table>\n{head}\n" + "\n".join(rows) + "\n</table>"
+
+
+PAGE = """<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>ASST: Anti Stick-Slip Tool FMU</title>
+<style>
+body {{ font-family: sans-serif; max-width: 70em; margin: 2em auto; line-height: 1.45; padding: 0 1em; }}
+table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.92em; }}
+th, td {{ border: 1px solid #bbb; padding: 0.25em 0.5em; vertical-align: top; text-align: left; }}
+th {{ background: #eee; }}
+code {{ background: #f4f4f4; padding: 0 0.2em; }}
+img {{ max-width: 100%; border: 1px solid #ccc; }}
+</style>
+</head>
+<body>
+<h1>ASST: the Anti Stick-Slip Tool as an FMI 2.0 Co-Simulation FMU</h1>
+
+<p>The anti stick-slip tool (ASST) is a device placed in a drill string above the bit. A helical
+spline joins its top section to its bottom section, preloaded by an axial spring. When the
+torque on the bit rises above the activation torque, the spline turns relative motion into axial
+motion: the bit lags in rotation and retracts upwards, compressing the spring, which relieves the
+torque and damps stick-slip. This FMU implements the internal mechanics of the paper
+"Internal Mechanics of Anti Stick-Slip Tool" (Sections 2-4, Eqs 1-16, Tables 1-2): the four states
+of the tool and the switches between them, solved exactly within each communication step, with
+every event located inside the step.</p>
+
+<p>Model identifier <code>{model_identifier}</code>, FMI {fmi_version}, GUID <code>{guid}</code>,
+generated by {generation_tool}. Default experiment: {start} s to {stop} s, step {step} s.</p>
+
+<h2>Conventions</h2>
+<ul>
+<li><b>Rotations</b> Phi_t (top, input) and Phi_b (bottom, output) in rad, same positive sense.
+The relative rotation is <code>dPhi = Phi_t - Phi_b &gt;= 0</code>: the bit lags the top.</li>
+<li><b>Axial displacements</b> U_t (top, input) and U_b (bottom, output) in m, <b>positive
+downwards</b> (Eq 6 carries +M_b g and -W_b). The spline gives <code>dU = U_t - U_b = alpha dPhi</code>
+(Eq 1), so in compression dU &gt; 0 and the bit retracts upwards. alpha = r_s tan(theta).</li>
+<li><b>Loads</b>: W_b is the weight on bit (the rock's axial force on the bit, acting upwards on
+it), T_b the torque on bit (the rock's resisting torque).</li>
+<li><b>Torques</b> (Eqs 11-13): T_e is the external torque on the internal constraint,
+<code>T_e = r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b</code>, with r_i = r_s tan(theta - atan(mu)).
+T_a = r_i (P + M_b g) is the activation torque, T_i = T_a + D_b alpha r_i dPhi' + K_b alpha r_i dPhi
+the internal torque of the activated tool.</li>
+<li><b>Activation is level-triggered</b>: the tool activates as soon as T_e &gt; T_a, also at
+t = 0 and right after a return. A <b>return</b> (dPhi reaches 0 while expanding) is a plastic stop;
+if T_e &gt; T_a at that instant, the tool re-activates at once.</li>
+<li>T_top and F_top are the torque and axial force that the top section passes to the lower part
+(Eqs 6-7): what a drill-string model above needs for two-way coupling.</li>
+</ul>
+
+<h3>State codes (Integer output <code>state</code>)</h3>
+<table>
+<tr><th>code</th><th>state (Table 1)</th><th>meaning</th></tr>
+<tr><td>0</td><td>non-activated</td><td>dPhi = 0, dPhi' = 0: top and bottom move as one rigid body (Eq 15)</td></tr>
+<tr><td>1</td><td>compression</td><td>dPhi' &gt; 0: the bit lags and retracts, the spring is compressed (Eq 16)</td></tr>
+<tr><td>2</td><td>transient equilibrium</td><td>dPhi' = 0 with dPhi &gt; 0, lasting: a turn instant lasts zero time, so a
+sample shows 2 only for a lasting equilibrium</td></tr>
+<tr><td>3</td><td>expansion</td><td>dPhi' &lt; 0: the spring extends the tool again</td></tr>
+</table>
+<p>The state sampled at time t is the state holding just after t.</p>
+
+<h3>Events</h3>
+<p>Events are located inside each step to about 1e-12 s: <b>activation</b> (T_e rises above T_a),
+<b>turn</b> (dPhi' changes sign with dPhi &gt; 0: compression to expansion, or back, as in Figure 9),
+<b>return</b> (plastic stop at dPhi = 0) and <b>reactivation</b> (a return with T_e &gt; T_a).
+The Integer outputs <code>n_activations</code> (activations including re-activations),
+<code>n_turns</code> and <code>n_returns</code> count them, so that a master at any step size sees
+every event. With logging on, each event is logged under the category <code>logEvents</code> with its
+exact time and kind.</p>
+
+<h3>Inputs over a step</h3>
+<p>The FMU can interpolate inputs: derivatives of order 1 and 2 set with
+<code>fmi2SetRealInputDerivatives</code> are used over the next step (the inputs are then
+quadratic polynomials in time over the step). A jump of the top velocity stated this way is an
+impulse: the relative velocity jumps by (I_b dOmega_t + r_i M_b dV_t) / M_eq. Without input
+derivatives, the top velocities are estimated from the last two samples (before there are two
+samples: the parameters <code>omega_t_start</code> and <code>v_t_start</code>); a change of an
+estimated velocity corrects the estimate and is no impulse. The outputs after
+<code>fmi2DoStep(t, h)</code> are those at t + h under this input model; the output derivatives of
+order 1 are available through <code>fmi2GetRealOutputDerivatives</code>.</p>
+
+<h3>Capabilities</h3>
+<p>Variable communication step size, input interpolation, FMU state get/set and serialization,
+several instances per process. Parameters are fixed: they can be set until the end of
+initialization.</p>
+
+{tables}
+
+<h2>Figure 7</h2>
+<p>The paper's loading (Section 4.1): Phi_t = pi t, U_t = 0, W_b = 1e4 (8 + sin 2 pi t) N,
+T_b = 1e3 (8 + sin 2 pi t) N m, Table 2 parameters, 0 to 5 s. The response is periodic and passes
+through all four states in each period.</p>
+<img alt="Figure 7: histories of the rotations, axial motion, torques and state" src="data:image/png;base64,{png}">
+
+</body>
+</html>
+"""
+
+
+def render(xml_path, png: bytes) -> str:
+    attrs, vars_ = variables(xml_path)
+    groups = []
+    for c in CAUSALITY_ORDER:
+        vs = [v for v in vars_ if v["causality"] == c]
+        if vs:
+            groups.append(f"<h2>{SECTION_TITLES[c]}</h2>\n" + table(vs))
+    root = ET.parse(xml_path).getroot()
+    cs = root.find("CoSimulation")
+    de = attrs["experiment"]
+    return PAGE.format(
+        model_identifier=html.escape(cs.get("modelIdentifier") if cs is not None else "?"),
+        fmi_version=html.escape(attrs.get("fmiVersion", "")),
+        guid=html.escape(attrs.get("guid", "")),
+        generation_tool=html.escape(attrs.get("generationTool", "")),
+        start=html.escape(de.get("startTime", "0")),
+        stop=html.escape(de.get("stopTime", "")),
+        step=html.escape(de.get("stepSize", "")),
+        tables="\n\n".join(groups),
+        png=base64.b64encode(png).decode(),
+    )
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--xml", default=str(ROOT / "modelDescription" / "modelDescription.xml"))
+    ap.add_argument("--out", default=str(ROOT / "fmu" / "documentation"))
+    args = ap.parse_args()
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    png = figure7_png()
+    (out / "figure7.png").write_bytes(png)
+    (out / "index.html").write_text(render(args.xml, png))
+    print(f"wrote {out / 'index.html'} and {out / 'figure7.png'}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,62 @@
+"""Shared fixtures of the FMU test suite: the packaged FMU and the model library's exact runs."""
+
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "python"))
+
+from asst_fmu import Model  # noqa: E402
+from asst_accuracy import load_events  # noqa: E402
+from asst_fmu import read_csv  # noqa: E402
+
+FMU = pathlib.Path(os.environ.get("ASST_FMU", ROOT / "fmu" / "ASST.fmu"))
+
+
+def asst_cli() -> list[str]:
+    """The `asst` command line of the model library: the cross-built one, else cargo run."""
+    for cand in (
+        os.environ.get("ASST_BIN"),
+        ROOT / "target" / "x86_64-unknown-linux-gnu" / "release" / "asst",
+        ROOT / "target" / "release" / "asst",
+    ):
+        if cand and pathlib.Path(cand).is_file():
+            return [str(cand)]
+    return ["cargo", "run", "--quiet", "--release", "--bin", "asst", "--"]
+
+
+@pytest.fixture(scope="session")
+def fmu_path() -> pathlib.Path:
+    if not FMU.is_file():
+        pytest.fail(f"{FMU} is missing: build it with scripts/build-fmu.sh")
+    return FMU
+
+
+@pytest.fixture(scope="session")
+def model(fmu_path, tmp_path_factory) -> Model:
+    unzip = tmp_path_factory.mktemp("fmu")
+    shutil.unpack_archive(str(fmu_path), str(unzip), "zip")
+    return Model(fmu_path, unzip)
+
+
+@pytest.fixture(scope="session")
+def exact(tmp_path_factory):
+    """exact(name, dt) -> (columns of DIR/<name>.csv, events of DIR/<name>_events.json)."""
+    cache = {}
+    base = tmp_path_factory.mktemp("exact")
+
+    def run(name: str, dt: float = 1e-3, t_end: float = 5.0):
+        key = (name, dt, t_end)
+        if key not in cache:
+            out = base / f"{name}-{dt}-{t_end}"
+            cmd = asst_cli() + ["run", name, "--out", str(out), "--dt", repr(dt), "--t-end", repr(t_end)]
+            subprocess.run(cmd, check=True, cwd=ROOT, timeout=600)
+            cache[key] = (read_csv(out / f"{name}.csv"), load_events(out / f"{name}_events.json"))
+        return cache[key]
+
+    return run
