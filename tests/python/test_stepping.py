@@ -68,21 +68,29 @@ def test_step_size_independence_through_the_fmi_boundary(model, orders):
 
 
 def test_variable_steps_end_exactly_at_the_stop_time(model):
-    """Random step sizes, times accumulated in floating point, the last step cut to the stop time."""
+    """Random step sizes from 1e-5 s to 1e-2 s, with the staircase loads (they change on the
+    10 ms grid, which every partition contains), the last step ending exactly at the stop time:
+    the same values on the 10 ms grid as 10 ms steps."""
     rng = np.random.default_rng(20240611)
     t_end = 5.0
+    n = int(round(t_end / COARSE))
     times = [0.0]
-    while t_end - times[-1] > 2e-2:
-        times.append(times[-1] + float(rng.uniform(1e-5, 2e-2)))
-    times.append(t_end)
+    grid = {}
+    for k in range(1, n + 1):
+        cell_end = k * COARSE
+        # Random cuts inside the cell; the cell end itself is a communication point.
+        cuts = np.sort(rng.uniform(times[-1], cell_end, size=int(rng.integers(0, 6))))
+        times.extend(float(c) for c in cuts if times[-1] < c < cell_end)
+        times.append(cell_end)
+        grid[len(times) - 1] = k
     assert times[-1] == t_end
-    const = lambda t: {"Phi_t": (PI * t, PI, 0.0), "U_t": (0.0, 0.0, 0.0), "W_b": (9e4, 0.0, 0.0),
-                       "T_b": (9e3, 0.0, 0.0)}  # noqa: E731
-    var = run(model, times, const, 1, record_at={len(times) - 1}, stop=t_end)
-    fixed_times = [i * 1e-3 for i in range(5001)]
-    fixed = run(model, fixed_times, const, 1, record_at={5000}, stop=t_end)
-    assert fixed_times[-1] == t_end
-    assert_same({0: var[len(times) - 1]}, {0: fixed[5000]}, "random steps against 1 ms", rel=1e-9)
+    steps = np.diff(times)
+    assert steps.min() > 0 and steps.max() <= COARSE + 1e-12 and np.ptp(steps) > 5e-3
+    var = run(model, times, staircase, 1, record_at=set(grid), stop=t_end)
+    coarse = run(model, [k * COARSE for k in range(n + 1)], staircase, 1, stop=t_end)
+    a = {grid[i]: v for i, v in var.items()}
+    assert sorted(a) == sorted(coarse) and max(a) == n
+    assert_same(a, coarse, "random steps against 10 ms steps", rel=1e-9)
 
 
 def test_fmpy_output_interval_not_dividing_the_stop_time(model):
