@@ -1,0 +1,267 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="ASST" guid="{87e182d1-b50a-7e87-aca5-4ea8d672ebd4}" description="Anti Stick-Slip Tool after &apos;Internal Mechanics of Anti Stick-Slip Tool&apos;: a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16)" author="ASST FMU project" version="0.1.0" generationTool="asst 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="ASST" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/rad">
+      <BaseUnit m="1" rad="-1"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Angle" description="Rotation angle">
+      <Real quantity="Angle" unit="rad"/>
+    </SimpleType>
+    <SimpleType name="Length" description="Length or axial displacement">
+      <Real quantity="Length" unit="m"/>
+    </SimpleType>
+    <SimpleType name="Force" description="Force">
+      <Real quantity="Force" unit="N"/>
+    </SimpleType>
+    <SimpleType name="Torque" description="Torque">
+      <Real quantity="Torque" unit="N.m"/>
+    </SimpleType>
+    <SimpleType name="Mass" description="Mass">
+      <Real quantity="Mass" unit="kg"/>
+    </SimpleType>
+    <SimpleType name="Inertia" description="Moment of inertia about the tool axis">
+      <Real quantity="MomentOfInertia" unit="kg.m2"/>
+    </SimpleType>
+    <SimpleType name="TranslationalSpringConstant" description="Axial spring stiffness">
+      <Real quantity="TranslationalSpringConstant" unit="N/m"/>
+    </SimpleType>
+    <SimpleType name="TranslationalDampingConstant" description="Axial damping coefficient">
+      <Real quantity="TranslationalDampingConstant" unit="N.s/m"/>
+    </SimpleType>
+    <SimpleType name="Acceleration" description="Acceleration">
+      <Real quantity="Acceleration" unit="m/s2"/>
+    </SimpleType>
+    <SimpleType name="AngularVelocity" description="Angular velocity">
+      <Real quantity="AngularVelocity" unit="rad/s"/>
+    </SimpleType>
+    <SimpleType name="Velocity" description="Velocity">
+      <Real quantity="Velocity" unit="m/s"/>
+    </SimpleType>
+    <SimpleType name="LeadPerAngle" description="Axial travel per radian of relative rotation">
+      <Real unit="m/rad"/>
+    </SimpleType>
+    <SimpleType name="Coefficient" description="Dimensionless coefficient">
+      <Real/>
+    </SimpleType>
+    <SimpleType name="ToolStateCode" description="State of Table 1: 0 non-activated, 1 compression, 2 transient equilibrium, 3 expansion">
+      <Integer min="0" max="3"/>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Model events (switches of the model&apos;s state) with their exact time and kind"/>
+    <Category name="logStatusWarning" description="Calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Calls that return fmi2Discard"/>
+    <Category name="logStatusError" description="Calls that return fmi2Error: illegal call sequences, bad arguments, failed steps"/>
+    <Category name="logStatusFatal" description="Calls that return fmi2Fatal (internal faults)"/>
+    <Category name="logAll" description="Everything above, and a trace of every FMI call"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="5.0" stepSize="0.001"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="Phi_t" valueReference="0" description="Rotation of the top section Phi_t, positive in the sense of drilling rotation" causality="input" variability="continuous">
+      <Real declaredType="Angle" unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="U_t" valueReference="1" description="Axial displacement of the top section U_t, positive downwards" causality="input" variability="continuous">
+      <Real declaredType="Length" unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="W_b" valueReference="2" description="Weight on bit W_b: axial load of the rock on the bit, positive when it pushes the bit upwards (start: 8e4 N, the mean load of Section 4.1)" causality="input" variability="continuous">
+      <Real declaredType="Force" unit="N" start="80000.0"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="T_b" valueReference="3" description="Torque on bit T_b: the rock&apos;s resisting torque, positive against the rotation (start: 8e3 N.m, the mean load of Section 4.1)" causality="input" variability="continuous">
+      <Real declaredType="Torque" unit="N.m" start="8000.0"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="Phi_b" valueReference="10" description="Rotation of the lower part (BHA below the tool) Phi_b = Phi_t - dPhi" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="U_b" valueReference="11" description="Axial displacement of the lower part U_b = U_t - dU, positive downwards" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="omega_b" valueReference="12" description="Angular velocity of the lower part, dPhi_b/dt" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="AngularVelocity" unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="v_b" valueReference="13" description="Axial velocity of the lower part dU_b/dt, positive downwards" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="dPhi" valueReference="14" description="Relative rotation dPhi = Phi_t - Phi_b &gt;= 0: the lag of the bit behind the top (Eq 1)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="dU" valueReference="15" description="Axial contraction of the tool dU = U_t - U_b = alpha dPhi &gt;= 0 (Eq 1): the bit retracts by dU" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="T_e" valueReference="16" description="External torque compressing the tool, T_e = r_i M_b U_t&apos;&apos; + I_b Phi_t&apos;&apos; + r_i W_b + T_b (Eq 11)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Torque" unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="T_i" valueReference="17" description="Internal torque that expands the tool, T_i = T_a + D_b alpha r_i dPhi&apos; + K_b alpha r_i dPhi (Eq 12)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Torque" unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="T_top" valueReference="18" description="Torque the top section passes to the lower part, I_b Phi_b&apos;&apos; + T_b (Eq 7), positive in the sense of rotation; the lower part acts on the top with its opposite" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Torque" unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="F_top" valueReference="19" description="Axial force the top section passes to the lower part, M_b U_b&apos;&apos; - M_b g + W_b (Eq 6), positive downwards; the lower part acts on the top with its opposite" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="M_b" valueReference="100" description="Mass of the BHA below the tool M_b (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Mass" unit="kg" min="0.0" start="11100.0"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="I_b" valueReference="101" description="Inertia of the BHA below the tool I_b (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Inertia" unit="kg.m2" min="0.0" start="60.8"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="K_b" valueReference="102" description="Axial spring stiffness K_b (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="TranslationalSpringConstant" unit="N/m" min="0.0" start="950000.0"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="D_b" valueReference="103" description="Axial damping D_b (Table 2), &gt;= 0" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="TranslationalDampingConstant" unit="N.s/m" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="theta" valueReference="104" description="Lead angle of the helical spline theta (Table 2); atan(mu) &lt; theta &lt; pi/2 so that r_i &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Angle" unit="rad" min="0.0" max="1.5707963267948966" start="0.7853981633974483"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="P" valueReference="105" description="Static pre-load of the spring P (Eq 2, Table 2), &gt;= 0" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Force" unit="N" min="0.0" start="100000.0"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="r_s" valueReference="106" description="Mean radius of the spline thread r_s (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Length" unit="m" min="0.0" start="0.081"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="mu" valueReference="107" description="Friction coefficient of the thread mu (Table 2), &gt;= 0" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Coefficient" min="0.0" start="0.19"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="g" valueReference="108" description="Gravitational acceleration g, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Acceleration" unit="m/s2" min="0.0" start="9.81"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="omega_t_start" valueReference="109" description="Angular velocity of the top assumed over the first step when the master gives no input derivative (0: the top starts from rest)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="AngularVelocity" unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="v_t_start" valueReference="110" description="Axial velocity of the top assumed over the first step when the master gives no input derivative, positive downwards" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Velocity" unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="alpha" valueReference="200" description="Constraint constant alpha = r_s tan(theta): dU = alpha dPhi (Eq 1)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="LeadPerAngle" unit="m/rad"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="r_i" valueReference="201" description="Effective radius of the internal constraint r_i = r_s tan(theta - atan(mu)) (Eq 8)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="M_eq" valueReference="202" description="Equivalent inertia M_eq = M_b alpha r_i + I_b (Eq 9)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Inertia" unit="kg.m2"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="T_a" valueReference="203" description="Activation torque T_a = r_i (P + M_b g) (Eq 13)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Torque" unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="state" valueReference="300" description="State of Table 1 holding just after the current time: 0 non-activated, 1 compression, 2 transient equilibrium (lasting), 3 expansion" causality="output" variability="discrete" initial="calculated">
+      <Integer declaredType="ToolStateCode" min="0" max="3"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="n_activations" valueReference="301" description="Number of activations since the start, re-activations at a return included" causality="output" variability="discrete" initial="calculated">
+      <Integer min="0"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="n_turns" valueReference="302" description="Number of turns (dPhi&apos; = 0 with dPhi &gt; 0) since the start" causality="output" variability="discrete" initial="calculated">
+      <Integer min="0"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="n_returns" valueReference="303" description="Number of returns (plastic stops at dPhi = 0) since the start" causality="output" variability="discrete" initial="calculated">
+      <Integer min="0"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="5" dependencies="1"/>
+      <Unknown index="6" dependencies="2"/>
+      <Unknown index="7" dependencies="1"/>
+      <Unknown index="8" dependencies="2"/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies="3 4"/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies="3 4"/>
+      <Unknown index="14" dependencies="3 4"/>
+      <Unknown index="30" dependencies="3 4"/>
+      <Unknown index="31" dependencies="3 4"/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="5" dependencies="1"/>
+      <Unknown index="6" dependencies="2"/>
+      <Unknown index="7" dependencies="24"/>
+      <Unknown index="8" dependencies="25"/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies="3 4 15 16 19 21 22"/>
+      <Unknown index="12" dependencies="15 19 20 21 22 23"/>
+      <Unknown index="13" dependencies="3 4 15 16 19 20 21 22 23"/>
+      <Unknown index="14" dependencies="3 4 15 16 19 20 21 22 23"/>
+      <Unknown index="26" dependencies="19 21"/>
+      <Unknown index="27" dependencies="19 21 22"/>
+      <Unknown index="28" dependencies="15 16 19 21 22"/>
+      <Unknown index="29" dependencies="15 19 20 21 22 23"/>
+      <Unknown index="30" dependencies="3 4 15 16 19 20 21 22 23"/>
+      <Unknown index="31" dependencies="3 4 15 16 19 20 21 22 23"/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

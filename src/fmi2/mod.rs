@@ -1,0 +1,57 @@
+//! The FMI 2.0 Co-Simulation layer, generic over a small model trait ([`FmuModel`]).
+//!
+//! * [`ffi`]: the C types of the standard's headers, written by hand, and the logger call.
+//! * [`exports`]: the 34 `extern "C"` functions as thin shims ([`export_fmi2!`](crate::export_fmi2)).
+//! * [`instance`]: the lifecycle state machine, time bookkeeping, logging and FMU-state snapshots.
+//! * [`variables`]: the variable table type; [`xml`]: modelDescription.xml from it.
+//!
+//! Nothing here knows what the model is: a model provides its table and implements [`FmuModel`].
+
+#![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
+
+pub mod exports;
+pub mod ffi;
+pub mod instance;
+pub mod variables;
+pub mod xml;
+
+pub use instance::{Instance, LifeState, StateReader, StateWriter};
+pub use variables::{ModelInfo, Variable};
+
+/// What the FMI layer needs from a model.
+///
+/// The layer checks value references, types, causality, the lifecycle and the time; the model
+/// sees only calls that are legal, with finite arguments, for variables of its own table.
+/// Errors are messages that name the variable and the value; the layer logs them and returns
+/// fmi2Error.
+pub trait FmuModel: Clone + Send + Sized + 'static {
+    /// Static description: variables (sorted by value reference), units, types, experiment.
+    const INFO: &'static ModelInfo;
+    /// The GUID of the XML, derived from `INFO` by `build.rs` and embedded in the binary.
+    const GUID: &'static str;
+
+    /// A fresh model with every variable at its start value.
+    fn new() -> Self;
+    /// The start time of the experiment (fmi2SetupExperiment; the default experiment otherwise).
+    fn setup(&mut self, t0: f64);
+    /// Sets a parameter or an input (Real).
+    fn set_real(&mut self, var: &Variable, value: f64) -> Result<(), String>;
+    /// Sets a parameter or an input (Integer).
+    fn set_integer(&mut self, var: &Variable, value: i32) -> Result<(), String>;
+    /// Sets the `order`-th time derivative (1 or 2) of a Real input, used over the next step.
+    fn set_input_derivative(&mut self, var: &Variable, order: i32, value: f64) -> Result<(), String>;
+    /// End of initialization: the parameters are fixed from now on and checked here.
+    fn exit_initialization(&mut self) -> Result<(), String>;
+    fn get_real(&mut self, var: &Variable) -> Result<f64, String>;
+    fn get_integer(&mut self, var: &Variable) -> Result<i32, String>;
+    /// The `order`-th time derivative of a Real output at the current time.
+    fn output_derivative(&mut self, var: &Variable, order: i32) -> Result<f64, String>;
+    /// Advances from `t` to `t_end` (> t; the layer keeps the time).
+    fn do_step(&mut self, t: f64, t_end: f64) -> Result<(), String>;
+    /// Hands every model event since the last call to `sink` (one line each) and forgets it.
+    fn drain_events(&mut self, sink: &mut dyn FnMut(&dyn std::fmt::Display));
+    /// Appends the model's state in an explicit, versioned little-endian layout.
+    fn write_state(&self, out: &mut StateWriter);
+    /// The model from bytes written by `write_state`; anything else is an error.
+    fn read_state(input: &mut StateReader<'_>) -> Result<Self, String>;
+}

@@ -1,0 +1,253 @@
+//! The one variable table type of an FMU: what `build.rs` writes into modelDescription.xml and
+//! what the FMI layer dispatches get/set calls by.
+//!
+//! This file is self-contained (no `crate::` paths) because `build.rs` compiles it too, so the XML
+//! and the binary are generated from the same table and cannot drift apart.
+
+/// The FMI 2.0 base type of a scalar variable. Only the types the layer dispatches are here.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+}
+
+impl VarType {
+    pub const fn xml(self) -> &'static str {
+        match self {
+            Self::Real => "Real",
+            Self::Integer => "Integer",
+        }
+    }
+}
+
+/// FMI 2.0 causality (section 2.2.7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+}
+
+impl Causality {
+    pub const fn xml(self) -> &'static str {
+        match self {
+            Self::Parameter => "parameter",
+            Self::CalculatedParameter => "calculatedParameter",
+            Self::Input => "input",
+            Self::Output => "output",
+            Self::Local => "local",
+        }
+    }
+}
+
+/// FMI 2.0 variability.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+impl Variability {
+    pub const fn xml(self) -> &'static str {
+        match self {
+            Self::Constant => "constant",
+            Self::Fixed => "fixed",
+            Self::Tunable => "tunable",
+            Self::Discrete => "discrete",
+            Self::Continuous => "continuous",
+        }
+    }
+}
+
+/// FMI 2.0 `initial` attribute; `None` in [`Variable::initial`] where the standard forbids it
+/// (inputs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+impl Initial {
+    pub const fn xml(self) -> &'static str {
+        match self {
+            Self::Exact => "exact",
+            Self::Approx => "approx",
+            Self::Calculated => "calculated",
+        }
+    }
+}
+
+/// One scalar variable.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Variable {
+    pub name: &'static str,
+    /// Unique over all types, so that a reference of the wrong type is recognised as such.
+    pub vr: u32,
+    pub ty: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub initial: Option<Initial>,
+    /// A unit of the unit table, or "" for none.
+    pub unit: &'static str,
+    /// A type of the type table, or "" for none.
+    pub declared_type: &'static str,
+    pub description: &'static str,
+    /// Start value (Integer variables: an integral value), required for inputs and exact
+    /// parameters, forbidden for calculated ones.
+    pub start: Option<f64>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    /// For outputs: the inputs it depends on directly at a communication point (names).
+    pub output_deps: &'static [&'static str],
+    /// For initial unknowns: the inputs and exact parameters it depends on at initialization.
+    pub initial_deps: &'static [&'static str],
+}
+
+impl Variable {
+    /// An output or calculated parameter is an initial unknown (FMI 2.0 section 2.2.8).
+    pub fn is_initial_unknown(&self) -> bool {
+        match self.causality {
+            Causality::Output => matches!(self.initial, Some(Initial::Approx | Initial::Calculated)),
+            Causality::CalculatedParameter => true,
+            _ => false,
+        }
+    }
+
+    /// Known at initialization: inputs and variables with initial = exact.
+    pub fn is_initial_known(&self) -> bool {
+        self.causality == Causality::Input || self.initial == Some(Initial::Exact)
+    }
+}
+
+/// A unit of the UnitDefinitions: name and the exponents of the SI base units
+/// (kg, m, s, A, K, mol, cd, rad).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Unit {
+    pub name: &'static str,
+    pub kg: i32,
+    pub m: i32,
+    pub s: i32,
+    pub rad: i32,
+}
+
+/// A simple type of the TypeDefinitions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimpleType {
+    pub name: &'static str,
+    pub ty: VarType,
+    pub quantity: &'static str,
+    pub unit: &'static str,
+    pub description: &'static str,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+}
+
+/// Everything the XML says about a model besides its variables.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelInfo {
+    pub model_name: &'static str,
+    pub model_identifier: &'static str,
+    pub description: &'static str,
+    pub author: &'static str,
+    pub version: &'static str,
+    pub generation_tool: &'static str,
+    pub default_start: f64,
+    pub default_stop: f64,
+    pub default_step: f64,
+    pub units: &'static [Unit],
+    pub types: &'static [SimpleType],
+    pub variables: &'static [Variable],
+}
+
+/// The log categories every FMU of this layer offers, with their descriptions.
+pub const LOG_CATEGORIES: [(&str, &str); 6] = [
+    (
+        "logEvents",
+        "Model events (switches of the model's state) with their exact time and kind",
+    ),
+    ("logStatusWarning", "Calls that return fmi2Warning"),
+    ("logStatusDiscard", "Calls that return fmi2Discard"),
+    (
+        "logStatusError",
+        "Calls that return fmi2Error: illegal call sequences, bad arguments, failed steps",
+    ),
+    ("logStatusFatal", "Calls that return fmi2Fatal (internal faults)"),
+    ("logAll", "Everything above, and a trace of every FMI call"),
+];
+
+/// The index of a variable of `vars` with value reference `vr` (the table is sorted by vr).
+pub fn find(vars: &[Variable], vr: u32) -> Option<usize> {
+    vars.binary_search_by_key(&vr, |v| v.vr).ok()
+}
+
+/// The index of the variable called `name`.
+pub fn find_by_name(vars: &[Variable], name: &str) -> Option<usize> {
+    vars.iter().position(|v| v.name == name)
+}
+
+/// Checks the rules of FMI 2.0 that a table must keep (sorted unique vrs, start where required,
+/// dependencies that name knowns). Returns the first violation.
+pub fn check_table(vars: &[Variable]) -> Result<(), String> {
+    for w in vars.windows(2) {
+        if w[0].vr >= w[1].vr {
+            return Err(format!("value references not strictly increasing at {}", w[1].name));
+        }
+    }
+    for v in vars {
+        if vars.iter().filter(|o| o.name == v.name).count() != 1 {
+            return Err(format!("duplicate name {}", v.name));
+        }
+        let needs_start =
+            v.causality == Causality::Input || matches!(v.initial, Some(Initial::Exact | Initial::Approx));
+        if needs_start != v.start.is_some() {
+            return Err(format!(
+                "{}: start value present = {}, required = {needs_start}",
+                v.name,
+                v.start.is_some()
+            ));
+        }
+        if v.causality == Causality::Input && v.initial.is_some() {
+            return Err(format!("{}: an input has no initial attribute", v.name));
+        }
+        if let (Some(s), Some(lo)) = (v.start, v.min)
+            && s < lo
+        {
+            return Err(format!("{}: start below min", v.name));
+        }
+        if let (Some(s), Some(hi)) = (v.start, v.max)
+            && s > hi
+        {
+            return Err(format!("{}: start above max", v.name));
+        }
+        for d in v.output_deps {
+            match find_by_name(vars, d) {
+                Some(i) if vars[i].causality == Causality::Input => {}
+                _ => return Err(format!("{}: output dependency {d} is not an input", v.name)),
+            }
+        }
+        for d in v.initial_deps {
+            match find_by_name(vars, d) {
+                Some(i) if vars[i].is_initial_known() => {}
+                _ => {
+                    return Err(format!(
+                        "{}: initial dependency {d} is not a known of initialization",
+                        v.name
+                    ));
+                }
+            }
+        }
+        if v.causality != Causality::Output && !v.output_deps.is_empty() {
+            return Err(format!("{}: only outputs have output dependencies", v.name));
+        }
+        if !v.is_initial_unknown() && !v.initial_deps.is_empty() {
+            return Err(format!("{}: only initial unknowns have initial dependencies", v.name));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,257 @@
+// The ASST variable table: the single source of modelDescription.xml (build.rs), the GUID, and
+// the get/set dispatch of the FMU (src/tool_fmu/mod.rs). Both include! this file with the items
+// of src/fmi2/variables.rs in scope, so it names them unqualified and uses no other path.
+//
+// Value references are unique over all types: inputs 0-3, Real outputs 10-19, parameters
+// 100-110, calculated parameters 200-203, Integer outputs 300-303.
+
+/// Units of the UnitDefinitions.
+pub const UNITS: [Unit; 12] = [
+    Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1 },
+    Unit { name: "m", kg: 0, m: 1, s: 0, rad: 0 },
+    Unit { name: "N", kg: 1, m: 1, s: -2, rad: 0 },
+    Unit { name: "N.m", kg: 1, m: 2, s: -2, rad: 0 },
+    Unit { name: "kg", kg: 1, m: 0, s: 0, rad: 0 },
+    Unit { name: "kg.m2", kg: 1, m: 2, s: 0, rad: 0 },
+    Unit { name: "N/m", kg: 1, m: 0, s: -2, rad: 0 },
+    Unit { name: "N.s/m", kg: 1, m: 0, s: -1, rad: 0 },
+    Unit { name: "m/s2", kg: 0, m: 1, s: -2, rad: 0 },
+    Unit { name: "rad/s", kg: 0, m: 0, s: -1, rad: 1 },
+    Unit { name: "m/s", kg: 0, m: 1, s: -1, rad: 0 },
+    Unit { name: "m/rad", kg: 0, m: 1, s: 0, rad: -1 },
+];
+
+const fn real_type(name: &'static str, quantity: &'static str, unit: &'static str, description: &'static str) -> SimpleType {
+    SimpleType { name, ty: VarType::Real, quantity, unit, description, min: None, max: None }
+}
+
+/// Declared types of the TypeDefinitions.
+pub const TYPES: [SimpleType; 14] = [
+    real_type("Angle", "Angle", "rad", "Rotation angle"),
+    real_type("Length", "Length", "m", "Length or axial displacement"),
+    real_type("Force", "Force", "N", "Force"),
+    real_type("Torque", "Torque", "N.m", "Torque"),
+    real_type("Mass", "Mass", "kg", "Mass"),
+    real_type("Inertia", "MomentOfInertia", "kg.m2", "Moment of inertia about the tool axis"),
+    real_type("TranslationalSpringConstant", "TranslationalSpringConstant", "N/m", "Axial spring stiffness"),
+    real_type("TranslationalDampingConstant", "TranslationalDampingConstant", "N.s/m", "Axial damping coefficient"),
+    real_type("Acceleration", "Acceleration", "m/s2", "Acceleration"),
+    real_type("AngularVelocity", "AngularVelocity", "rad/s", "Angular velocity"),
+    real_type("Velocity", "Velocity", "m/s", "Velocity"),
+    real_type("LeadPerAngle", "", "m/rad", "Axial travel per radian of relative rotation"),
+    real_type("Coefficient", "", "", "Dimensionless coefficient"),
+    SimpleType {
+        name: "ToolStateCode",
+        ty: VarType::Integer,
+        quantity: "",
+        unit: "",
+        description: "State of Table 1: 0 non-activated, 1 compression, 2 transient equilibrium, 3 expansion",
+        min: Some(0.0),
+        max: Some(3.0),
+    },
+];
+
+const NO_DEPS: &[&str] = &[];
+
+const fn input(vr: u32, name: &'static str, ty: &'static str, unit: &'static str, start: f64, description: &'static str) -> Variable {
+    Variable {
+        name,
+        vr,
+        ty: VarType::Real,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        initial: None,
+        unit,
+        declared_type: ty,
+        description,
+        start: Some(start),
+        min: None,
+        max: None,
+        output_deps: NO_DEPS,
+        initial_deps: NO_DEPS,
+    }
+}
+
+const fn output(
+    vr: u32,
+    name: &'static str,
+    ty: &'static str,
+    unit: &'static str,
+    description: &'static str,
+    output_deps: &'static [&'static str],
+    initial_deps: &'static [&'static str],
+) -> Variable {
+    Variable {
+        name,
+        vr,
+        ty: VarType::Real,
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        initial: Some(Initial::Calculated),
+        unit,
+        declared_type: ty,
+        description,
+        start: None,
+        min: None,
+        max: None,
+        output_deps,
+        initial_deps,
+    }
+}
+
+const fn int_output(
+    vr: u32,
+    name: &'static str,
+    ty: &'static str,
+    description: &'static str,
+    max: Option<f64>,
+    output_deps: &'static [&'static str],
+    initial_deps: &'static [&'static str],
+) -> Variable {
+    Variable {
+        name,
+        vr,
+        ty: VarType::Integer,
+        causality: Causality::Output,
+        variability: Variability::Discrete,
+        initial: Some(Initial::Calculated),
+        unit: "",
+        declared_type: ty,
+        description,
+        start: None,
+        min: Some(0.0),
+        max,
+        output_deps,
+        initial_deps,
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+const fn parameter(
+    vr: u32,
+    name: &'static str,
+    ty: &'static str,
+    unit: &'static str,
+    start: f64,
+    min: Option<f64>,
+    max: Option<f64>,
+    description: &'static str,
+) -> Variable {
+    Variable {
+        name,
+        vr,
+        ty: VarType::Real,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        unit,
+        declared_type: ty,
+        description,
+        start: Some(start),
+        min,
+        max,
+        output_deps: NO_DEPS,
+        initial_deps: NO_DEPS,
+    }
+}
+
+const fn calculated(
+    vr: u32,
+    name: &'static str,
+    ty: &'static str,
+    unit: &'static str,
+    description: &'static str,
+    initial_deps: &'static [&'static str],
+) -> Variable {
+    Variable {
+        name,
+        vr,
+        ty: VarType::Real,
+        causality: Causality::CalculatedParameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Calculated),
+        unit,
+        declared_type: ty,
+        description,
+        start: None,
+        min: None,
+        max: None,
+        output_deps: NO_DEPS,
+        initial_deps,
+    }
+}
+
+// Dependencies. At a communication point (Outputs) an output depends directly on an input when
+// setting that input changes it before the next step: Phi_b = Phi_t - dPhi and U_b = U_t - dU
+// follow the top at once; the velocity estimate of the top (no input derivatives) is taken from
+// the new sample, so omega_b and v_b follow Phi_t and U_t; T_e of Eq (11) holds r_i W_b + T_b,
+// and T_top (Eq 7), F_top (Eq 6), the state (sign of Eq 14, activation when T_e > T_a) and the
+// activation count follow T_e. dPhi, dU, T_i (Eq 12) and the turn/return counts are states of
+// the motion: no direct feedthrough.
+const D_PHI_T: &[&str] = &["Phi_t"];
+const D_U_T: &[&str] = &["U_t"];
+const D_LOADS: &[&str] = &["W_b", "T_b"];
+// At initialization the tool is at rest (dPhi = dPhi_dot = 0) and the knowns are the inputs and
+// the parameters. r_i = r_s tan(theta - atan mu) (Eq 8), alpha = r_s tan theta (Eq 1),
+// M_eq = M_b alpha r_i + I_b (Eq 9), T_a = r_i (P + M_b g) (Eq 13), T_e of Eq (11) with the top
+// accelerations given as input derivatives (M_b, I_b).
+const I_ALPHA: &[&str] = &["theta", "r_s"];
+const I_R_I: &[&str] = &["theta", "r_s", "mu"];
+const I_M_EQ: &[&str] = &["M_b", "I_b", "theta", "r_s", "mu"];
+const I_T_A: &[&str] = &["M_b", "theta", "P", "r_s", "mu", "g"];
+const I_T_E: &[&str] = &["W_b", "T_b", "M_b", "I_b", "theta", "r_s", "mu"];
+// T_top, F_top, state, n_activations: T_e against T_a, and the acceleration (T_e - T_a) / M_eq.
+const I_ACT: &[&str] = &["W_b", "T_b", "M_b", "I_b", "theta", "P", "r_s", "mu", "g"];
+
+/// The ASST variables, sorted by value reference.
+pub const VARIABLES: [Variable; 33] = [
+    input(0, "Phi_t", "Angle", "rad", 0.0, "Rotation of the top section Phi_t, positive in the sense of drilling rotation"),
+    input(1, "U_t", "Length", "m", 0.0, "Axial displacement of the top section U_t, positive downwards"),
+    input(2, "W_b", "Force", "N", 8e4, "Weight on bit W_b: axial load of the rock on the bit, positive when it pushes the bit upwards (start: 8e4 N, the mean load of Section 4.1)"),
+    input(3, "T_b", "Torque", "N.m", 8e3, "Torque on bit T_b: the rock's resisting torque, positive against the rotation (start: 8e3 N.m, the mean load of Section 4.1)"),
+    output(10, "Phi_b", "Angle", "rad", "Rotation of the lower part (BHA below the tool) Phi_b = Phi_t - dPhi", D_PHI_T, D_PHI_T),
+    output(11, "U_b", "Length", "m", "Axial displacement of the lower part U_b = U_t - dU, positive downwards", D_U_T, D_U_T),
+    output(12, "omega_b", "AngularVelocity", "rad/s", "Angular velocity of the lower part, dPhi_b/dt", D_PHI_T, &["omega_t_start"]),
+    output(13, "v_b", "Velocity", "m/s", "Axial velocity of the lower part dU_b/dt, positive downwards", D_U_T, &["v_t_start"]),
+    output(14, "dPhi", "Angle", "rad", "Relative rotation dPhi = Phi_t - Phi_b >= 0: the lag of the bit behind the top (Eq 1)", NO_DEPS, NO_DEPS),
+    output(15, "dU", "Length", "m", "Axial contraction of the tool dU = U_t - U_b = alpha dPhi >= 0 (Eq 1): the bit retracts by dU", NO_DEPS, NO_DEPS),
+    output(16, "T_e", "Torque", "N.m", "External torque compressing the tool, T_e = r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b (Eq 11)", D_LOADS, I_T_E),
+    output(17, "T_i", "Torque", "N.m", "Internal torque that expands the tool, T_i = T_a + D_b alpha r_i dPhi' + K_b alpha r_i dPhi (Eq 12)", NO_DEPS, I_T_A),
+    output(18, "T_top", "Torque", "N.m", "Torque the top section passes to the lower part, I_b Phi_b'' + T_b (Eq 7), positive in the sense of rotation; the lower part acts on the top with its opposite", D_LOADS, I_ACT),
+    output(19, "F_top", "Force", "N", "Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6), positive downwards; the lower part acts on the top with its opposite", D_LOADS, I_ACT),
+    parameter(100, "M_b", "Mass", "kg", 1.11e4, Some(0.0), None, "Mass of the BHA below the tool M_b (Table 2), > 0"),
+    parameter(101, "I_b", "Inertia", "kg.m2", 60.8, Some(0.0), None, "Inertia of the BHA below the tool I_b (Table 2), > 0"),
+    parameter(102, "K_b", "TranslationalSpringConstant", "N/m", 9.5e5, Some(0.0), None, "Axial spring stiffness K_b (Table 2), > 0"),
+    parameter(103, "D_b", "TranslationalDampingConstant", "N.s/m", 0.0, Some(0.0), None, "Axial damping D_b (Table 2), >= 0"),
+    parameter(104, "theta", "Angle", "rad", std::f64::consts::FRAC_PI_4, Some(0.0), Some(std::f64::consts::FRAC_PI_2), "Lead angle of the helical spline theta (Table 2); atan(mu) < theta < pi/2 so that r_i > 0"),
+    parameter(105, "P", "Force", "N", 1e5, Some(0.0), None, "Static pre-load of the spring P (Eq 2, Table 2), >= 0"),
+    parameter(106, "r_s", "Length", "m", 0.081, Some(0.0), None, "Mean radius of the spline thread r_s (Table 2), > 0"),
+    parameter(107, "mu", "Coefficient", "", 0.19, Some(0.0), None, "Friction coefficient of the thread mu (Table 2), >= 0"),
+    parameter(108, "g", "Acceleration", "m/s2", 9.81, Some(0.0), None, "Gravitational acceleration g, >= 0"),
+    parameter(109, "omega_t_start", "AngularVelocity", "rad/s", 0.0, None, None, "Angular velocity of the top assumed over the first step when the master gives no input derivative (0: the top starts from rest)"),
+    parameter(110, "v_t_start", "Velocity", "m/s", 0.0, None, None, "Axial velocity of the top assumed over the first step when the master gives no input derivative, positive downwards"),
+    calculated(200, "alpha", "LeadPerAngle", "m/rad", "Constraint constant alpha = r_s tan(theta): dU = alpha dPhi (Eq 1)", I_ALPHA),
+    calculated(201, "r_i", "Length", "m", "Effective radius of the internal constraint r_i = r_s tan(theta - atan(mu)) (Eq 8)", I_R_I),
+    calculated(202, "M_eq", "Inertia", "kg.m2", "Equivalent inertia M_eq = M_b alpha r_i + I_b (Eq 9)", I_M_EQ),
+    calculated(203, "T_a", "Torque", "N.m", "Activation torque T_a = r_i (P + M_b g) (Eq 13)", I_T_A),
+    int_output(300, "state", "ToolStateCode", "State of Table 1 holding just after the current time: 0 non-activated, 1 compression, 2 transient equilibrium (lasting), 3 expansion", Some(3.0), D_LOADS, I_ACT),
+    int_output(301, "n_activations", "", "Number of activations since the start, re-activations at a return included", None, D_LOADS, I_ACT),
+    int_output(302, "n_turns", "", "Number of turns (dPhi' = 0 with dPhi > 0) since the start", None, NO_DEPS, NO_DEPS),
+    int_output(303, "n_returns", "", "Number of returns (plastic stops at dPhi = 0) since the start", None, NO_DEPS, NO_DEPS),
+];
+
+/// Everything modelDescription.xml says.
+pub const MODEL_INFO: ModelInfo = ModelInfo {
+    model_name: "ASST",
+    model_identifier: "ASST",
+    description: "Anti Stick-Slip Tool after 'Internal Mechanics of Anti Stick-Slip Tool': a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16)",
+    author: "ASST FMU project",
+    version: env!("CARGO_PKG_VERSION"),
+    generation_tool: concat!("asst ", env!("CARGO_PKG_VERSION"), " build.rs"),
+    default_start: 0.0,
+    default_stop: 5.0,
+    default_step: 1e-3,
+    units: &UNITS,
+    types: &TYPES,
+    variables: &VARIABLES,
+};

@@ -1,0 +1,82 @@
+//! The committed modelDescription/modelDescription.xml is the one build.rs generates from the
+//! variable table. Regenerate it with `UPDATE_MODEL_DESCRIPTION=1 cargo test --test model_description`.
+
+use asst::fmi2::variables::{Causality, check_table};
+use asst::tool_fmu::{GUID, VARIABLES};
+
+const COMMITTED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml");
+
+#[test]
+fn committed_copy_is_current() {
+    let generated = asst::MODEL_DESCRIPTION;
+    if std::env::var_os("UPDATE_MODEL_DESCRIPTION").is_some() {
+        std::fs::write(COMMITTED, generated).expect("write the committed copy");
+    }
+    let committed = std::fs::read_to_string(COMMITTED).unwrap_or_default();
+    assert!(
+        committed == generated,
+        "{COMMITTED} is stale: run `UPDATE_MODEL_DESCRIPTION=1 cargo test --test model_description` and commit it"
+    );
+}
+
+#[test]
+fn table_keeps_the_fmi_rules_and_the_agreed_names() {
+    check_table(&VARIABLES).unwrap();
+    let names = |c: Causality| -> Vec<&str> { VARIABLES.iter().filter(|v| v.causality == c).map(|v| v.name).collect() };
+    assert_eq!(names(Causality::Input), ["Phi_t", "U_t", "W_b", "T_b"]);
+    assert_eq!(
+        names(Causality::Output),
+        [
+            "Phi_b",
+            "U_b",
+            "omega_b",
+            "v_b",
+            "dPhi",
+            "dU",
+            "T_e",
+            "T_i",
+            "T_top",
+            "F_top",
+            "state",
+            "n_activations",
+            "n_turns",
+            "n_returns"
+        ]
+    );
+    assert_eq!(
+        names(Causality::Parameter),
+        [
+            "M_b",
+            "I_b",
+            "K_b",
+            "D_b",
+            "theta",
+            "P",
+            "r_s",
+            "mu",
+            "g",
+            "omega_t_start",
+            "v_t_start"
+        ]
+    );
+    assert_eq!(names(Causality::CalculatedParameter), ["alpha", "r_i", "M_eq", "T_a"]);
+    // The parameters start at Table 2 of the paper.
+    let p = asst::model::Params::table2();
+    for name in asst::model::Params::NAMES {
+        let v = VARIABLES.iter().find(|v| v.name == name).unwrap();
+        assert_eq!(v.start, p.get(name), "{name}");
+    }
+}
+
+#[test]
+fn guid_is_in_the_xml_and_follows_the_table() {
+    assert!(asst::MODEL_DESCRIPTION.contains(&format!("guid=\"{GUID}\"")));
+    // The GUID is a hash of the description: changing one description changes it.
+    let mut info = asst::tool_fmu::MODEL_INFO;
+    let mut vars = VARIABLES;
+    vars[0].description = "changed";
+    let leaked: &'static [_] = Box::leak(Box::new(vars));
+    info.variables = leaked;
+    assert_ne!(asst::fmi2::xml::guid(&info), GUID);
+    assert_eq!(asst::fmi2::xml::guid(&asst::tool_fmu::MODEL_INFO), GUID);
+}
