@@ -69,15 +69,9 @@ def figure7_png() -> bytes:
     from asst_fmu import SCENARIOS, Derived, read_csv
     from asst_plot import plot_run
 
-    for cand in (
-        ROOT / "target" / "x86_64-unknown-linux-gnu" / "release" / "asst",
-        ROOT / "target" / "release" / "asst",
-    ):
-        if cand.is_file():
-            cmd = [str(cand)]
-            break
-    else:
-        cmd = ["cargo", "run", "--quiet", "--release", "--bin", "asst", "--"]
+    # The model library's command line, built from these sources (debug: same IEEE results).
+    subprocess.run(["cargo", "build", "--locked", "--quiet", "--bin", "asst"], check=True, cwd=ROOT, timeout=1800)
+    cmd = [str(ROOT / "target" / "debug" / "asst")]
     with tempfile.TemporaryDirectory() as tmp:
         subprocess.run(cmd + ["run", "figure7", "--out", tmp], check=True, cwd=ROOT, timeout=600)
         res = read_csv(pathlib.Path(tmp) / "figure7.csv")

@@ -19,15 +19,11 @@ FMU = pathlib.Path(os.environ.get("ASST_FMU", ROOT / "fmu" / "ASST.fmu"))
 
 
 def asst_cli() -> list[str]:
-    """The `asst` command line of the model library: the cross-built one, else cargo run."""
-    for cand in (
-        os.environ.get("ASST_BIN"),
-        ROOT / "target" / "x86_64-unknown-linux-gnu" / "release" / "asst",
-        ROOT / "target" / "release" / "asst",
-    ):
-        if cand and pathlib.Path(cand).is_file():
-            return [str(cand)]
-    return ["cargo", "run", "--quiet", "--release", "--bin", "asst", "--"]
+    """The `asst` command line of the model library: $ASST_BIN, else built from these sources."""
+    if os.environ.get("ASST_BIN"):
+        return [os.environ["ASST_BIN"]]
+    subprocess.run(["cargo", "build", "--locked", "--quiet", "--bin", "asst"], check=True, cwd=ROOT, timeout=1800)
+    return [str(ROOT / "target" / "debug" / "asst")]
 
 
 @pytest.fixture(scope="session")
