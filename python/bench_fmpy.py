@@ -163,13 +163,18 @@ def main():
                 "",
                 f"Figure 7, 5 s at 1 ms ({steps} steps), `fmpy.simulate_fmu` with the loading as an input table, "
                 f"median of {args.repeat} runs. Measured {datetime.date.today()} on {cpu or platform.machine()} "
-                f"({os.cpu_count()} cores, shared), Python {platform.python_version()}, FMPy 0.3.32. "
+                f"({os.cpu_count()} cores, shared; load average {os.getloadavg()[0]:.1f} at the end), "
+                f"Python {platform.python_version()}, FMPy 0.3.32. "
                 "'inside' is the time in fmi2 calls (ctypes call included), 'net' subtracts the cost of a "
                 f"ctypes call measured on a function that does nothing ({overhead:.0f} ns).",
                 "",
                 "| input mode | wall time | per step | fmi2 calls per step | inside the FMU | net | fmi2DoStep |",
                 "| --- | --- | --- | --- | --- | --- | --- |",
                 *lines,
+                "",
+                "Wall-clock figures on a shared machine: a load average above the core count inflates all of "
+                "them. The share inside the FMU is the figure to watch: FMPy's own Python work per step "
+                "(input interpolation, ctypes arrays, the recorder) is the rest.",
                 "",
                 "Command: `.venv/bin/python python/bench_fmpy.py --write docs/benchmarks.md`",
                 "",
