@@ -9,7 +9,7 @@
 
 use super::FmuModel;
 use super::ffi::{Logger, fmi2CallbackFunctions, fmi2Status};
-use super::variables::{Causality, LOG_CATEGORIES, VarType, Variability, Variable, find};
+use super::variables::{Causality, Initial, LOG_CATEGORIES, VarType, Variability, Variable, find};
 use super::xml::fnv1a64;
 use std::collections::HashMap;
 use std::ffi::{CStr, CString};
@@ -535,18 +535,24 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    /// Whether a variable may be set now (FMI 2.0 section 2.2.7, and fixed parameters only
-    /// until the end of initialization).
+    /// Whether a variable may be set now: conditions 1, 3 and 6 of the Co-Simulation state
+    /// table of FMI 2.0 (section 4.2.4). Instantiated: variability != constant with initial =
+    /// exact or approx (not inputs); initialization mode: those with initial = exact, and inputs;
+    /// stepComplete: inputs and tunable parameters (fixed parameters are fixed from then on).
     fn settable(&mut self, f: &str, var: &Variable) -> Result<(), Fail> {
-        let ok = match (var.causality, var.variability) {
-            (_, Variability::Constant) => false,
-            (Causality::Input, _) => true,
-            (Causality::Parameter, Variability::Fixed) => {
-                matches!(self.life, LifeState::Instantiated | LifeState::InitializationMode)
-            }
-            (Causality::Parameter, _) => true,
-            _ => false,
-        };
+        let exact_or_approx = matches!(var.initial, Some(Initial::Exact | Initial::Approx));
+        let ok = var.variability != Variability::Constant
+            && match self.life {
+                LifeState::Instantiated => exact_or_approx,
+                LifeState::InitializationMode => {
+                    var.initial == Some(Initial::Exact) || var.causality == Causality::Input
+                }
+                LifeState::StepComplete => {
+                    var.causality == Causality::Input
+                        || (var.causality == Causality::Parameter && var.variability == Variability::Tunable)
+                }
+                _ => false,
+            };
         if ok {
             return Ok(());
         }
@@ -571,6 +577,10 @@ impl<M: FmuModel> Instance<M> {
             self.settable(F, var)?;
             if !v.is_finite() {
                 return Err(self.fail(F, format_args!("{} = {v} is not a finite number", var.name)));
+            }
+            if var.min.is_some_and(|lo| v < lo) || var.max.is_some_and(|hi| v > hi) {
+                let (lo, hi) = (var.min.unwrap_or(f64::NEG_INFINITY), var.max.unwrap_or(f64::INFINITY));
+                return Err(self.fail(F, format_args!("{} = {v:?} is outside [{lo:?}, {hi:?}]", var.name)));
             }
             if let Err(m) = self.model.set_real(var, v) {
                 return Err(self.fail(F, format_args!("{} = {v:?}: {m}", var.name)));

@@ -1,0 +1,420 @@
+//! The FMI layer through its C symbols, called in-process: lifecycle rules of the FMI 2.0 state
+//! table, bad arguments, logging, output derivatives and the FMU-state byte layout.
+
+use asst::fmi2::ffi::*;
+use asst::fmi2_exports::*;
+use asst::tool_fmu::{GUID, VARIABLES};
+use std::ffi::{CStr, CString, c_char, c_void};
+use std::sync::Mutex;
+
+#[derive(Default)]
+struct Log(Mutex<Vec<(fmi2Status, String, String)>>);
+
+/// Declared with the one variadic argument the FMU passes ("%s" and the text); on x86-64
+/// System V the variadic call passes it in the same register as this non-variadic signature.
+unsafe extern "C" fn logger(
+    env: *mut c_void,
+    _name: *const c_char,
+    status: fmi2Status,
+    category: *const c_char,
+    format: *const c_char,
+    text: *const c_char,
+) {
+    unsafe {
+        assert_eq!(CStr::from_ptr(format).to_str().unwrap(), "%s");
+        let log = &*(env as *const Log);
+        log.0.lock().unwrap().push((
+            status,
+            CStr::from_ptr(category).to_string_lossy().into_owned(),
+            CStr::from_ptr(text).to_string_lossy().into_owned(),
+        ));
+    }
+}
+
+type Logger6 =
+    unsafe extern "C" fn(*mut c_void, *const c_char, fmi2Status, *const c_char, *const c_char, *const c_char);
+type LoggerV = unsafe extern "C" fn(*mut c_void, *const c_char, fmi2Status, *const c_char, *const c_char, ...);
+
+struct Inst {
+    c: fmi2Component,
+    log: Box<Log>,
+    _cb: Box<fmi2CallbackFunctions>,
+}
+
+impl Inst {
+    fn new(guid: &str) -> Option<Self> {
+        let log = Box::<Log>::default();
+        let cb = Box::new(fmi2CallbackFunctions {
+            logger: Some(unsafe { std::mem::transmute::<Logger6, LoggerV>(logger as Logger6) }),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: &*log as *const Log as *mut c_void,
+        });
+        let g = CString::new(guid).unwrap();
+        let c = unsafe {
+            fmi2Instantiate(
+                c"i".as_ptr(),
+                fmi2CoSimulation,
+                g.as_ptr(),
+                std::ptr::null(),
+                &*cb,
+                0,
+                0,
+            )
+        };
+        (!c.is_null()).then_some(Self { c, log, _cb: cb })
+    }
+
+    fn lines(&self) -> Vec<(fmi2Status, String, String)> {
+        std::mem::take(&mut *self.log.0.lock().unwrap())
+    }
+
+    fn set(&self, name: &str, v: f64) -> fmi2Status {
+        let vr = [vr(name)];
+        unsafe { fmi2SetReal(self.c, vr.as_ptr(), 1, &v) }
+    }
+
+    fn get(&self, name: &str) -> (fmi2Status, f64) {
+        let vr = [vr(name)];
+        let mut v = f64::NAN;
+        let s = unsafe { fmi2GetReal(self.c, vr.as_ptr(), 1, &mut v) };
+        (s, v)
+    }
+
+    fn init(&self) {
+        unsafe {
+            assert_eq!(fmi2SetupExperiment(self.c, 0, 0.0, 0.0, 1, 1.0), fmi2Status::fmi2OK);
+            assert_eq!(fmi2EnterInitializationMode(self.c), fmi2Status::fmi2OK);
+            assert_eq!(fmi2ExitInitializationMode(self.c), fmi2Status::fmi2OK);
+        }
+    }
+}
+
+impl Drop for Inst {
+    fn drop(&mut self) {
+        unsafe { fmi2FreeInstance(self.c) }
+    }
+}
+
+fn vr(name: &str) -> u32 {
+    VARIABLES.iter().find(|v| v.name == name).unwrap().vr
+}
+
+fn fresh() -> Inst {
+    Inst::new(GUID).expect("instantiate")
+}
+
+#[test]
+fn instantiate_checks_its_arguments() {
+    assert!(Inst::new("{wrong}").is_none());
+    let log = Log::default();
+    let cb = fmi2CallbackFunctions {
+        logger: Some(unsafe { std::mem::transmute::<Logger6, LoggerV>(logger as Logger6) }),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: &log as *const Log as *mut c_void,
+    };
+    let g = CString::new(GUID).unwrap();
+    unsafe {
+        assert!(
+            fmi2Instantiate(
+                std::ptr::null(),
+                fmi2CoSimulation,
+                g.as_ptr(),
+                std::ptr::null(),
+                &cb,
+                0,
+                0
+            )
+            .is_null()
+        );
+        assert!(fmi2Instantiate(c"".as_ptr(), fmi2CoSimulation, g.as_ptr(), std::ptr::null(), &cb, 0, 0).is_null());
+        assert!(
+            fmi2Instantiate(
+                c"x".as_ptr(),
+                fmi2ModelExchange,
+                g.as_ptr(),
+                std::ptr::null(),
+                &cb,
+                0,
+                0
+            )
+            .is_null()
+        );
+        assert!(fmi2Instantiate(c"x".as_ptr(), 7, g.as_ptr(), std::ptr::null(), &cb, 0, 0).is_null());
+        assert!(
+            fmi2Instantiate(
+                c"x".as_ptr(),
+                fmi2CoSimulation,
+                std::ptr::null(),
+                std::ptr::null(),
+                &cb,
+                0,
+                0
+            )
+            .is_null()
+        );
+        assert!(
+            fmi2Instantiate(
+                c"x".as_ptr(),
+                fmi2CoSimulation,
+                g.as_ptr(),
+                std::ptr::null(),
+                std::ptr::null(),
+                0,
+                0
+            )
+            .is_null()
+        );
+    }
+    let lines = log.0.lock().unwrap();
+    assert_eq!(lines.len(), 5, "{lines:?}");
+    assert!(
+        lines.iter().all(|(s, c, m)| *s == fmi2Status::fmi2Error
+            && c == "logStatusError"
+            && m.starts_with("fmi2Instantiate: "))
+    );
+    assert_eq!(
+        unsafe { fmi2DoStep(std::ptr::null_mut(), 0.0, 1e-3, 1) },
+        fmi2Status::fmi2Error
+    );
+    assert_eq!(unsafe { CStr::from_ptr(fmi2GetVersion()) }, c"2.0");
+    assert_eq!(unsafe { CStr::from_ptr(fmi2GetTypesPlatform()) }, c"default");
+}
+
+#[test]
+fn an_illegal_call_sequence_is_an_error_naming_the_function_and_moves_to_error() {
+    let i = fresh();
+    assert_eq!(unsafe { fmi2DoStep(i.c, 0.0, 1e-3, 1) }, fmi2Status::fmi2Error);
+    let l = i.lines();
+    assert_eq!(l.len(), 1);
+    assert!(
+        l[0].2.starts_with("fmi2DoStep: illegal call in state instantiated"),
+        "{l:?}"
+    );
+    // In the error state only the getters (for debugging), the FMU state functions, reset and
+    // free are legal.
+    assert_eq!(unsafe { fmi2EnterInitializationMode(i.c) }, fmi2Status::fmi2Error);
+    assert_eq!(unsafe { fmi2Reset(i.c) }, fmi2Status::fmi2OK);
+    i.init();
+    assert_eq!(unsafe { fmi2DoStep(i.c, 0.0, 1e-3, 1) }, fmi2Status::fmi2OK);
+}
+
+#[test]
+fn parameters_are_fixed_after_initialization_and_checked_at_its_end() {
+    let i = fresh();
+    // Inputs have no initial attribute: not settable in the instantiated state (condition 1).
+    assert_eq!(i.set("W_b", 1.0), fmi2Status::fmi2Error);
+    unsafe { fmi2Reset(i.c) };
+    assert_eq!(i.set("P", 2e5), fmi2Status::fmi2OK);
+    assert_eq!(i.set("P", f64::NAN), fmi2Status::fmi2Error);
+    assert!(i.lines().last().unwrap().2.contains("P = NaN"));
+    unsafe { fmi2Reset(i.c) };
+    // theta below atan(mu): r_i < 0, reported at the end of initialization naming theta.
+    unsafe { fmi2EnterInitializationMode(i.c) };
+    assert_eq!(i.set("theta", 0.1), fmi2Status::fmi2OK);
+    assert_eq!(unsafe { fmi2ExitInitializationMode(i.c) }, fmi2Status::fmi2Error);
+    assert!(i.lines().last().unwrap().2.contains("theta = 0.1"));
+    unsafe { fmi2Reset(i.c) };
+    i.init();
+    assert_eq!(i.set("M_b", 1e4), fmi2Status::fmi2Error);
+    let l = i.lines();
+    assert!(
+        l.last()
+            .unwrap()
+            .2
+            .contains("M_b (fixed parameter) cannot be set in state stepComplete"),
+        "{l:?}"
+    );
+    unsafe { fmi2Reset(i.c) };
+    i.init();
+    assert_eq!(i.set("T_e", 1.0), fmi2Status::fmi2Error);
+    unsafe { fmi2Reset(i.c) };
+    i.init();
+    assert_eq!(i.set("alpha", 1.0), fmi2Status::fmi2Error);
+}
+
+#[test]
+fn wrong_types_unknown_references_and_null_arrays_are_errors() {
+    let i = fresh();
+    i.init();
+    let vr_state = [vr("state")];
+    let mut x = 0.0;
+    assert_eq!(
+        unsafe { fmi2GetReal(i.c, vr_state.as_ptr(), 1, &mut x) },
+        fmi2Status::fmi2Error
+    );
+    assert!(i.lines()[0].2.contains("state of type Integer, not Real"));
+    unsafe { fmi2Reset(i.c) };
+    i.init();
+    let bad = [9999u32];
+    let mut n = 0;
+    assert_eq!(
+        unsafe { fmi2GetInteger(i.c, bad.as_ptr(), 1, &mut n) },
+        fmi2Status::fmi2Error
+    );
+    unsafe { fmi2Reset(i.c) };
+    i.init();
+    assert_eq!(
+        unsafe { fmi2GetReal(i.c, std::ptr::null(), 1, &mut x) },
+        fmi2Status::fmi2Error
+    );
+    unsafe { fmi2Reset(i.c) };
+    i.init();
+    // nvr = 0 with NULL arrays is fine.
+    assert_eq!(
+        unsafe { fmi2GetReal(i.c, std::ptr::null(), 0, std::ptr::null_mut()) },
+        fmi2Status::fmi2OK
+    );
+    assert_eq!(
+        unsafe { fmi2GetBoolean(i.c, std::ptr::null(), 0, std::ptr::null_mut()) },
+        fmi2Status::fmi2OK
+    );
+}
+
+#[test]
+fn time_bookkeeping_tolerates_rounding_noise_and_refuses_steps_past_the_stop_time() {
+    let i = fresh();
+    i.init();
+    let mut t = 0.0;
+    for _ in 0..1000 {
+        assert_eq!(unsafe { fmi2DoStep(i.c, t, 1e-3, 1) }, fmi2Status::fmi2OK);
+        t += 1e-3; // accumulates rounding noise; the FMU keeps 0 + n h
+    }
+    let mut now = 0.0;
+    unsafe { fmi2GetRealStatus(i.c, fmi2LastSuccessfulTime, &mut now) };
+    assert_eq!(now, 1.0, "ends exactly at the stop time");
+    assert_eq!(unsafe { fmi2DoStep(i.c, 1.0, 1e-3, 1) }, fmi2Status::fmi2Error);
+    assert!(i.lines().last().unwrap().2.contains("past the stop time"));
+    let j = fresh();
+    j.init();
+    assert_eq!(unsafe { fmi2DoStep(j.c, 0.5, 1e-3, 1) }, fmi2Status::fmi2Error);
+    assert!(j.lines().last().unwrap().2.contains("currentCommunicationPoint"));
+    let k = fresh();
+    k.init();
+    assert_eq!(unsafe { fmi2DoStep(k.c, 0.0, f64::NAN, 1) }, fmi2Status::fmi2Error);
+}
+
+#[test]
+fn setting_loads_updates_the_outputs_that_depend_on_them_directly() {
+    let i = fresh();
+    i.init();
+    unsafe { fmi2DoStep(i.c, 0.0, 1e-3, 1) };
+    let (_, te0) = i.get("T_e");
+    let (_, phi0) = i.get("dPhi");
+    let (_, r_i) = i.get("r_i");
+    let (_, w) = i.get("W_b");
+    assert_eq!(i.set("W_b", w + 1000.0), fmi2Status::fmi2OK);
+    let (_, te1) = i.get("T_e");
+    // Eq (11): dT_e = r_i dW_b.
+    assert!(
+        ((te1 - te0) - r_i * 1000.0).abs() < 1e-9 * te0.abs(),
+        "{te0} {te1} {r_i}"
+    );
+    assert_eq!(i.get("dPhi").1, phi0, "dPhi has no direct feedthrough");
+}
+
+#[test]
+fn output_derivatives_are_the_rates_of_the_outputs() {
+    let i = fresh();
+    i.init();
+    let mut t = 0.0;
+    let h = 1e-3;
+    for _ in 0..300 {
+        unsafe { fmi2DoStep(i.c, t, h, 1) };
+        t += h;
+    }
+    let names = ["Phi_b", "dPhi", "U_b", "dU"];
+    let vrs = names.map(vr);
+    let mut d = [0.0; 4];
+    let orders = [1; 4];
+    assert_eq!(
+        unsafe { fmi2GetRealOutputDerivatives(i.c, vrs.as_ptr(), 4, orders.as_ptr(), d.as_mut_ptr()) },
+        fmi2Status::fmi2OK
+    );
+    // Against a central difference through two short steps from a saved state.
+    let mut s: fmi2FMUstate = std::ptr::null_mut();
+    unsafe { fmi2GetFMUstate(i.c, &mut s) };
+    let before: Vec<f64> = names.iter().map(|n| i.get(n).1).collect();
+    let eps = 1e-6;
+    unsafe { fmi2DoStep(i.c, t, eps, 1) };
+    let after: Vec<f64> = names.iter().map(|n| i.get(n).1).collect();
+    for k in 0..4 {
+        let fd = (after[k] - before[k]) / eps;
+        assert!(
+            (fd - d[k]).abs() <= 1e-4 * d[k].abs().max(1e-3),
+            "{}: {fd} vs {}",
+            names[k],
+            d[k]
+        );
+    }
+    unsafe { fmi2SetFMUstate(i.c, s) };
+    let order2 = [2];
+    let one = [vr("Phi_b")];
+    let mut x = 0.0;
+    assert_eq!(
+        unsafe { fmi2GetRealOutputDerivatives(i.c, one.as_ptr(), 1, order2.as_ptr(), &mut x) },
+        fmi2Status::fmi2Error
+    );
+}
+
+#[test]
+fn fmu_state_bytes_are_checked() {
+    let i = fresh();
+    i.init();
+    unsafe { fmi2DoStep(i.c, 0.0, 1e-3, 1) };
+    let mut s: fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(unsafe { fmi2GetFMUstate(i.c, &mut s) }, fmi2Status::fmi2OK);
+    let mut n = 0usize;
+    unsafe { fmi2SerializedFMUstateSize(i.c, s, &mut n) };
+    let mut bytes = vec![0u8; n];
+    assert_eq!(
+        unsafe { fmi2SerializeFMUstate(i.c, s, bytes.as_mut_ptr() as *mut c_char, n) },
+        fmi2Status::fmi2OK
+    );
+    assert_eq!(&bytes[..8], b"FMI2STAT");
+    let try_bytes = |b: &[u8]| {
+        let j = fresh();
+        let mut t: fmi2FMUstate = std::ptr::null_mut();
+        let st = unsafe { fmi2DeSerializeFMUstate(j.c, b.as_ptr() as *const c_char, b.len(), &mut t) };
+        (st, j.lines())
+    };
+    assert_eq!(try_bytes(&bytes).0, fmi2Status::fmi2OK);
+    assert_eq!(try_bytes(&bytes[..n - 1]).0, fmi2Status::fmi2Error);
+    let mut longer = bytes.clone();
+    longer.push(0);
+    assert_eq!(try_bytes(&longer).0, fmi2Status::fmi2Error);
+    for k in [8, 12, 40, n / 2, n - 9] {
+        let mut flipped = bytes.clone();
+        flipped[k] ^= 0x10;
+        let (st, lines) = try_bytes(&flipped);
+        assert_eq!(st, fmi2Status::fmi2Error, "byte {k}");
+        assert!(lines[0].2.starts_with("fmi2DeSerializeFMUstate: "));
+    }
+    // A state freed twice, or given to another instance, is refused.
+    let j = fresh();
+    assert_eq!(unsafe { fmi2SetFMUstate(j.c, s) }, fmi2Status::fmi2Error);
+    let mut s2 = s;
+    assert_eq!(unsafe { fmi2FreeFMUstate(i.c, &mut s2) }, fmi2Status::fmi2OK);
+    assert!(s2.is_null());
+    let mut s3 = s;
+    assert_eq!(unsafe { fmi2FreeFMUstate(i.c, &mut s3) }, fmi2Status::fmi2Error);
+}
+
+#[test]
+fn unknown_log_categories_are_refused() {
+    let i = fresh();
+    let cats = [c"logEvents".as_ptr(), c"logNoSuchThing".as_ptr()];
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(i.c, 1, 2, cats.as_ptr()) },
+        fmi2Status::fmi2Error
+    );
+    assert!(i.lines()[0].2.contains("logNoSuchThing"));
+    unsafe { fmi2Reset(i.c) };
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(i.c, 1, 1, cats.as_ptr()) },
+        fmi2Status::fmi2OK
+    );
+}
