@@ -418,3 +418,99 @@ fn unknown_log_categories_are_refused() {
         fmi2Status::fmi2OK
     );
 }
+
+/// A model whose step panics: the generic layer turns the panic into fmi2Fatal.
+#[derive(Clone)]
+struct Panicky;
+
+static NO_VARIABLES: [asst::fmi2::Variable; 0] = [];
+static PANICKY_INFO: asst::fmi2::ModelInfo = asst::fmi2::ModelInfo {
+    model_name: "Panicky",
+    model_identifier: "Panicky",
+    description: "",
+    author: "",
+    version: "0",
+    generation_tool: "",
+    default_start: 0.0,
+    default_stop: 1.0,
+    default_step: 0.1,
+    units: &[],
+    types: &[],
+    variables: &NO_VARIABLES,
+};
+
+impl asst::fmi2::FmuModel for Panicky {
+    const INFO: &'static asst::fmi2::ModelInfo = &PANICKY_INFO;
+    const GUID: &'static str = "{panicky}";
+    fn new() -> Self {
+        Panicky
+    }
+    fn setup(&mut self, _t0: f64) {}
+    fn set_real(&mut self, _: &asst::fmi2::Variable, _: f64) -> Result<(), String> {
+        Ok(())
+    }
+    fn set_integer(&mut self, _: &asst::fmi2::Variable, _: i32) -> Result<(), String> {
+        Ok(())
+    }
+    fn set_input_derivative(&mut self, _: &asst::fmi2::Variable, _: i32, _: f64) -> Result<(), String> {
+        Ok(())
+    }
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        Ok(())
+    }
+    fn get_real(&mut self, _: &asst::fmi2::Variable) -> Result<f64, String> {
+        Ok(0.0)
+    }
+    fn get_integer(&mut self, _: &asst::fmi2::Variable) -> Result<i32, String> {
+        Ok(0)
+    }
+    fn output_derivative(&mut self, _: &asst::fmi2::Variable, _: i32) -> Result<f64, String> {
+        Ok(0.0)
+    }
+    fn do_step(&mut self, _t: f64, _t_end: f64) -> Result<(), String> {
+        panic!("deliberate panic inside a step")
+    }
+    fn drain_events(&mut self, _: &mut dyn FnMut(&dyn std::fmt::Display)) {}
+    fn write_state(&self, _: &mut asst::fmi2::StateWriter) {}
+    fn read_state(_: &mut asst::fmi2::StateReader<'_>) -> Result<Self, String> {
+        Ok(Panicky)
+    }
+}
+
+#[test]
+fn a_panic_inside_the_model_is_fmi2_fatal_and_never_unwinds_into_the_host() {
+    use asst::fmi2::exports as x;
+    let log = Log::default();
+    let cb = fmi2CallbackFunctions {
+        logger: Some(unsafe { std::mem::transmute::<Logger6, LoggerV>(logger as Logger6) }),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: &log as *const Log as *mut c_void,
+    };
+    unsafe {
+        let c = x::instantiate::<Panicky>(
+            c"p".as_ptr(),
+            fmi2CoSimulation,
+            c"{panicky}".as_ptr(),
+            std::ptr::null(),
+            &cb,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!(x::enter_initialization_mode::<Panicky>(c), fmi2Status::fmi2OK);
+        assert_eq!(x::exit_initialization_mode::<Panicky>(c), fmi2Status::fmi2OK);
+        assert_eq!(x::do_step::<Panicky>(c, 0.0, 0.1, 1), fmi2Status::fmi2Fatal);
+        // Fatal: nothing but fmi2FreeInstance.
+        assert_eq!(x::reset::<Panicky>(c), fmi2Status::fmi2Error);
+        x::free_instance::<Panicky>(c);
+    }
+    let lines = log.0.lock().unwrap();
+    assert_eq!(lines[0].0, fmi2Status::fmi2Fatal);
+    assert_eq!(lines[0].1, "logStatusFatal");
+    assert!(
+        lines[0].2.contains("fmi2DoStep") && lines[0].2.contains("deliberate panic"),
+        "{lines:?}"
+    );
+}

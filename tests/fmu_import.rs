@@ -268,3 +268,60 @@ fn the_fmi_crate_instance_api_runs_the_fmu() {
     assert!(!fmi::traits::FmiStatus::is_error(&inst.set_fmu_state(&s2)));
     inst.reset().unwrap();
 }
+
+fn encode(points: &[Point]) -> String {
+    points
+        .iter()
+        .map(|p| {
+            let r: Vec<String> = p.reals.iter().map(|x| format!("{:016x}", x.to_bits())).collect();
+            let i: Vec<String> = p.ints.iter().map(|x| x.to_string()).collect();
+            format!("{} {}", r.join(" "), i.join(" "))
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Run in a child process by the test below: continues from a serialized state.
+#[test]
+#[ignore = "run by serialized_state_continues_identically_in_another_process"]
+fn child_continue_from_serialized_state() {
+    let Some(path) = std::env::var_os("ASST_STATE_FILE") else {
+        return;
+    };
+    let bytes = std::fs::read(&path).unwrap();
+    let fmu = load();
+    let h = Host::new(&fmu, "child", false);
+    let (st, s) = h.deserialize(&bytes);
+    assert_eq!(st, OK);
+    assert_eq!(h.set_state(s), OK);
+    let loading = scenario("figure7").unwrap().loading;
+    let out = run(&h, &loading, 1500, 500);
+    std::fs::write(std::path::Path::new(&path).with_extension("out"), encode(&out)).unwrap();
+}
+
+#[test]
+fn serialized_state_continues_identically_in_another_process() {
+    let fmu = load();
+    let h = Host::new(&fmu, "parent", false);
+    let loading = start(&h, "figure7");
+    run(&h, loading.as_ref(), 0, 1500);
+    let s = h.get_state();
+    let bytes = h.serialize(s);
+    let mine = run(&h, loading.as_ref(), 1500, 500);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("state.bin");
+    std::fs::write(&path, &bytes).unwrap();
+    let status = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "child_continue_from_serialized_state",
+            "--ignored",
+            "--quiet",
+        ])
+        .env("ASST_STATE_FILE", &path)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let theirs = std::fs::read_to_string(path.with_extension("out")).unwrap();
+    assert_eq!(theirs, encode(&mine));
+}
