@@ -107,7 +107,8 @@ impl RefLoading {
             };
             *o = self.e1 * scale * s;
         }
-        out[0] += self.e0 - h.T_a;
+        // The same expression as `f`, so that the level test and the motion agree on the sign of F.
+        out[0] = self.f(h, t).0;
     }
 
     /// F(t) = T_e(t) - T_a and F'(t).
@@ -244,7 +245,16 @@ impl Reference {
         let mut f = [0.0; ORDER + 1];
         while self.t < t_end {
             self.steps += 1;
-            assert!(self.steps < 10_000_000, "reference does not progress at t = {}", self.t);
+            assert!(
+                self.steps < 1_000_000,
+                "reference does not progress at t = {}: active {} x {:e} v {:e} F {:?} events {:?}",
+                self.t,
+                self.active,
+                self.x,
+                self.v,
+                self.load.f(&self.h, self.t),
+                self.events.last()
+            );
             if !self.active {
                 // Eq (15): rigid body until F > 0.
                 let t0 = self.t;

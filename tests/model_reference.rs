@@ -1,0 +1,189 @@
+//! The model against a second, independent method written only for the tests
+//! (`tests/common/reference.rs`: adaptive Taylor-series integration of Eq (9) with its own event
+//! location and its own switching rules), on the paper's scenarios over 5 s.
+
+mod common;
+
+use asst::model::*;
+use common::reference::{Kind, RefLoading, Reference};
+use common::{hand, paper_params, run_stepped};
+use std::f64::consts::PI;
+
+/// Output step of the comparison [s].
+const DT: f64 = 0.01;
+const T_END: f64 = 5.0;
+
+fn kind_of(k: EventKind) -> Kind {
+    match k {
+        EventKind::Activation => Kind::Activation,
+        EventKind::Turn => Kind::Turn,
+        EventKind::Return => Kind::Return,
+        EventKind::Reactivation => Kind::Reactivation,
+    }
+}
+
+/// The reference is itself checked against the closed form (constant forcing, D_b = 0:
+/// x = (F/k)(1 - cos omega_n t), turn at pi/omega_n with x = 2F/k) before it judges the model.
+#[test]
+fn reference_reproduces_the_closed_form() {
+    let h = hand(&paper_params("figure7"));
+    let e0 = h.r_i * 8e4 + 8e3;
+    let f = e0 - h.T_a;
+    let mut r = Reference::new(
+        h,
+        RefLoading {
+            e0,
+            e1: 0.0,
+            omega: 2.0 * PI,
+        },
+    );
+    let w = h.omega_n;
+    let t_end = 0.95 * 2.0 * PI / w;
+    let times: Vec<f64> = (1..=100).map(|i| t_end * i as f64 / 100.0).collect();
+    r.run(t_end, &times);
+    assert_eq!(r.events.len(), 2, "{:?}", r.events);
+    assert_eq!(r.events[0].kind, Kind::Activation);
+    assert_eq!(r.events[1].kind, Kind::Turn);
+    assert!(
+        (r.events[1].t - PI / w).abs() <= 1e-13,
+        "{} vs {}",
+        r.events[1].t,
+        PI / w
+    );
+    assert!((r.events[1].x - 2.0 * f / h.k).abs() <= 1e-14 * f / h.k);
+    for s in &r.samples {
+        let x = f / h.k * (1.0 - (w * s.t).cos());
+        assert!((s.x - x).abs() <= 1e-14 * f / h.k, "t = {}: {} vs {x}", s.t, s.x);
+    }
+}
+
+/// The reference trajectory under the paper's loading satisfies Eq (9) between events, checked
+/// by central differences of its own dense samples.
+#[test]
+fn reference_satisfies_eq9_on_the_paper_loading() {
+    let h = hand(&paper_params("figure7"));
+    let load = RefLoading::paper(&h);
+    let mut r = Reference::new(h, load);
+    let dt = 1e-4;
+    let times: Vec<f64> = (1..=20_000).map(|i| i as f64 * dt).collect();
+    r.run(2.0, &times);
+    let s = &r.samples;
+    let mut worst = 0.0f64;
+    for i in 1..s.len() - 1 {
+        if !(s[i - 1].active && s[i].active && s[i + 1].active) {
+            continue;
+        }
+        if r.events.iter().any(|e| (e.t - s[i].t).abs() < 2.0 * dt) {
+            continue;
+        }
+        let acc = (s[i + 1].v - s[i - 1].v) / (2.0 * dt);
+        let f = common::PaperLoading::t_e(&h, s[i].t) - h.T_a;
+        let res = h.M_eq * acc + h.c * s[i].v + h.k * s[i].x - f;
+        worst = worst.max(res.abs() / h.T_a);
+    }
+    // Central differences: O(dt^2 x''') ~ 1e-8 x''' relative.
+    assert!(worst < 1e-6, "Eq (9) residual of the reference {worst:.3e} T_a");
+}
+
+struct Comparison {
+    worst_event_dt: f64,
+    worst_x: f64,
+    worst_v: f64,
+}
+
+fn compare(name: &str) -> Comparison {
+    let p = paper_params(name);
+    let sc = scenario(name).expect("scenario");
+    let run = run_stepped(sc.params, &sc.loading, T_END, DT);
+    let h = hand(&p);
+    let mut r = Reference::new(h, RefLoading::paper(&h));
+    let times: Vec<f64> = (1..=(T_END / DT).round() as usize).map(|i| i as f64 * DT).collect();
+    r.run(T_END, &times);
+
+    let model_kinds: Vec<Kind> = run.events.iter().map(|e| kind_of(e.kind)).collect();
+    let ref_kinds: Vec<Kind> = r.events.iter().map(|e| e.kind).collect();
+    assert_eq!(
+        model_kinds,
+        ref_kinds,
+        "{name}: event sequences differ\nmodel: {:?}\nreference: {:?}",
+        run.events.iter().map(|e| (e.t, e.kind)).collect::<Vec<_>>(),
+        r.events.iter().map(|e| (e.t, e.kind)).collect::<Vec<_>>()
+    );
+    let mut c = Comparison {
+        worst_event_dt: 0.0,
+        worst_x: 0.0,
+        worst_v: 0.0,
+    };
+    for (m, e) in run.events.iter().zip(&r.events) {
+        let dt = (m.t - e.t).abs();
+        c.worst_event_dt = c.worst_event_dt.max(dt);
+        assert!(
+            dt <= 1e-9,
+            "{name}: {:?} at {} (model) vs {} (reference)",
+            m.kind,
+            m.t,
+            e.t
+        );
+        assert!(
+            (m.dPhi - e.x).abs() <= 1e-9,
+            "{name}: {:?} at {}: dPhi {} vs {}",
+            m.kind,
+            m.t,
+            m.dPhi,
+            e.x
+        );
+        if m.kind == EventKind::Return {
+            assert!(
+                (m.dPhi_dot - e.v).abs() <= 1e-9,
+                "{name}: return at {}: speed {} vs {}",
+                m.t,
+                m.dPhi_dot,
+                e.v
+            );
+        }
+    }
+    assert_eq!(r.samples.len(), times.len());
+    for (o, s) in run.samples[1..].iter().zip(&r.samples) {
+        assert!((o.t - s.t).abs() < 1e-15);
+        let (dx, dv) = ((o.dPhi - s.x).abs(), (o.dPhi_dot - s.v).abs());
+        c.worst_x = c.worst_x.max(dx);
+        c.worst_v = c.worst_v.max(dv);
+        assert!(dx <= 1e-9, "{name} t = {}: dPhi {} vs {}", s.t, o.dPhi, s.x);
+        assert!(dv <= 1e-9, "{name} t = {}: dPhi_dot {} vs {}", s.t, o.dPhi_dot, s.v);
+        assert_eq!(o.state == ToolState::NonActivated, !s.active, "{name} t = {}", s.t);
+    }
+    eprintln!(
+        "{name}: {} events, reference {} steps; worst |dt_event| = {:.2e} s, |d dPhi| = {:.2e} rad, |d dPhi_dot| = {:.2e} rad/s",
+        r.events.len(),
+        r.steps,
+        c.worst_event_dt,
+        c.worst_x,
+        c.worst_v
+    );
+    c
+}
+
+#[test]
+fn figure7_agrees_with_reference() {
+    compare("figure7");
+}
+
+#[test]
+fn figure8a_agrees_with_reference() {
+    compare("figure8a");
+}
+
+#[test]
+fn figure8c_agrees_with_reference() {
+    compare("figure8c");
+}
+
+#[test]
+fn figure9_agrees_with_reference() {
+    compare("figure9");
+}
+
+#[test]
+fn figure8b_agrees_with_reference() {
+    compare("figure8b");
+}
