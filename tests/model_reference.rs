@@ -124,6 +124,15 @@ fn compare(name: &str) -> Comparison {
             m.t,
             e.t
         );
+        // Event location: both roots are refined to the last bits, so they agree far below the
+        // 1e-12 s the model promises.
+        assert!(
+            dt <= 1e-12,
+            "{name}: {:?} at {} vs {} (reference): {dt:.2e} s",
+            m.kind,
+            m.t,
+            e.t
+        );
         assert!(
             (m.dPhi - e.x).abs() <= 1e-9,
             "{name}: {:?} at {}: dPhi {} vs {}",
