@@ -109,6 +109,19 @@ fn compare(name: &str) -> Comparison {
         run.events.iter().map(|e| (e.t, e.kind)).collect::<Vec<_>>(),
         r.events.iter().map(|e| (e.t, e.kind)).collect::<Vec<_>>()
     );
+    // The same events when the model takes the 5 s in one call (its longest intervals).
+    let one_call = common::tool_at(sc.params, &sc.loading, T_END).events().to_vec();
+    assert_eq!(one_call.len(), r.events.len(), "{name}: one call: {one_call:?}");
+    for (m, e) in one_call.iter().zip(&r.events) {
+        assert_eq!(kind_of(m.kind), e.kind, "{name}: one call: {m:?} vs {e:?}");
+        assert!(
+            (m.t - e.t).abs() <= 1e-12,
+            "{name}: one call: {:?} at {} vs {}",
+            m.kind,
+            m.t,
+            e.t
+        );
+    }
     let mut c = Comparison {
         worst_event_dt: 0.0,
         worst_x: 0.0,
