@@ -378,3 +378,76 @@ fn damped_turns_and_decay_rate() {
         "a damped step response never returns"
     );
 }
+
+/// The FMI input model: every input a quadratic in time. Eq (11) then gives a quadratic forcing
+/// F(t) = r_i M_b U_t'' + I_b Phi_t'' + r_i W_b(t) + T_b(t) - T_a = f0 + f1 t + f2 t^2/2, and the
+/// undamped motion from rest is x = q0 + q1 t + q2 t^2/2 - q0 cos w t - (q1/w) sin w t with
+/// k q2 = f2, k q1 = f1, k q0 + M_eq q2 = f0. The top accelerations enter T_e (Eq 11).
+#[test]
+fn quadratic_inputs_follow_the_closed_form() {
+    let p = table2_by_hand();
+    let h = hand(&p);
+    let (phi_dd, u_dd) = (2.0, 0.5); // top angular [rad/s^2] and axial [m/s^2] accelerations
+    let (w0, w1, w2) = (8e4, 3e3, -4e3); // W_b and its first two derivatives at 0
+    let (tb0, tb1, tb2) = (8e3, 500.0, -900.0);
+    let inputs = Inputs {
+        Phi_t: Signal::quadratic(0.0, PI, phi_dd),
+        U_t: Signal::quadratic(0.0, 0.0, u_dd),
+        W_b: Signal::quadratic(w0, w1, w2),
+        T_b: Signal::quadratic(tb0, tb1, tb2),
+    };
+    let f0 = h.r_i * h.M_b * u_dd + h.I_b * phi_dd + h.r_i * w0 + tb0 - h.T_a;
+    let f1 = h.r_i * w1 + tb1;
+    let f2 = h.r_i * w2 + tb2;
+    assert!(f0 > 0.0);
+    let w = h.omega_n;
+    let q2 = f2 / h.k;
+    let q1 = f1 / h.k;
+    let q0 = (f0 - h.M_eq * q2) / h.k;
+    let x = |t: f64| q0 + q1 * t + 0.5 * q2 * t * t - q0 * (w * t).cos() - q1 / w * (w * t).sin();
+    let v = |t: f64| q1 + q2 * t + q0 * w * (w * t).sin() - q1 * (w * t).cos();
+    let mut tool = Tool::new(p, 0.0, inputs).unwrap();
+    let t_turn = bisect(v, 0.1, 0.9 * 2.0 * PI / w);
+    let t_stop = t_turn + 0.1;
+    for i in 1..=300 {
+        let t = t_stop * i as f64 / 300.0;
+        tool.advance_to(t).unwrap();
+        let o = tool.outputs();
+        let scale = x(t_turn);
+        assert!(
+            (o.dPhi - x(t)).abs() <= 1e-12 * scale,
+            "t = {t}: {} vs {}",
+            o.dPhi,
+            x(t)
+        );
+        assert!(
+            (o.dPhi_dot - v(t)).abs() <= 1e-12 * scale * w,
+            "t = {t}: {} vs {}",
+            o.dPhi_dot,
+            v(t)
+        );
+        let te = f0 + f1 * t + 0.5 * f2 * t * t + h.T_a;
+        assert!((o.T_e - te).abs() <= 1e-12 * h.T_a, "Eq (11) at {t}: {} vs {te}", o.T_e);
+        // Rigid and relative kinematics: Phi_b = Phi_t - dPhi, U_b = U_t - alpha dPhi (Eq 1).
+        let phi_t = PI * t + 0.5 * phi_dd * t * t;
+        assert!((o.Phi_b - (phi_t - x(t))).abs() <= 1e-12 * phi_t.max(1.0));
+        assert!((o.U_b - (0.5 * u_dd * t * t - h.alpha * x(t))).abs() <= 1e-12);
+        // Eqs (6), (7): what the top passes down, with x'' = (F - k x)/M_eq (Eq 14).
+        let xdd = (te - h.T_a - h.k * x(t)) / h.M_eq;
+        let t_top = h.I_b * (phi_dd - xdd) + tb0 + tb1 * t + 0.5 * tb2 * t * t;
+        let f_top = h.M_b * (u_dd - h.alpha * xdd) - h.M_b * p.g + w0 + w1 * t + 0.5 * w2 * t * t;
+        assert!(
+            (o.T_top - t_top).abs() <= 1e-11 * h.T_a,
+            "T_top at {t}: {} vs {t_top}",
+            o.T_top
+        );
+        assert!(
+            (o.F_top - f_top).abs() <= 1e-11 * 2e5,
+            "F_top at {t}: {} vs {f_top}",
+            o.F_top
+        );
+    }
+    let ev = tool.events();
+    assert_eq!(common::kinds(ev), [EventKind::Activation, EventKind::Turn], "{ev:?}");
+    assert!((ev[1].t - t_turn).abs() <= 1e-12, "turn at {} vs {t_turn}", ev[1].t);
+}

@@ -79,6 +79,11 @@ fn invariants_of_every_scenario() {
                     o.T_a
                 );
             } else {
+                // Eq (8): activated, the spline couples the torque and the axial force the top
+                // passes down: I_b Phi_b'' + T_b = -r_i (M_b U_b'' - P - K_b dU - D_b dU_dot - M_b g + W_b).
+                let p = paper_params(name);
+                let eq8 = o.T_top + h.r_i * (o.F_top - p.P - p.K_b * o.dU - p.D_b * o.dU_dot);
+                assert!(eq8.abs() <= 1e-10 * h.T_a, "{name} t = {}: Eq (8) residual {eq8}", o.t);
                 let want = match o.dPhi_dot {
                     v if v > 0.0 => ToolState::Compression,
                     v if v < 0.0 => ToolState::Expansion,
