@@ -173,3 +173,25 @@ fn irregular_steps_figure9() {
     }
     same_events("figure9", "irregular", tool.events(), &base.events);
 }
+
+/// The restorable memory continues the run identically: a tool rebuilt from `memory()` at any
+/// instant (inside a compression, an expansion, a rest) reaches the same outputs and counts.
+#[test]
+fn restored_memory_continues_identically() {
+    for name in ["figure7", "figure9"] {
+        let sc = scenario(name).unwrap();
+        for t_cut in [0.3, 0.65, 0.8, 2.61] {
+            let mut a = tool_at(sc.params, &sc.loading, t_cut);
+            let mem = a.memory();
+            let mut b = Tool::restore(sc.params, &mem).unwrap();
+            assert_eq!(b.outputs(), a.outputs(), "{name}: restored at {t_cut}");
+            for k in 1..=20 {
+                let t = t_cut + k as f64 * 0.2;
+                a.advance_to(t).unwrap();
+                b.advance_to(t).unwrap();
+                assert_eq!(a.outputs(), b.outputs(), "{name}: cut at {t_cut}, t = {t}");
+                assert_eq!(a.counts(), b.counts());
+            }
+        }
+    }
+}
