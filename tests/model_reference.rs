@@ -92,8 +92,13 @@ struct Comparison {
 }
 
 fn compare(name: &str) -> Comparison {
-    let p = paper_params(name);
-    let sc = scenario(name).expect("scenario");
+    compare_with(name, paper_params(name))
+}
+
+/// The paper's loading with parameters `p` (a scenario's, or a variant of it).
+fn compare_with(name: &str, p: Params) -> Comparison {
+    let mut sc = scenario(name).expect("scenario");
+    sc.params = p;
     let run = run_stepped(sc.params, &sc.loading, T_END, DT);
     let h = hand(&p);
     let mut r = Reference::new(h, RefLoading::paper(&h));
@@ -208,4 +213,18 @@ fn figure9_agrees_with_reference() {
 #[test]
 fn figure8b_agrees_with_reference() {
     compare("figure8b");
+}
+
+/// Damped variants of Figure 7 (not in the paper; they exercise the damped free response of the
+/// model against the Taylor reference): under-damped (zeta ~ 0.065), near-critical and
+/// over-damped (zeta ~ 1.6).
+#[test]
+fn damped_variants_agree_with_reference() {
+    for d_b in [2e4, 3.07e5, 5e5] {
+        let mut p = paper_params("figure7");
+        p.D_b = d_b;
+        let h = hand(&p);
+        eprintln!("D_b = {d_b}: zeta = {:.3}", h.c / (2.0 * (h.k * h.M_eq).sqrt()));
+        compare_with("figure7", p);
+    }
 }
