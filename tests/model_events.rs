@@ -117,3 +117,61 @@ fn events_located_within_1e12_figure8c() {
 fn events_located_within_1e12_figure9() {
     assert!(check("figure9") >= 40);
 }
+
+/// A step boundary placed exactly on an event, or one ulp either side of it, with the inputs
+/// re-anchored there: no event is lost or doubled, and the rest of the run is unchanged.
+#[test]
+fn step_boundary_on_an_event() {
+    for name in ["figure7", "figure8a", "figure9"] {
+        let sc = scenario(name).unwrap();
+        let all = tool_at(sc.params, &sc.loading, 5.0).events().to_vec();
+        let end = tool_at(sc.params, &sc.loading, 5.0).outputs();
+        for e in all.iter().filter(|e| e.t > 0.0) {
+            for cut in [e.t, e.t.next_down(), e.t.next_up()] {
+                let mut tool = tool_at(sc.params, &sc.loading, cut);
+                if cut == e.t {
+                    // The state sampled at t is the one holding just after t.
+                    let last = all.iter().rfind(|x| x.t == e.t).unwrap();
+                    assert_eq!(
+                        tool.state(),
+                        last.to,
+                        "{name}: state at the instant of {:?} at {}",
+                        e.kind,
+                        e.t
+                    );
+                    assert_eq!(tool.events().len(), all.iter().filter(|x| x.t <= e.t).count());
+                }
+                tool.set_inputs(sc.loading.inputs_at(cut), false).unwrap();
+                let mid = tool.time() + 1e-3;
+                tool.advance_to(mid).unwrap();
+                tool.set_inputs(sc.loading.inputs_at(mid), false).unwrap();
+                tool.advance_to(5.0).unwrap();
+                let got = tool.events();
+                assert_eq!(
+                    common::kinds(got),
+                    common::kinds(&all),
+                    "{name}: boundary at {cut} ({:?} at {}): {got:?}",
+                    e.kind,
+                    e.t
+                );
+                for (a, b) in got.iter().zip(&all) {
+                    assert!(
+                        (a.t - b.t).abs() <= 1e-12,
+                        "{name}: cut {cut}: {:?} at {} vs {}",
+                        a.kind,
+                        a.t,
+                        b.t
+                    );
+                }
+                let o = tool.outputs();
+                assert_eq!(o.state, end.state);
+                assert!(
+                    (o.dPhi - end.dPhi).abs() <= 1e-11,
+                    "{name}: cut {cut}: dPhi(5) {} vs {}",
+                    o.dPhi,
+                    end.dPhi
+                );
+            }
+        }
+    }
+}
