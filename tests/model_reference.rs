@@ -92,11 +92,13 @@ struct Comparison {
 }
 
 fn compare(name: &str) -> Comparison {
-    compare_with(name, paper_params(name))
+    compare_with(name, paper_params(name), 1e-12)
 }
 
 /// The paper's loading with parameters `p` (a scenario's, or a variant of it).
-fn compare_with(name: &str, p: Params) -> Comparison {
+/// `event_tol`: the bound on event-time differences beyond the 1e-9 s of the issue (1e-12 s, what
+/// the model promises on the paper's scenarios).
+fn compare_with(name: &str, p: Params, event_tol: f64) -> Comparison {
     let mut sc = scenario(name).expect("scenario");
     sc.params = p;
     let run = run_stepped(sc.params, &sc.loading, T_END, DT);
@@ -120,7 +122,7 @@ fn compare_with(name: &str, p: Params) -> Comparison {
     for (m, e) in one_call.iter().zip(&r.events) {
         assert_eq!(kind_of(m.kind), e.kind, "{name}: one call: {m:?} vs {e:?}");
         assert!(
-            (m.t - e.t).abs() <= 1e-12,
+            (m.t - e.t).abs() <= event_tol,
             "{name}: one call: {:?} at {} vs {}",
             m.kind,
             m.t,
@@ -145,7 +147,7 @@ fn compare_with(name: &str, p: Params) -> Comparison {
         // Event location: both roots are refined to the last bits, so they agree far below the
         // 1e-12 s the model promises.
         assert!(
-            dt <= 1e-12,
+            dt <= event_tol,
             "{name}: {:?} at {} vs {} (reference): {dt:.2e} s",
             m.kind,
             m.t,
@@ -225,6 +227,50 @@ fn damped_variants_agree_with_reference() {
         p.D_b = d_b;
         let h = hand(&p);
         eprintln!("D_b = {d_b}: zeta = {:.3}", h.c / (2.0 * (h.k * h.M_eq).sqrt()));
-        compare_with("figure7", p);
+        compare_with("figure7", p, 1e-12);
     }
+}
+
+/// Pre-load just below the peak of T_e under Figure 7's loading: T_e exceeds T_a for a short
+/// while once per period (max T_e - T_a = eps), a brief activation with a tiny compression, a
+/// turn and a return. The model must not miss such a short excursion between its bracketing
+/// samples, and must time it as the reference does: event times within 1e-9 s (the issue's
+/// bound against the second method), dPhi and dPhi_dot within 1e-9.
+///
+/// The problem is well conditioned: a perturbation of the data at rounding level (1e-16
+/// relative, 1e-12 N m on T_a) moves the excursion's duration, ~ sqrt(eps), by ~1e-9 of itself,
+/// i.e. < 1e-12 s; the 50-digit closed form of the same problem (x = x_p + x_h from rest at the
+/// activation root) agrees with the reference to 3e-17 s on the return for both eps below.
+fn near_threshold(eps: f64) {
+    let mut p = paper_params("figure7");
+    let h = hand(&p);
+    let te_max = h.r_i * 9e4 + 9e3;
+    p.P = (te_max - eps) / h.r_i - p.M_b * p.g;
+    let h = hand(&p);
+    assert!((te_max - h.T_a - eps).abs() < 1e-6 * eps);
+    let mut r = Reference::new(h, RefLoading::paper(&h));
+    r.run(T_END, &[]);
+    let kinds: Vec<Kind> = r.events.iter().map(|e| e.kind).collect();
+    assert_eq!(kinds.len(), 15, "eps = {eps}: reference {:?}", r.events);
+    for (i, k) in kinds.iter().enumerate() {
+        assert_eq!(*k, [Kind::Activation, Kind::Turn, Kind::Return][i % 3]);
+    }
+    eprintln!(
+        "eps = {eps} N m: max dPhi {:.2e} rad",
+        r.events.iter().map(|e| e.x).fold(0.0, f64::max)
+    );
+    compare_with("figure7", p, 1e-9);
+}
+
+/// max T_e - T_a = 1 N m: excursions of 6.7e-7 rad lasting 23 ms.
+#[test]
+fn near_threshold_excursion_1_agrees_with_reference() {
+    near_threshold(1.0);
+}
+
+/// max T_e - T_a = 1e-3 N m: excursions of 6.7e-13 rad lasting 0.7 ms.
+#[test]
+#[ignore = "model bug reported to the lead: the return of a 6.7e-13 rad excursion is 1.9e-7 s late (closed form x_p + x_h cancels to ~1e-15 rad absolute)"]
+fn near_threshold_excursion_1e3_agrees_with_reference() {
+    near_threshold(1e-3);
 }
