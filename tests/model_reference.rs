@@ -174,6 +174,14 @@ fn compare_with(name: &str, p: Params, event_tol: f64) -> Comparison {
     assert_eq!(r.samples.len(), times.len());
     for (o, s) in run.samples[1..].iter().zip(&r.samples) {
         assert!((o.t - s.t).abs() < 1e-15);
+        // At the instant of a return dPhi_dot jumps: a sample that falls on one (within the
+        // event-time tolerance) may show either side of it.
+        if r.events
+            .iter()
+            .any(|e| e.kind == Kind::Return && (e.t - s.t).abs() <= 1e-9)
+        {
+            continue;
+        }
         let (dx, dv) = ((o.dPhi - s.x).abs(), (o.dPhi_dot - s.v).abs());
         c.worst_x = c.worst_x.max(dx);
         c.worst_v = c.worst_v.max(dv);
@@ -273,4 +281,45 @@ fn near_threshold_excursion_1_agrees_with_reference() {
 #[ignore = "model bug reported to the lead: the return of a 6.7e-13 rad excursion is 1.9e-7 s late (closed form x_p + x_h cancels to ~1e-15 rad absolute)"]
 fn near_threshold_excursion_1e3_agrees_with_reference() {
     near_threshold(1e-3);
+}
+
+/// Resonance: K_b such that omega_n equals the loading's 2 pi (exactly, or detuned), undamped.
+/// A closed-form particular solution is singular there (amplitude ~ 1/(k - M_eq omega^2)); the
+/// Taylor reference does not care. Figure 8a's pre-load keeps the tool activated.
+fn resonant(detune: f64, event_tol: f64) {
+    let mut p = paper_params("figure8a");
+    let h = hand(&p);
+    let w = 2.0 * std::f64::consts::PI * (1.0 + detune);
+    p.K_b = h.M_eq * w * w / (h.alpha * h.r_i);
+    let h = hand(&p);
+    eprintln!(
+        "detune {detune}: omega_n / 2 pi - 1 = {:.3e}",
+        h.omega_n / (2.0 * std::f64::consts::PI) - 1.0
+    );
+    compare_with("figure8a", p, event_tol);
+}
+
+/// Exact resonance and a detuning of 1e-3: events within 1e-12 s.
+#[test]
+fn resonant_variants_agree_with_reference() {
+    for detune in [0.0, 1e-3] {
+        resonant(detune, 1e-12);
+    }
+}
+
+/// Detuned by 1e-5: within the 1e-9 s against the second method.
+#[test]
+fn near_resonant_variant_agrees_with_reference() {
+    resonant(1e-5, 1e-9);
+}
+
+/// Detuned by 1e-6, 1e-9 and 1e-12 (the last just outside the model's resonance switch at
+/// |k - M_eq omega^2| = 1e-12 k): the motion is as regular as at exact resonance, so it must
+/// agree with the reference as well.
+#[test]
+#[ignore = "model bug reported to the lead: near resonance the closed form loses ~3e-17/detune s on events (return speed off by 1.2e-9 at 1e-6; events 2.4e-8 s off at 1e-9, 3.4e-5 s at 1e-12)"]
+fn nearer_resonant_variants_agree_with_reference() {
+    for detune in [1e-6, 1e-9, 1e-12] {
+        resonant(detune, 1e-9);
+    }
 }
