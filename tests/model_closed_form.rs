@@ -217,7 +217,6 @@ fn undamped_tangency_at_full_period_keeps_the_cosine() {
 /// can be located to 1e-12 s like every other event, and the trajectory then stays on the
 /// cosine to 1e-12 of its amplitude.
 #[test]
-#[ignore = "model locates the grazing return on dPhi (double root): bottoms off by ~2e-8 s (reported to the lead)"]
 fn undamped_tangency_located_exactly() {
     let periods = 5;
     let (h, amp, ev) = undamped_run(periods, 200 * periods, 1e-11);

@@ -239,6 +239,8 @@ struct Segment {
     w: f64,
     x0: f64,
     v0: f64,
+    /// The size of the terms the closed form adds up, which sets its absolute rounding error.
+    scale: f64,
     /// x^(n)(tau_s) / n!, computed the first time an evaluation falls within reach.
     taylor: OnceCell<[f64; TAYLOR_TERMS]>,
     reach: f64,
@@ -424,6 +426,13 @@ fn first_root(
         }
         a = b;
         ga = gb;
+    }
+}
+
+impl Segment {
+    /// The absolute rounding error of dPhi from the closed form, with a margin.
+    fn rounding(&self) -> f64 {
+        256.0 * f64::EPSILON * self.scale
     }
 }
 
@@ -670,6 +679,7 @@ impl Tool {
             v0: self.v,
             y0,
             w: w0 + self.free.sigma * y0,
+            scale: p[0].abs() + y0.abs() + (w0 + self.free.sigma * y0).abs() / self.d.omega_n,
             taylor: OnceCell::new(),
             reach: TAYLOR_REACH / self.omega_max,
         }
@@ -772,6 +782,15 @@ impl Tool {
                 Search::Root(tt) => (tt, true, g(tt)),
                 Search::Clear(at) => (tau_end, false, at),
             };
+            if sgn < 0.0 && turn && at[0].abs() <= seg.rounding() {
+                // The expansion ends with dPhi_dot = 0 at dPhi = 0 within rounding (dPhi is at its
+                // minimum there): a grazing return. dPhi has a double root, which only the simple
+                // root of dPhi_dot locates well.
+                tau = stop;
+                self.t = self.t_in + stop;
+                self.return_to_rest(self.t, at[1]);
+                continue;
+            }
             if sgn < 0.0 && at[0] <= 0.0 {
                 // dPhi reaches 0 before the turn: x is monotone here, so one bracket holds the root.
                 let tr = refine(
