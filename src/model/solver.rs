@@ -14,6 +14,8 @@
 //! a pair of roots cannot hide inside a cell, and refined by safeguarded Newton iteration to
 //! rounding level. The trajectory restarts from the event in the new state, inside the interval.
 
+use std::cell::OnceCell;
+
 use super::dynamics::{self, Forcing, MAX_HARMONICS};
 use super::inputs::{Harmonic, Inputs};
 use super::params::{Derived, ParamError, Params};
@@ -230,13 +232,17 @@ const TAYLOR_REACH: f64 = 1e-4;
 /// each much larger than the motion since tau_s), which could fake a sign change of dPhi_dot just
 /// after an event. There the segment uses its Taylor series instead, built from the exact
 /// derivatives at tau_s by Eq (9) differentiated: x^(n+2) = (F^(n) - c x^(n+1) - k x^(n)) / M_eq.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 struct Segment {
     tau_s: f64,
     y0: f64,
     w: f64,
-    /// x^(n)(tau_s) / n!.
-    taylor: [f64; TAYLOR_TERMS],
+    x0: f64,
+    v0: f64,
+    /// The size of the terms the closed form adds up, which sets its absolute rounding error.
+    scale: f64,
+    /// x^(n)(tau_s) / n!, computed the first time an evaluation falls within reach.
+    taylor: OnceCell<[f64; TAYLOR_TERMS]>,
     reach: f64,
 }
 
@@ -420,6 +426,13 @@ fn first_root(
         }
         a = b;
         ga = gb;
+    }
+}
+
+impl Segment {
+    /// The absolute rounding error of dPhi from the closed form, with a margin.
+    fn rounding(&self) -> f64 {
+        256.0 * f64::EPSILON * self.scale
     }
 }
 
@@ -631,7 +644,7 @@ impl Tool {
         let s = tau - seg.tau_s;
         if s < seg.reach {
             // Horner for x and its first three derivatives from the scaled Taylor coefficients.
-            let c = &seg.taylor;
+            let c = seg.taylor.get_or_init(|| self.taylor(seg));
             let mut out = [0.0; 4];
             for (order, o) in out.iter_mut().enumerate() {
                 let mut acc = 0.0;
@@ -660,11 +673,25 @@ impl Tool {
         let p = self.part.eval(tau);
         let y0 = self.x - p[0];
         let w0 = self.v - p[1];
+        Segment {
+            tau_s: tau,
+            x0: self.x,
+            v0: self.v,
+            y0,
+            w: w0 + self.free.sigma * y0,
+            scale: p[0].abs() + y0.abs() + (w0 + self.free.sigma * y0).abs() / self.d.omega_n,
+            taylor: OnceCell::new(),
+            reach: TAYLOR_REACH / self.omega_max,
+        }
+    }
+
+    /// x^(n)(tau_s) / n! for a segment: x^(n+2) = (F^(n) - c x^(n+1) - k x^(n)) / M_eq.
+    fn taylor(&self, seg: &Segment) -> [f64; TAYLOR_TERMS] {
         let (m, c, k) = (self.d.M_eq, self.d.c, self.d.k);
-        let f = self.forcing.derivatives::<TAYLOR_TERMS>(tau);
+        let f = self.forcing.derivatives::<TAYLOR_TERMS>(seg.tau_s);
         let mut d = [0.0; TAYLOR_TERMS];
-        d[0] = self.x;
-        d[1] = self.v;
+        d[0] = seg.x0;
+        d[1] = seg.v0;
         for n in 0..TAYLOR_TERMS - 2 {
             d[n + 2] = (f[n] - c * d[n + 1] - k * d[n]) / m;
         }
@@ -675,13 +702,7 @@ impl Tool {
             }
             *dn /= fact;
         }
-        Segment {
-            tau_s: tau,
-            y0,
-            w: w0 + self.free.sigma * y0,
-            taylor: d,
-            reach: TAYLOR_REACH / self.omega_max,
-        }
+        d
     }
 
     /// Advances the tool by h: [`Tool::advance_to`] `(t + h)`.
@@ -761,6 +782,15 @@ impl Tool {
                 Search::Root(tt) => (tt, true, g(tt)),
                 Search::Clear(at) => (tau_end, false, at),
             };
+            if sgn < 0.0 && turn && at[0].abs() <= seg.rounding() {
+                // The expansion ends with dPhi_dot = 0 at dPhi = 0 within rounding (dPhi is at its
+                // minimum there): a grazing return. dPhi has a double root, which only the simple
+                // root of dPhi_dot locates well.
+                tau = stop;
+                self.t = self.t_in + stop;
+                self.return_to_rest(self.t, at[1]);
+                continue;
+            }
             if sgn < 0.0 && at[0] <= 0.0 {
                 // dPhi reaches 0 before the turn: x is monotone here, so one bracket holds the root.
                 let tr = refine(
