@@ -1,10 +1,10 @@
 //! The packaged FMU through a real importer (the `fmi` crate unzips it, parses the XML and loads
 //! binaries/linux64/ASST.so), against the model library driven by the same inputs.
 
-mod common;
+mod fmu_host;
 
 use asst::model::{Inputs, Loading, Signal, Tool, scenario};
-use common::*;
+use fmu_host::*;
 
 const DT: f64 = 1e-3;
 

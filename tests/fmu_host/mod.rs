@@ -39,21 +39,25 @@ pub fn package(dir: &Path) -> PathBuf {
 
 /// A packaged and imported FMU: the unzipped archive, the parsed XML and the loaded library.
 pub struct Fmu {
-    pub _dir: tempfile::TempDir,
     pub import: Fmi2Import,
     pub binding: b::Fmi2Binding,
 }
 
+/// The archive, packaged once per test binary (under cargo's CARGO_TARGET_TMPDIR).
+pub fn packaged() -> &'static Path {
+    static FMU: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    FMU.get_or_init(|| {
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fmu-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        package(&dir)
+    })
+}
+
 pub fn load() -> Fmu {
-    let dir = tempfile::tempdir().unwrap();
-    let path = package(dir.path());
-    let import: Fmi2Import = fmi::import::from_path(&path).expect("import the FMU with the fmi crate");
+    let path = packaged();
+    let import: Fmi2Import = fmi::import::from_path(path).expect("import the FMU with the fmi crate");
     let binding = import.binding("ASST").expect("load binaries/linux64/ASST.so");
-    Fmu {
-        _dir: dir,
-        import,
-        binding,
-    }
+    Fmu { import, binding }
 }
 
 /// The value reference of a variable of the table.
