@@ -3,23 +3,27 @@
 //! present, else a minimal index.html).
 //!
 //! ```text
-//! cargo build --release --lib && cargo run --release --bin package-fmu
+//! cargo run --release --bin package-fmu        # builds target/release/libasst.so first
 //! cargo run --release --bin package-fmu -- --binary PATH/libasst.so --out fmu/ASST.fmu
 //! ```
 //!
-//! The binary must be built from the same sources: it has to contain the GUID of the XML.
+//! Without `--binary` it runs `cargo build --release --lib` first (cargo does not rebuild the
+//! cdylib for `cargo run --bin`). The binary must be built from the same sources: it has to
+//! contain the GUID of the XML.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 
 const USAGE: &str = "usage: package-fmu [--binary PATH] [--out PATH] [--doc DIR]
-  --binary PATH  the cdylib to ship as binaries/linux64/ASST.so (default target/release/libasst.so)
+  --binary PATH  the cdylib to ship as binaries/linux64/ASST.so (default: build
+                 target/release/libasst.so with `cargo build --release --lib` and ship it)
   --out PATH     the archive to write (default fmu/ASST.fmu)
   --doc DIR      the documentation directory (default fmu/documentation if it holds index.html)";
 
 struct Args {
     binary: PathBuf,
+    build: bool,
     out: PathBuf,
     doc: Option<PathBuf>,
 }
@@ -28,6 +32,7 @@ fn parse() -> Result<Args, String> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let mut args = Args {
         binary: root.join("target/release/libasst.so"),
+        build: true,
         out: root.join("fmu/ASST.fmu"),
         doc: Some(root.join("fmu/documentation")).filter(|d| d.join("index.html").is_file()),
     };
@@ -35,7 +40,10 @@ fn parse() -> Result<Args, String> {
     while let Some(a) = it.next() {
         let mut value = || it.next().ok_or_else(|| format!("{a} needs a value\n{USAGE}"));
         match a.as_str() {
-            "--binary" => args.binary = PathBuf::from(value()?),
+            "--binary" => {
+                args.binary = PathBuf::from(value()?);
+                args.build = false;
+            }
             "--out" => args.out = PathBuf::from(value()?),
             "--doc" => args.doc = Some(PathBuf::from(value()?)),
             "-h" | "--help" => return Err(USAGE.to_string()),
@@ -83,7 +91,26 @@ fn contains(haystack: &[u8], needle: &[u8]) -> bool {
     haystack.windows(needle.len()).any(|w| w == needle)
 }
 
+/// `cargo build --release --lib` in this crate, so that the default binary is current.
+fn build_release() -> Result<(), String> {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.toml");
+    let status = std::process::Command::new(cargo)
+        .args(["build", "--release", "--lib", "--manifest-path"])
+        .arg(&manifest)
+        .status()
+        .map_err(|e| format!("cannot run cargo: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("cargo build --release --lib failed ({status})"))
+    }
+}
+
 fn run(args: &Args) -> Result<(), String> {
+    if args.build {
+        build_release()?;
+    }
     let so = std::fs::read(&args.binary).map_err(|e| format!("cannot read {}: {e}", args.binary.display()))?;
     let guid = asst::tool_fmu::GUID;
     if !contains(&so, guid.as_bytes()) {
