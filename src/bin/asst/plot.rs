@@ -10,17 +10,18 @@
 use std::ops::Range;
 use std::sync::Once;
 
-use asst::model::{EventKind, Outputs, ToolState};
+use asst::model::{EventKind, Loading, Outputs, ToolState};
 use asst::run::RunResult;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{FontStyle, register_font};
 
 const FONT: &[u8] = include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/fonts/DejaVuSans.ttf"));
 const FAMILY: &str = "sans-serif";
 
 const WIDTH: u32 = 1800;
-const HEIGHT: u32 = 1060;
+const HEIGHT: u32 = 1080;
 
 /// Top (red, dashed, as the paper's red dotted lines) and bottom (blue) motion.
 const TOP: RGBColor = RGBColor(220, 30, 30);
@@ -64,8 +65,9 @@ fn font_once() {
     });
 }
 
-/// A range around the values with a margin, never empty.
-fn span(values: impl Iterator<Item = f64>) -> Range<f64> {
+/// A range around the values with margins (fractions of the data range below and above), never
+/// empty.
+fn span_pad(values: impl Iterator<Item = f64>, below: f64, above: f64) -> Range<f64> {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in values.filter(|v| v.is_finite()) {
         lo = lo.min(v);
@@ -74,12 +76,24 @@ fn span(values: impl Iterator<Item = f64>) -> Range<f64> {
     if !(lo.is_finite() && hi.is_finite()) {
         return -1.0..1.0;
     }
-    let pad = if hi > lo {
-        0.06 * (hi - lo)
+    let range = if hi > lo { hi - lo } else { lo.abs().max(1e-9) };
+    (lo - below * range)..(hi + above * range)
+}
+
+fn span(values: impl Iterator<Item = f64>) -> Range<f64> {
+    span_pad(values, 0.06, 0.06)
+}
+
+/// A tick label with as many decimals as the tick spacing (about a tenth of the axis range)
+/// needs, and no "-0".
+fn tick(v: f64, range: f64) -> String {
+    let decimals = (-(range / 10.0).log10().floor()).clamp(0.0, 9.0) as usize;
+    let v = if v.abs() < 0.5 * 10f64.powi(-(decimals as i32)) {
+        0.0
     } else {
-        0.5 * lo.abs().max(1e-9)
+        v
     };
-    (lo - pad)..(hi + pad)
+    format!("{v:.decimals$}")
 }
 
 /// Runs of equal state: (state, first row, one past the last row).
@@ -99,6 +113,26 @@ struct Line<'a> {
     color: RGBColor,
     dashed: bool,
     y: Box<dyn Fn(&Outputs) -> f64 + 'a>,
+    /// Points at event times (t, value before, value after), merged into the rows so that a jump
+    /// (the plastic stop of a return) is drawn where it happens and as a jump.
+    at_events: Vec<(f64, f64, f64)>,
+}
+
+/// The line through the rows and the event points, in time order, cut at the jumps.
+fn merged(rows: &[Outputs], l: &Line<'_>) -> Vec<Vec<(f64, f64)>> {
+    let mut pieces = vec![];
+    let mut pts = Vec::with_capacity(rows.len());
+    let mut ev = l.at_events.iter().peekable();
+    for o in rows {
+        while let Some(&(t, before, after)) = ev.next_if(|e| e.0 <= o.t) {
+            pts.push((t, before));
+            pieces.push(std::mem::take(&mut pts));
+            pts.push((t, after));
+        }
+        pts.push((o.t, (l.y)(o)));
+    }
+    pieces.push(pts);
+    pieces
 }
 
 /// A time history with state shading.
@@ -111,7 +145,8 @@ fn history(
 ) -> Res<()> {
     let t0 = rows.first().map_or(0.0, |o| o.t);
     let t1 = rows.last().map_or(1.0, |o| o.t).max(t0 + 1e-9);
-    let yr = span(lines.iter().flat_map(|l| rows.iter().map(|o| (l.y)(o))));
+    // Headroom above the data for the legend and the state letters.
+    let yr = span_pad(lines.iter().flat_map(|l| rows.iter().map(|o| (l.y)(o))), 0.05, 0.32);
     let mut chart = ChartBuilder::on(area)
         .caption(title, (FAMILY, 22))
         .margin(8)
@@ -122,31 +157,54 @@ fn history(
         .configure_mesh()
         .x_desc("time t [s]")
         .y_desc(y_desc)
+        .x_label_formatter(&|v| tick(*v, t1 - t0))
+        .y_label_formatter(&|v| tick(*v, yr.end - yr.start))
         .label_style((FAMILY, 15))
         .axis_desc_style((FAMILY, 17))
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
     let run_list = runs(rows);
+    let band = |a: usize, b: usize| (rows[a].t, if b < rows.len() { rows[b].t } else { t1 });
     chart.draw_series(run_list.iter().map(|&(s, a, b)| {
-        let ta = rows[a].t;
-        let tb = if b < rows.len() { rows[b].t } else { t1 };
+        let (ta, tb) = band(a, b);
         Rectangle::new([(ta, yr.start), (tb, yr.end)], shade(s).filled())
     }))?;
+    // The paper's section letters C, E, R, at the top of each band wide enough for one.
+    let letter_y = yr.end - 0.04 * (yr.end - yr.start);
+    let style = TextStyle::from((FAMILY, 14).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
+    let letters: Vec<_> = run_list
+        .iter()
+        .filter_map(|&(s, a, b)| {
+            let (ta, tb) = band(a, b);
+            let px = chart.backend_coord(&(tb, 0.0)).0 - chart.backend_coord(&(ta, 0.0)).0;
+            (px >= 11).then(|| Text::new(letter(s), (0.5 * (ta + tb), letter_y), style.clone()))
+        })
+        .collect();
+    chart.draw_series(letters)?;
+    // One pixel in time units, for the jumps: plotters draws steep lines of width 2 only in part,
+    // so a jump is a filled rectangle two pixels wide.
+    let px = (t1 - t0) / f64::from(chart.plotting_area().dim_in_pixel().0.max(1));
     for l in lines {
-        let pts: Vec<(f64, f64)> = rows.iter().map(|o| (o.t, (l.y)(o))).collect();
         let style = l.color.stroke_width(2);
         let color = l.color;
-        if l.dashed {
-            chart
-                .draw_series(DashedLineSeries::new(pts, 7, 5, style))?
-                .label(l.label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 12, y)], color.stroke_width(2)));
-        } else {
-            chart
-                .draw_series(LineSeries::new(pts, style))?
-                .label(l.label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(2)));
+        for (k, pts) in merged(rows, l).into_iter().enumerate() {
+            let series = if l.dashed {
+                chart.draw_series(DashedLineSeries::new(pts, 7, 5, style))?
+            } else {
+                chart.draw_series(LineSeries::new(pts, style))?
+            };
+            if k == 0 {
+                let len = if l.dashed { 12 } else { 24 };
+                series
+                    .label(l.label)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + len, y)], color.stroke_width(2)));
+            }
         }
+        chart.draw_series(
+            l.at_events
+                .iter()
+                .map(|&(t, a, b)| Rectangle::new([(t - px, a), (t + px, b)], color.filled())),
+        )?;
     }
     chart
         .configure_series_labels()
@@ -216,6 +274,8 @@ fn portrait(
         .configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
+        .x_label_formatter(&|v| tick(*v, xr.end - xr.start))
+        .y_label_formatter(&|v| tick(*v, vr.end - vr.start))
         .label_style((FAMILY, 15))
         .axis_desc_style((FAMILY, 17))
         .light_line_style(WHITE.mix(0.0))
@@ -226,78 +286,29 @@ fn portrait(
         BLACK.mix(0.4).stroke_width(1),
     ))?;
     let (pieces, jumps) = pieces(result, scale);
-    let mut labelled = [false; 4];
     for (st, pts) in pieces {
         let color = strong(st);
-        let k = st.code() as usize;
-        let series = if st == ToolState::NonActivated {
+        if st == ToolState::NonActivated {
             // At rest the tool sits at the origin (Eq 15).
-            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 6, color.filled())))?
+            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 6, color.filled())))?;
         } else {
-            chart.draw_series(LineSeries::new(pts, color.stroke_width(2)))?
-        };
-        if !labelled[k] {
-            labelled[k] = true;
-            let label = if st == ToolState::NonActivated {
-                "R non-activated (origin)".to_string()
-            } else {
-                format!("{} {}", letter(st), st.name())
-            };
-            series.label(label).legend(move |(x, y)| {
-                if st == ToolState::NonActivated {
-                    Circle::new((x + 12, y), 5, color.filled()).into_dyn()
-                } else {
-                    PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3)).into_dyn()
-                }
-            });
+            chart.draw_series(LineSeries::new(pts, color.stroke_width(2)))?;
         }
     }
-    if !jumps.is_empty() {
-        let grey = BLACK.mix(0.6).stroke_width(1);
-        for (i, (a, b)) in jumps.into_iter().enumerate() {
-            let s = chart.draw_series(DashedLineSeries::new(vec![a, b], 4, 4, grey))?;
-            if i == 0 {
-                s.label("plastic stop (velocity jump)")
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], grey));
-            }
-        }
+    let grey = BLACK.mix(0.6).stroke_width(1);
+    for (a, b) in jumps {
+        chart.draw_series(DashedLineSeries::new(vec![a, b], 4, 4, grey))?;
     }
-    let kinds = [
-        (EventKind::Activation, "a activation"),
-        (EventKind::Turn, "t turn (transient eq.)"),
-        (EventKind::Return, "r return"),
-        (EventKind::Reactivation, "re-activation"),
-    ];
-    for (kind, label) in kinds {
-        let pts: Vec<(f64, f64)> = result
-            .events
-            .iter()
-            .filter(|e| e.kind == kind)
-            .map(|e| (scale * e.dPhi, scale * e.dPhi_dot))
-            .collect();
-        if pts.is_empty() {
-            continue;
-        }
-        let series = match kind {
-            EventKind::Turn => chart.draw_series(pts.iter().map(|&p| Circle::new(p, 5, BLACK.stroke_width(2))))?,
+    for e in &result.events {
+        let p = (scale * e.dPhi, scale * e.dPhi_dot);
+        match e.kind {
+            EventKind::Turn => chart.draw_series([Circle::new(p, 5, BLACK.stroke_width(2))])?,
+            EventKind::Return => chart.draw_series([Cross::new(p, 6, BLACK.stroke_width(2))])?,
             EventKind::Activation | EventKind::Reactivation => {
-                chart.draw_series(pts.iter().map(|&p| TriangleMarker::new(p, 7, BLACK.filled())))?
+                chart.draw_series([TriangleMarker::new(p, 7, BLACK.filled())])?
             }
-            EventKind::Return => chart.draw_series(pts.iter().map(|&p| Cross::new(p, 6, BLACK.stroke_width(2))))?,
         };
-        series.label(label).legend(move |(x, y)| match kind {
-            EventKind::Turn => Circle::new((x + 10, y), 5, BLACK.stroke_width(2)).into_dyn(),
-            EventKind::Return => Cross::new((x + 10, y), 6, BLACK.stroke_width(2)).into_dyn(),
-            _ => TriangleMarker::new((x + 10, y), 7, BLACK.filled()).into_dyn(),
-        });
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font((FAMILY, 15))
-        .draw()?;
     Ok(())
 }
 
@@ -309,7 +320,7 @@ pub fn figure_png(result: &RunResult) -> Res<Vec<u8>> {
     let mut enc = png::Encoder::new(&mut png_bytes, WIDTH, HEIGHT);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
-    enc.set_compression(png::Compression::Best);
+    enc.set_compression(png::Compression::Default);
     enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
     let mut w = enc.write_header()?;
     w.write_image_data(&rgb)?;
@@ -326,44 +337,83 @@ fn draw(rgb: &mut [u8], result: &RunResult) -> Res<()> {
 
     let root = BitMapBackend::with_buffer(rgb, (WIDTH, HEIGHT)).into_drawing_area();
     root.fill(&WHITE)?;
-    let (head, body) = root.split_vertically(74);
+    let (head, body) = root.split_vertically(122);
     let p = &s.params;
     let l = &s.loading;
-    head.draw_text(
-        &format!("ASST, scenario {}: {}", s.name, s.description),
-        &(FAMILY, 26).into_text_style(&head),
-        (14, 8),
-    )?;
+    let big = (FAMILY, 26).into_text_style(&head);
+    let small = (FAMILY, 15).into_text_style(&head);
+    head.draw_text(&format!("ASST, scenario {}: {}", s.name, s.description), &big, (14, 6))?;
     head.draw_text(
         &format!(
-            "M_b = {} kg, I_b = {} kg m², K_b = {:e} N/m, D_b = {} N s/m, θ = {:.4} rad, P = {:e} N, r_s = {} m, μ = {};  \
-             Φ_t = {:.6} t, W_b = {:e} + {:e} sin({:.4} t) N, T_b = {:e} + {:e} sin({:.4} t) N m",
-            p.M_b, p.I_b, p.K_b, p.D_b, p.theta, p.P, p.r_s, p.mu, l.Omega_t, l.W_0, l.W_1, l.omega, l.T_0, l.T_1, l.omega
+            "M_b = {} kg, I_b = {} kg m², K_b = {:e} N/m, D_b = {} N s/m, θ = {:.4} rad, P = {:e} N, r_s = {} m, μ = {}, \
+             g = {} m/s²;   Φ_t = {:.6} t rad, U_t = {} t m, W_b = {:e} + {:e} sin({:.4} t) N, \
+             T_b = {:e} + {:e} sin({:.4} t) N m",
+            p.M_b, p.I_b, p.K_b, p.D_b, p.theta, p.P, p.r_s, p.mu, p.g, l.Omega_t, l.V_t, l.W_0, l.W_1, l.omega, l.T_0,
+            l.T_1, l.omega
         ),
-        &(FAMILY, 15).into_text_style(&head),
+        &small,
         (14, 42),
     )?;
-    // The state key of the shading, at the right of the second line.
-    let mut x = WIDTH as i32 - 640;
-    head.draw_text("shading:", &(FAMILY, 15).into_text_style(&head), (x, 8))?;
-    x += 70;
+    // The keys: state shading of the time histories, colours and marks of the phase portraits.
+    let y = 72;
+    let mut x = 14;
+    let text = |x: &mut i32, t: &str| -> Res<()> {
+        head.draw_text(t, &small, (*x, y))?;
+        *x += head.estimate_text_size(t, &small)?.0 as i32 + 16;
+        Ok(())
+    };
+    text(&mut x, "time histories shaded by state:")?;
     for st in [
         ToolState::Compression,
-        ToolState::TransientEquilibrium,
         ToolState::Expansion,
         ToolState::NonActivated,
+        ToolState::TransientEquilibrium,
     ] {
-        head.draw(&Rectangle::new([(x, 6), (x + 22, 24)], shade(st).filled()))?;
-        head.draw(&Rectangle::new([(x, 6), (x + 22, 24)], BLACK.mix(0.5)))?;
-        let text = match st {
-            ToolState::NonActivated => "R non-activated",
-            ToolState::Compression => "C compression",
-            ToolState::TransientEquilibrium => "TE",
-            ToolState::Expansion => "E expansion",
+        head.draw(&Rectangle::new([(x, y - 2), (x + 22, y + 16)], shade(st).filled()))?;
+        head.draw(&Rectangle::new([(x, y - 2), (x + 22, y + 16)], BLACK.mix(0.5)))?;
+        x += 28;
+        let name = if st == ToolState::TransientEquilibrium {
+            "lasting transient eq."
+        } else {
+            st.name()
         };
-        head.draw_text(text, &(FAMILY, 15).into_text_style(&head), (x + 28, 8))?;
-        x += 28 + 9 * text.len() as i32 + 18;
+        text(&mut x, &format!("{} {}", letter(st), name))?;
     }
+    let y = y + 24;
+    let mut x = 14;
+    let text = |x: &mut i32, t: &str| -> Res<()> {
+        head.draw_text(t, &small, (*x, y))?;
+        *x += head.estimate_text_size(t, &small)?.0 as i32 + 16;
+        Ok(())
+    };
+    text(&mut x, "phase portraits:")?;
+    let yc = y + 8;
+    for st in [ToolState::Compression, ToolState::Expansion] {
+        head.draw(&PathElement::new(
+            vec![(x, yc), (x + 24, yc)],
+            strong(st).stroke_width(3),
+        ))?;
+        x += 30;
+        text(&mut x, &format!("{} {}", letter(st), st.name()))?;
+    }
+    head.draw(&Circle::new((x + 6, yc), 6, strong(ToolState::NonActivated).filled()))?;
+    x += 18;
+    text(&mut x, "R at rest (origin)")?;
+    head.draw(&TriangleMarker::new((x + 6, yc), 7, BLACK.filled()))?;
+    x += 18;
+    text(&mut x, "activation")?;
+    head.draw(&Circle::new((x + 6, yc), 5, BLACK.stroke_width(2)))?;
+    x += 18;
+    text(&mut x, "turn (transient eq.)")?;
+    head.draw(&Cross::new((x + 6, yc), 6, BLACK.stroke_width(2)))?;
+    x += 18;
+    text(&mut x, "return")?;
+    head.draw(&PathElement::new(
+        vec![(x, yc), (x + 24, yc)],
+        BLACK.mix(0.6).stroke_width(1),
+    ))?;
+    x += 30;
+    text(&mut x, "plastic stop (jump)")?;
 
     let panels = body.split_evenly((2, 3));
     history(
@@ -377,12 +427,14 @@ fn draw(rgb: &mut [u8], result: &RunResult) -> Res<()> {
                 color: TOP,
                 dashed: true,
                 y: Box::new(|o| o.U_t),
+                at_events: vec![],
             },
             Line {
                 label: "U_b bottom",
                 color: BOTTOM,
                 dashed: false,
                 y: Box::new(|o| o.U_b),
+                at_events: vec![],
             },
         ],
     )?;
@@ -397,18 +449,21 @@ fn draw(rgb: &mut [u8], result: &RunResult) -> Res<()> {
                 color: BLACK,
                 dashed: false,
                 y: Box::new(move |o| o.T_e / r_i * 1e-3),
+                at_events: vec![],
             },
             Line {
                 label: "F_i = T_i/r_i",
                 color: BOTTOM,
                 dashed: false,
                 y: Box::new(move |o| o.T_i / r_i * 1e-3),
+                at_events: vec![],
             },
             Line {
                 label: "F_a = P + M_b g",
                 color: TOP,
                 dashed: true,
                 y: Box::new(move |o| o.T_a / r_i * 1e-3),
+                at_events: vec![],
             },
         ],
     )?;
@@ -433,12 +488,22 @@ fn draw(rgb: &mut [u8], result: &RunResult) -> Res<()> {
                 color: TOP,
                 dashed: true,
                 y: Box::new(|o| o.omega_b + o.dPhi_dot),
+                at_events: vec![],
             },
             Line {
                 label: "ω_b bottom",
                 color: BOTTOM,
                 dashed: false,
                 y: Box::new(|o| o.omega_b),
+                at_events: result
+                    .events
+                    .iter()
+                    .filter(|e| e.kind == EventKind::Return)
+                    .map(|e| {
+                        let omega_t = s.loading.inputs_at(e.t).Phi_t.eval(0.0)[1];
+                        (e.t, omega_t - e.dPhi_dot, omega_t)
+                    })
+                    .collect(),
             },
         ],
     )?;
@@ -453,18 +518,21 @@ fn draw(rgb: &mut [u8], result: &RunResult) -> Res<()> {
                 color: BLACK,
                 dashed: false,
                 y: Box::new(|o| o.T_e * 1e-3),
+                at_events: vec![],
             },
             Line {
                 label: "T_i internal",
                 color: BOTTOM,
                 dashed: false,
                 y: Box::new(|o| o.T_i * 1e-3),
+                at_events: vec![],
             },
             Line {
                 label: "T_a activation",
                 color: TOP,
                 dashed: true,
                 y: Box::new(|o| o.T_a * 1e-3),
+                at_events: vec![],
             },
         ],
     )?;
