@@ -14,6 +14,8 @@
 //! a pair of roots cannot hide inside a cell, and refined by safeguarded Newton iteration to
 //! rounding level. The trajectory restarts from the event in the new state, inside the interval.
 
+use std::cell::OnceCell;
+
 use super::dynamics::{self, Forcing, MAX_HARMONICS};
 use super::inputs::{Harmonic, Inputs};
 use super::params::{Derived, ParamError, Params};
@@ -60,11 +62,27 @@ struct Particular {
     q: [f64; 3],
     /// Non-resonant terms A cos + B sin, or (resonance, c = 0 and omega = omega_n) tau (A cos + B sin).
     terms: [(Harmonic, bool); MAX_HARMONICS],
+    /// The frequency response used for each term, by frequency.
+    gains: [(f64, Gain); MAX_HARMONICS],
     n: usize,
 }
 
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Gain {
+    Regular { re: f64, im: f64 },
+    Resonant { inv_2mw: f64 },
+}
+
+impl Default for Gain {
+    fn default() -> Self {
+        Gain::Regular { re: 0.0, im: 0.0 }
+    }
+}
+
 impl Particular {
-    fn new(d: &Derived, f: &Forcing) -> Self {
+    /// The particular solution for `f`. The frequency responses of `previous` are reused for the
+    /// harmonics whose frequency has not changed, which is every step of a steady loading.
+    fn new(d: &Derived, f: &Forcing, previous: &Particular) -> Self {
         let (m, c, k) = (d.M_eq, d.c, d.k);
         let [f0, f1, f2] = f.poly;
         let q2 = f2 / k;
@@ -74,34 +92,54 @@ impl Particular {
             q: [q0, q1, q2],
             ..Default::default()
         };
-        for h in f.harmonics() {
+        for (i, h) in f.harmonics().iter().enumerate() {
             let w = h.omega;
-            let kk = k - m * w * w;
-            let cc = c * w;
-            let det = kk * kk + cc * cc;
-            p.terms[p.n] = if det > (1e-12 * k) * (1e-12 * k) {
-                (
+            let gain = match previous.gains.get(i) {
+                Some(&(omega, g)) if i < previous.n && omega == w => g,
+                _ => Self::gain(d, w),
+            };
+            p.gains[i] = (w, gain);
+            p.terms[i] = match gain {
+                // A cos + B sin with (k - m w^2) A + c w B = a and (k - m w^2) B - c w A = b.
+                Gain::Regular { re, im } => (
                     Harmonic {
                         omega: w,
-                        a: (kk * h.a - cc * h.b) / det,
-                        b: (kk * h.b + cc * h.a) / det,
+                        a: re * h.a - im * h.b,
+                        b: re * h.b + im * h.a,
                     },
                     false,
-                )
-            } else {
-                // Undamped resonance: x_p = tau (A cos + B sin) with 2 m omega (B cos - A sin) = a cos + b sin.
-                (
+                ),
+                // Undamped resonance: x_p = tau (A cos + B sin) with 2 m w (B cos - A sin) = a cos + b sin.
+                Gain::Resonant { inv_2mw } => (
                     Harmonic {
                         omega: w,
-                        a: -h.b / (2.0 * m * w),
-                        b: h.a / (2.0 * m * w),
+                        a: -h.b * inv_2mw,
+                        b: h.a * inv_2mw,
                     },
                     true,
-                )
+                ),
             };
             p.n += 1;
         }
         p
+    }
+
+    /// The oscillator's response to a harmonic of frequency w: 1 / (k - m w^2 + i c w).
+    fn gain(d: &Derived, w: f64) -> Gain {
+        let (m, c, k) = (d.M_eq, d.c, d.k);
+        let kk = k - m * w * w;
+        let cc = c * w;
+        let det = kk * kk + cc * cc;
+        if det > (1e-12 * k) * (1e-12 * k) {
+            Gain::Regular {
+                re: kk / det,
+                im: cc / det,
+            }
+        } else {
+            Gain::Resonant {
+                inv_2mw: 1.0 / (2.0 * m * w),
+            }
+        }
     }
 
     /// x_p, x_p', x_p'', x_p''' at tau.
@@ -152,10 +190,20 @@ impl Free {
     #[inline]
     fn basis(&self, s: f64) -> (f64, f64) {
         if self.lambda > 0.0 {
-            let e = (-self.sigma * s).exp();
+            let e = if self.sigma == 0.0 {
+                1.0
+            } else {
+                (-self.sigma * s).exp()
+            };
             let (sn, cs) = (self.root * s).sin_cos();
             (e * cs, e * sn / self.root)
         } else if self.lambda < 0.0 {
+            let bs = self.root * s;
+            if bs.abs() < 1.0 {
+                // Near critical damping: sinh keeps its digits where the exponentials would cancel.
+                let e = (-self.sigma * s).exp();
+                return (e * bs.cosh(), e * bs.sinh() / self.root);
+            }
             let p = ((self.root - self.sigma) * s).exp();
             let q = (-(self.root + self.sigma) * s).exp();
             (0.5 * (p + q), 0.5 * (p - q) / self.root)
@@ -184,13 +232,15 @@ const TAYLOR_REACH: f64 = 1e-4;
 /// each much larger than the motion since tau_s), which could fake a sign change of dPhi_dot just
 /// after an event. There the segment uses its Taylor series instead, built from the exact
 /// derivatives at tau_s by Eq (9) differentiated: x^(n+2) = (F^(n) - c x^(n+1) - k x^(n)) / M_eq.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 struct Segment {
     tau_s: f64,
     y0: f64,
     w: f64,
-    /// x^(n)(tau_s) / n!.
-    taylor: [f64; TAYLOR_TERMS],
+    x0: f64,
+    v0: f64,
+    /// x^(n)(tau_s) / n!, computed the first time an evaluation falls within reach.
+    taylor: OnceCell<[f64; TAYLOR_TERMS]>,
     reach: f64,
 }
 
@@ -324,49 +374,57 @@ fn refine(f: impl Fn(f64) -> (f64, f64), mut lo: f64, mut hi: f64) -> f64 {
     hi
 }
 
-/// The first tau in (lo, hi] where g reaches <= 0, given g > 0 just after lo; `g` gives g, g', g''.
-/// Cells of length `cell`: a sign change at their ends is a root, and so is a minimum inside a cell
-/// (g' from - to +) where g <= 0, which catches a pair of close roots between two samples.
-fn first_root(g: impl Fn(f64) -> [f64; 3], lo: f64, hi: f64, cell: f64) -> Option<f64> {
+/// What a root search found.
+enum Search {
+    /// The first root.
+    Root(f64),
+    /// No root up to `hi`; the values of `g` there, to continue from.
+    Clear([f64; 4]),
+}
+
+/// The first tau in (lo, hi] where sgn g[idx] reaches <= 0, given it is > 0 just after lo. `g`
+/// gives a function and its derivatives: g[idx], g[idx + 1], g[idx + 2] are the function, its
+/// slope and its curvature; `at_lo` is g(lo). Cells of length `cell`: a sign change at their ends
+/// is a root, and so is a minimum inside a cell (slope from - to +) where the function is <= 0,
+/// which catches a pair of close roots between two samples.
+fn first_root(
+    g: impl Fn(f64) -> [f64; 4],
+    idx: usize,
+    sgn: f64,
+    lo: f64,
+    hi: f64,
+    cell: f64,
+    at_lo: [f64; 4],
+) -> Search {
+    let n = |r: [f64; 4], i: usize| sgn * r[idx + i];
+    let value = |s: f64| {
+        let r = g(s);
+        (n(r, 0), n(r, 1))
+    };
+    let slope = |s: f64| {
+        let r = g(s);
+        (-n(r, 1), -n(r, 2))
+    };
     let mut a = lo;
-    let mut ga = g(a);
-    while a < hi {
+    let mut ga = at_lo;
+    loop {
         let b = if hi - a > 1.5 * cell { a + cell } else { hi };
         let gb = g(b);
-        if gb[0] <= 0.0 {
-            return Some(refine(
-                |s| {
-                    let r = g(s);
-                    (r[0], r[1])
-                },
-                a,
-                b,
-            ));
+        if n(gb, 0) <= 0.0 {
+            return Search::Root(refine(value, a, b));
         }
-        if ga[1] < 0.0 && gb[1] > 0.0 {
-            let m = refine(
-                |s| {
-                    let r = g(s);
-                    (-r[1], -r[2])
-                },
-                a,
-                b,
-            );
-            if g(m)[0] <= 0.0 {
-                return Some(refine(
-                    |s| {
-                        let r = g(s);
-                        (r[0], r[1])
-                    },
-                    a,
-                    m,
-                ));
+        if n(ga, 1) < 0.0 && n(gb, 1) > 0.0 {
+            let m = refine(slope, a, b);
+            if value(m).0 <= 0.0 {
+                return Search::Root(refine(value, a, m));
             }
+        }
+        if b >= hi {
+            return Search::Clear(gb);
         }
         a = b;
         ga = gb;
     }
-    None
 }
 
 impl Tool {
@@ -454,18 +512,22 @@ impl Tool {
     fn load_inputs(&mut self, inputs: Inputs) {
         self.t_in = self.t;
         self.inputs = inputs;
-        self.forcing = Forcing::new(&self.p, &self.d, &inputs);
-        self.part = Particular::new(&self.d, &self.forcing);
-        self.cell = self.free.period(&self.d).min(self.forcing.shortest_period()) / CELLS_PER_PERIOD;
-        let fastest_forcing = self
-            .forcing
-            .harmonics()
-            .iter()
-            .map(|h| h.omega.abs())
-            .fold(0.0, f64::max);
-        self.omega_max = (self.free.sigma + self.free.root)
-            .max(self.d.omega_n)
-            .max(fastest_forcing);
+        let forcing = Forcing::new(&self.p, &self.d, &inputs);
+        let same_frequencies = forcing.n_harmonics == self.forcing.n_harmonics
+            && forcing
+                .harmonics()
+                .iter()
+                .zip(self.forcing.harmonics())
+                .all(|(a, b)| a.omega == b.omega);
+        if !same_frequencies || self.cell == 0.0 {
+            self.cell = self.free.period(&self.d).min(forcing.shortest_period()) / CELLS_PER_PERIOD;
+            let fastest_forcing = forcing.harmonics().iter().map(|h| h.omega.abs()).fold(0.0, f64::max);
+            self.omega_max = (self.free.sigma + self.free.root)
+                .max(self.d.omega_n)
+                .max(fastest_forcing);
+        }
+        self.part = Particular::new(&self.d, &forcing, &self.part);
+        self.forcing = forcing;
     }
 
     /// New inputs from the current time on, anchored at it.
@@ -478,7 +540,7 @@ impl Tool {
         if !inputs.is_finite() {
             return Err(SolveError::NonFiniteInputs);
         }
-        let old = self.inputs_now();
+        let old = if impulse { self.inputs_now() } else { inputs };
         self.load_inputs(inputs);
         if impulse {
             let d_omega = inputs.Phi_t.eval(0.0)[1] - old.Phi_t.eval(0.0)[1];
@@ -573,7 +635,7 @@ impl Tool {
         let s = tau - seg.tau_s;
         if s < seg.reach {
             // Horner for x and its first three derivatives from the scaled Taylor coefficients.
-            let c = &seg.taylor;
+            let c = seg.taylor.get_or_init(|| self.taylor(seg));
             let mut out = [0.0; 4];
             for (order, o) in out.iter_mut().enumerate() {
                 let mut acc = 0.0;
@@ -602,11 +664,24 @@ impl Tool {
         let p = self.part.eval(tau);
         let y0 = self.x - p[0];
         let w0 = self.v - p[1];
+        Segment {
+            tau_s: tau,
+            x0: self.x,
+            v0: self.v,
+            y0,
+            w: w0 + self.free.sigma * y0,
+            taylor: OnceCell::new(),
+            reach: TAYLOR_REACH / self.omega_max,
+        }
+    }
+
+    /// x^(n)(tau_s) / n! for a segment: x^(n+2) = (F^(n) - c x^(n+1) - k x^(n)) / M_eq.
+    fn taylor(&self, seg: &Segment) -> [f64; TAYLOR_TERMS] {
         let (m, c, k) = (self.d.M_eq, self.d.c, self.d.k);
-        let f = self.forcing.derivatives::<TAYLOR_TERMS>(tau);
+        let f = self.forcing.derivatives::<TAYLOR_TERMS>(seg.tau_s);
         let mut d = [0.0; TAYLOR_TERMS];
-        d[0] = self.x;
-        d[1] = self.v;
+        d[0] = seg.x0;
+        d[1] = seg.v0;
         for n in 0..TAYLOR_TERMS - 2 {
             d[n + 2] = (f[n] - c * d[n + 1] - k * d[n]) / m;
         }
@@ -617,13 +692,7 @@ impl Tool {
             }
             *dn /= fact;
         }
-        Segment {
-            tau_s: tau,
-            y0,
-            w: w0 + self.free.sigma * y0,
-            taylor: d,
-            reach: TAYLOR_REACH / self.omega_max,
-        }
+        d
     }
 
     /// Advances the tool by h: [`Tool::advance_to`] `(t + h)`.
@@ -651,17 +720,19 @@ impl Tool {
             if !self.active {
                 // Non-activated (Eq 15): wait for T_e > T_a.
                 let forcing = &self.forcing;
-                let root = first_root(
-                    |s| {
-                        let f = forcing.eval(s);
-                        [-f[0], -f[1], -f[2]]
-                    },
-                    tau,
-                    tau_end,
-                    cell,
-                );
-                match root {
-                    Some(ta) => {
+                let g = |s: f64| {
+                    let [f, df, ddf] = forcing.eval(s);
+                    [f, df, ddf, 0.0]
+                };
+                let at_lo = g(tau);
+                let found = if sign_after(&at_lo[..3]) > 0.0 {
+                    // Already above T_a (a restored or hand-made state): level-triggered, now.
+                    Search::Root(tau)
+                } else {
+                    first_root(g, 0, -1.0, tau, tau_end, cell, at_lo)
+                };
+                match found {
+                    Search::Root(ta) => {
                         tau = ta;
                         self.t = self.t_in + ta;
                         self.active = true;
@@ -675,19 +746,20 @@ impl Tool {
                             0.0,
                         );
                     }
-                    None => break,
+                    Search::Clear(_) => break,
                 }
                 continue;
             }
             // Activated (Eq 16): look for the next turn, and for a return before it.
             let seg = self.segment(tau);
-            // The sign of dPhi_dot just after tau, from Eq (14) and its derivative, evaluated
-            // directly so that rounding in the closed form cannot flip it.
+            // x, dPhi_dot, and from Eq (14) and its derivative the relative acceleration and jerk,
+            // evaluated directly so that rounding in the closed form cannot flip their signs.
             let [f, df, _] = self.forcing.eval(tau);
             let (m, c, k) = (self.d.M_eq, self.d.c, self.d.k);
             let acc = (f - c * self.v - k * self.x) / m;
             let jerk = (df - c * acc - k * self.v) / m;
-            let sgn = match sign_after(&[self.v, acc, jerk]) {
+            let start = [self.x, self.v, acc, jerk];
+            let sgn = match sign_after(&start[1..]) {
                 0.0 => 1.0,
                 s => s,
             };
@@ -695,40 +767,35 @@ impl Tool {
                 self.return_to_rest(self.t, self.v);
                 continue;
             }
-            let turn = first_root(
-                |s| {
-                    let r = self.eval_segment(&seg, s);
-                    [sgn * r[1], sgn * r[2], sgn * r[3]]
-                },
-                tau,
-                tau_end,
-                cell,
-            );
-            let stop = turn.unwrap_or(tau_end);
-            if sgn < 0.0 {
-                let end = self.eval_segment(&seg, stop);
-                if end[0] <= 0.0 {
-                    let tr = refine(
-                        |s| {
-                            let r = self.eval_segment(&seg, s);
-                            (r[0], r[1])
-                        },
-                        tau,
-                        stop,
-                    );
-                    let at = self.eval_segment(&seg, tr);
-                    tau = tr;
-                    self.t = self.t_in + tr;
-                    self.return_to_rest(self.t, at[1]);
-                    continue;
-                }
+            let g = |s: f64| self.eval_segment(&seg, s);
+            let (stop, turn, at) = match first_root(g, 1, sgn, tau, tau_end, cell, start) {
+                Search::Root(tt) => (tt, true, g(tt)),
+                Search::Clear(at) => (tau_end, false, at),
+            };
+            if sgn < 0.0 && at[0] <= 0.0 {
+                // dPhi reaches 0 before the turn: x is monotone here, so one bracket holds the root.
+                let tr = refine(
+                    |s| {
+                        let r = g(s);
+                        (r[0], r[1])
+                    },
+                    tau,
+                    stop,
+                );
+                let v_stop = g(tr)[1];
+                tau = tr;
+                self.t = self.t_in + tr;
+                self.return_to_rest(self.t, v_stop);
+                continue;
             }
-            let at = self.eval_segment(&seg, stop);
             tau = stop;
             self.x = at[0];
             self.v = at[1];
-            if let Some(tt) = turn {
-                self.t = self.t_in + tt;
+            if !(self.x.is_finite() && self.v.is_finite()) {
+                return Err(SolveError::NonFiniteState { t: self.t_in + tau });
+            }
+            if turn {
+                self.t = self.t_in + stop;
                 self.v = 0.0;
                 let (from, to) = if sgn > 0.0 {
                     (ToolState::Compression, ToolState::Expansion)
@@ -736,9 +803,6 @@ impl Tool {
                     (ToolState::Expansion, ToolState::Compression)
                 };
                 self.push(self.t, EventKind::Turn, from, to, 0.0);
-            }
-            if !(self.x.is_finite() && self.v.is_finite()) {
-                return Err(SolveError::NonFiniteState { t: self.t_in + tau });
             }
         }
         self.t = t_end;
@@ -799,6 +863,171 @@ impl Tool {
             T_top: self.p.I_b * (alpha_t - acc) + t_b,
             F_top: self.p.M_b * (a_t - d.alpha * acc) - self.p.M_b * self.p.g + w_b,
             state: self.state(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::inputs::Signal;
+
+    fn derived(d_b: f64, k_b: f64) -> Derived {
+        let mut p = Params::table2();
+        p.D_b = d_b;
+        p.K_b = k_b;
+        p.validate().unwrap()
+    }
+
+    fn forcing(d: &Derived) -> Forcing {
+        let mut f = Forcing {
+            poly: [120.0, -35.0, 8.0],
+            ..Default::default()
+        };
+        f.harmonics[0] = Harmonic {
+            omega: 2.0 * std::f64::consts::PI,
+            a: 300.0,
+            b: -700.0,
+        };
+        f.harmonics[1] = Harmonic {
+            omega: d.omega_n * 1.7,
+            a: -50.0,
+            b: 20.0,
+        };
+        f.n_harmonics = 2;
+        f
+    }
+
+    /// The residual of Eq (9), M_eq x'' + c x' + k x - F, relative to the size of its terms.
+    fn residual(d: &Derived, x: [f64; 4], f: f64) -> f64 {
+        let terms = [d.M_eq * x[2], d.c * x[1], d.k * x[0], f];
+        let scale = terms.iter().map(|t| t.abs()).fold(1e-300, f64::max);
+        (terms[0] + terms[1] + terms[2] - terms[3]).abs() / scale
+    }
+
+    #[test]
+    fn particular_solution_satisfies_eq_9() {
+        // Undamped, lightly damped and over-damped (D_b large) tools.
+        for d_b in [0.0, 2e4, 5e6] {
+            let d = derived(d_b, 9.5e5);
+            let f = forcing(&d);
+            let p = Particular::new(&d, &f, &Particular::default());
+            for tau in [0.0, 0.013, 0.37, 2.9] {
+                let x = p.eval(tau);
+                assert!(residual(&d, x, f.eval(tau)[0]) < 1e-12, "D_b {d_b} tau {tau}");
+                // The third derivative agrees with the derivative of Eq (9): m x''' + c x'' + k x' = F'.
+                let r = d.M_eq * x[3] + d.c * x[2] + d.k * x[1] - f.rate(tau);
+                assert!(
+                    r.abs() < 1e-9 * (d.k * x[1].abs() + f.rate(tau).abs() + 1.0),
+                    "jerk D_b {d_b}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn resonant_forcing_has_a_growing_particular_solution() {
+        let d = derived(0.0, 9.5e5);
+        let mut f = Forcing {
+            poly: [0.0; 3],
+            ..Default::default()
+        };
+        f.harmonics[0] = Harmonic {
+            omega: d.omega_n,
+            a: 10.0,
+            b: 4.0,
+        };
+        f.n_harmonics = 1;
+        let p = Particular::new(&d, &f, &Particular::default());
+        assert!(p.terms[0].1, "exact resonance must take the secular form");
+        for tau in [0.5, 3.0, 40.0] {
+            assert!(residual(&d, p.eval(tau), f.eval(tau)[0]) < 1e-11);
+        }
+    }
+
+    #[test]
+    fn free_response_solves_the_homogeneous_equation_from_its_initial_values() {
+        // Under-damped, critically damped (c^2 = 4 k m) and over-damped.
+        let d0 = derived(0.0, 9.5e5);
+        let critical = 2.0 * (d0.k * d0.M_eq).sqrt() / (d0.alpha * d0.r_i);
+        for d_b in [0.0, 3e4, critical, 4.0 * critical] {
+            let d = derived(d_b, 9.5e5);
+            let free = Free::new(&d);
+            let (y0, v0) = (0.3, -1.1);
+            let w = v0 + free.sigma * y0;
+            let y = |s: f64| {
+                let (ec, es) = free.basis(s);
+                y0 * ec + w * es
+            };
+            assert!((y(0.0) - y0).abs() < 1e-15);
+            let hstep = 1e-5;
+            for s in [0.0, 0.2, 1.3] {
+                let (ym, yc, yp) = (y(s - hstep), y(s), y(s + hstep));
+                let dy = (yp - ym) / (2.0 * hstep);
+                let ddy = (yp - 2.0 * yc + ym) / (hstep * hstep);
+                let scale = d.k * yc.abs() + d.M_eq * ddy.abs() + 1e-3;
+                assert!(
+                    (d.M_eq * ddy + d.c * dy + d.k * yc).abs() < 1e-4 * scale,
+                    "D_b {d_b} s {s}"
+                );
+                if s == 0.0 {
+                    // Central difference: truncation error h^2 y''' / 6, below 1e-7 for these rates.
+                    assert!((dy - v0).abs() < 1e-6, "initial rate D_b {d_b}: {dy}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn shifted_signals_evaluate_as_the_original() {
+        let s = Signal {
+            c: [1.5, -0.25, 3.0],
+            harmonic: Harmonic {
+                omega: 7.0,
+                a: 0.4,
+                b: -1.2,
+            },
+        };
+        for (tau0, ds) in [(0.3, 0.0), (0.3, 0.11), (2.0, 1.7)] {
+            let a = s.eval(tau0 + ds);
+            let b = s.shifted(tau0).eval(ds);
+            for i in 0..3 {
+                assert!((a[i] - b[i]).abs() < 1e-12 * (1.0 + a[i].abs()), "{tau0} {ds} {i}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_pair_of_close_roots_inside_one_cell_is_found() {
+        // g = (tau - 0.5)^2 - 1e-8 dips below zero on (0.5 - 1e-4, 0.5 + 1e-4), far inside one cell.
+        let g = |t: f64| [(t - 0.5) * (t - 0.5) - 1e-8, 2.0 * (t - 0.5), 2.0, 0.0];
+        match first_root(g, 0, 1.0, 0.0, 1.0, 1.0, g(0.0)) {
+            Search::Root(t) => assert!((t - (0.5 - 1e-4)).abs() < 1e-14, "root {t}"),
+            Search::Clear(_) => panic!("the dip below zero was missed"),
+        }
+        // A tangency that stays positive is not a root.
+        let g = |t: f64| [(t - 0.5) * (t - 0.5) + 1e-12, 2.0 * (t - 0.5), 2.0, 0.0];
+        assert!(matches!(first_root(g, 0, 1.0, 0.0, 1.0, 1.0, g(0.0)), Search::Clear(_)));
+    }
+
+    #[test]
+    fn taylor_start_and_closed_form_agree_where_they_meet() {
+        let p = Params::table2();
+        let loading = crate::model::HarmonicLoading::paper();
+        use crate::model::Loading;
+        let mut tool = Tool::new(p, 0.0, loading.inputs_at(0.0)).unwrap();
+        tool.advance_to(0.3).unwrap();
+        let tau = tool.t - tool.t_in;
+        let seg = tool.segment(tau);
+        let s = seg.reach;
+        let taylor = tool.eval_segment(&seg, tau + s * (1.0 - 1e-9));
+        let closed = tool.eval_segment(&seg, tau + s * (1.0 + 1e-9));
+        for i in 0..3 {
+            let scale = taylor[i].abs().max(1e-3);
+            assert!(
+                (taylor[i] - closed[i]).abs() < 1e-8 * scale,
+                "derivative {i}: {taylor:?} vs {closed:?}"
+            );
         }
     }
 }
