@@ -23,8 +23,8 @@ pub const CSV_HEADER: &str = "time,Phi_t,U_t,W_b,T_b,Phi_b,U_b,omega_b,v_b,dPhi,
 pub const LOADING_NAMES: [&str; 7] = ["Omega_t", "V_t", "W_0", "W_1", "T_0", "T_1", "omega"];
 
 /// The most output rows a run may produce (5 s at 1 ms is 5001); beyond it a typo such as
-/// `--dt 1e-12` would fill the disk.
-pub const MAX_ROWS: f64 = 1e8;
+/// `--dt 1e-12` would exhaust memory and disk (a row is about 200 bytes in memory and 380 in the CSV).
+pub const MAX_ROWS: f64 = 1e7;
 
 /// Why a run was refused or failed. Every message is one line and names the culprit.
 #[derive(Clone, Debug, PartialEq)]
@@ -336,6 +336,54 @@ mod tests {
         assert_eq!(spec.scenario.loading.W_1, 2e4);
         assert_eq!(spec.scenario.t_end, 2.0);
         assert_eq!(spec.n, 2000);
+    }
+
+    /// The runner re-anchors the inputs at every output step; for the paper's loading that must
+    /// change nothing but rounding, so a coarse and a fine output step agree at shared times
+    /// (issue 2, point 3: within 1e-9 of each signal's range).
+    #[test]
+    fn output_step_does_not_change_the_trajectory() {
+        for name in ["figure7", "figure9"] {
+            // Binary fractions, so that the shared times are the same f64.
+            let fine = run(&RunSpec::new(name, 1.0 / 1024.0, Some(2.0), &[]).unwrap()).unwrap();
+            let coarse = run(&RunSpec::new(name, 0.125, Some(2.0), &[]).unwrap()).unwrap();
+            assert_eq!(coarse.rows.len(), 17);
+            let range = |f: Get| {
+                let (lo, hi) = fine
+                    .rows
+                    .iter()
+                    .map(f)
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+                hi - lo
+            };
+            type Get = fn(&Outputs) -> f64;
+            let signals: [(&str, Get); 4] = [
+                ("Phi_b", |o| o.Phi_b),
+                ("U_b", |o| o.U_b),
+                ("T_i", |o| o.T_i),
+                ("omega_b", |o| o.omega_b),
+            ];
+            for (k, c) in coarse.rows.iter().enumerate() {
+                let f = &fine.rows[128 * k];
+                assert_eq!(c.t, f.t);
+                assert_eq!(c.state, f.state, "{name} state at {}", c.t);
+                for (sig, get) in signals {
+                    let tol = 1e-9 * range(get);
+                    assert!(
+                        (get(c) - get(f)).abs() <= tol,
+                        "{name} {sig} at {}: {} vs {}",
+                        c.t,
+                        get(c),
+                        get(f)
+                    );
+                }
+            }
+            assert_eq!(fine.events.len(), coarse.events.len(), "{name}");
+            for (a, b) in fine.events.iter().zip(&coarse.events) {
+                assert_eq!(a.kind, b.kind);
+                assert!((a.t - b.t).abs() <= 1e-9, "{name} event at {} vs {}", a.t, b.t);
+            }
+        }
     }
 
     #[test]

@@ -267,6 +267,29 @@ fn overrides_reach_parameters_and_loading() {
 }
 
 #[test]
+fn every_scenario_runs_and_plots() {
+    for name in ["figure7", "figure8a", "figure8b", "figure8c", "figure9"] {
+        let dir = tempfile::tempdir().unwrap();
+        let o = asst(&[
+            "run",
+            name,
+            "--out",
+            dir.path().to_str().unwrap(),
+            "--t-end",
+            "2",
+            "--dt",
+            "0.002",
+        ]);
+        assert!(o.status.success(), "{name}: {}", String::from_utf8_lossy(&o.stderr));
+        let csv = read_csv(&dir.path().join(format!("{name}.csv")));
+        assert_eq!(csv.rows.len(), 1001, "{name}");
+        let png = std::fs::read(dir.path().join(format!("{name}.png"))).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}");
+        assert!(png.len() < 300_000, "{name}.png is {} bytes", png.len());
+    }
+}
+
+#[test]
 fn list_names_every_scenario() {
     let o = asst(&["list"]);
     assert!(o.status.success());
