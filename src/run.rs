@@ -213,22 +213,30 @@ pub struct RunResult {
 /// activation at once if T_e > T_a), then the driving loop of the module documentation.
 pub fn run(spec: &RunSpec) -> Result<RunResult, RunError> {
     let s = &spec.scenario;
-    let mut tool = Tool::new(s.params, 0.0, s.loading.inputs_at(0.0))?;
-    let mut rows = Vec::with_capacity(spec.n as usize + 1);
-    let mut events: Vec<Event> = tool.drain_events().collect();
-    rows.push(tool.outputs());
-    for i in 1..=spec.n {
-        let t = spec.time(i);
-        tool.advance_to(t)?;
-        tool.set_inputs(s.loading.inputs_at(t), false)?;
-        events.extend(tool.drain_events());
-        rows.push(tool.outputs());
-    }
+    let (rows, events) = drive(s.params, &s.loading, spec.dt, spec.n)?;
     Ok(RunResult {
         spec: *spec,
         rows,
         events,
     })
+}
+
+/// The driving loop for any [`Loading`]: a tool at rest at t = 0, outputs at t = i dt for
+/// i = 0..=n (t = 0 included), each step `advance_to(t)` then `set_inputs(loading.inputs_at(t),
+/// false)`; all events in time order.
+pub fn drive(params: Params, loading: &dyn Loading, dt: f64, n: u64) -> Result<(Vec<Outputs>, Vec<Event>), RunError> {
+    let mut tool = Tool::new(params, 0.0, loading.inputs_at(0.0))?;
+    let mut rows = Vec::with_capacity(n as usize + 1);
+    let mut events: Vec<Event> = tool.drain_events().collect();
+    rows.push(tool.outputs());
+    for i in 1..=n {
+        let t = i as f64 * dt;
+        tool.advance_to(t)?;
+        tool.set_inputs(loading.inputs_at(t), false)?;
+        events.extend(tool.drain_events());
+        rows.push(tool.outputs());
+    }
+    Ok((rows, events))
 }
 
 /// A float with 17 significant digits: enough to read back the same f64.

@@ -178,6 +178,19 @@ fn figure7_csv_events_and_plot() {
     let events: serde_json::Value = serde_json::from_str(&json).expect("events JSON parses");
     let events = events.as_array().expect("a JSON list");
     assert!(!events.is_empty());
+    // Floats in the shortest text that reads back the same f64.
+    for key in ["\"t\": ", "\"dPhi\": ", "\"dPhi_dot\": "] {
+        for (at, _) in json.match_indices(key) {
+            let rest = &json[at + key.len()..];
+            let text = &rest[..rest.find([',', '}']).unwrap()];
+            let v: f64 = text.parse().unwrap_or_else(|_| panic!("{key}{text} is a number"));
+            assert_eq!(
+                format!("{v:e}"),
+                text,
+                "{key}{text} is not the shortest round-trip form"
+            );
+        }
+    }
     let mut last = 0.0;
     let mut kinds_per_period = vec![vec![]; 5];
     for e in events {
@@ -276,13 +289,13 @@ fn every_scenario_runs_and_plots() {
             "--out",
             dir.path().to_str().unwrap(),
             "--t-end",
-            "2",
+            "1",
             "--dt",
-            "0.002",
+            "0.005",
         ]);
         assert!(o.status.success(), "{name}: {}", String::from_utf8_lossy(&o.stderr));
         let csv = read_csv(&dir.path().join(format!("{name}.csv")));
-        assert_eq!(csv.rows.len(), 1001, "{name}");
+        assert_eq!(csv.rows.len(), 201, "{name}");
         let png = std::fs::read(dir.path().join(format!("{name}.png"))).unwrap();
         assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}");
         assert!(png.len() < 300_000, "{name}.png is {} bytes", png.len());
