@@ -8,7 +8,7 @@
 //! depends on system fonts or fontconfig.
 
 use std::ops::Range;
-use std::sync::Once;
+use std::sync::OnceLock;
 
 use asst::model::{EventKind, Loading, Outputs, ToolState};
 use asst::run::RunResult;
@@ -57,12 +57,14 @@ fn letter(s: ToolState) -> &'static str {
 
 type Res<T> = Result<T, Box<dyn std::error::Error>>;
 
-fn font_once() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        // The font is a compile-time constant that parses: a failure here is a build defect.
-        register_font(FAMILY, FontStyle::Normal, FONT).unwrap_or_else(|_| panic!("embedded font does not parse"));
-    });
+/// Registers the embedded font once per process.
+fn font() -> Res<()> {
+    static OK: OnceLock<bool> = OnceLock::new();
+    if *OK.get_or_init(|| register_font(FAMILY, FontStyle::Normal, FONT).is_ok()) {
+        Ok(())
+    } else {
+        Err("the embedded font does not parse".into())
+    }
 }
 
 /// A range around the values with margins (fractions of the data range below and above), never
@@ -76,7 +78,14 @@ fn span_pad(values: impl Iterator<Item = f64>, below: f64, above: f64) -> Range<
     if !(lo.is_finite() && hi.is_finite()) {
         return -1.0..1.0;
     }
-    let range = if hi > lo { hi - lo } else { lo.abs().max(1e-9) };
+    // A constant: a tenth of its magnitude around it, or a unit range around 0.
+    let range = if hi > lo {
+        hi - lo
+    } else if lo != 0.0 {
+        0.1 * lo.abs()
+    } else {
+        1.0
+    };
     (lo - below * range)..(hi + above * range)
 }
 
@@ -329,7 +338,7 @@ pub fn figure_png(result: &RunResult) -> Res<Vec<u8>> {
 }
 
 fn draw(rgb: &mut [u8], result: &RunResult) -> Res<()> {
-    font_once();
+    font()?;
     let s = &result.spec.scenario;
     let d = s.params.validate()?;
     let (r_i, alpha) = (d.r_i, d.alpha);
@@ -342,7 +351,19 @@ fn draw(rgb: &mut [u8], result: &RunResult) -> Res<()> {
     let l = &s.loading;
     let big = (FAMILY, 26).into_text_style(&head);
     let small = (FAMILY, 15).into_text_style(&head);
-    head.draw_text(&format!("ASST, scenario {}: {}", s.name, s.description), &big, (14, 6))?;
+    let changed =
+        asst::model::scenario(s.name).is_none_or(|named| named.params != s.params || named.loading != s.loading);
+    let title = format!(
+        "ASST, scenario {}: {}{}",
+        s.name,
+        s.description,
+        if changed {
+            ", with --set overrides (values below)"
+        } else {
+            ""
+        }
+    );
+    head.draw_text(&title, &big, (14, 6))?;
     head.draw_text(
         &format!(
             "M_b = {} kg, I_b = {} kg m², K_b = {:e} N/m, D_b = {} N s/m, θ = {:.4} rad, P = {:e} N, r_s = {} m, μ = {}, \
