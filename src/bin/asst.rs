@@ -160,6 +160,11 @@ fn main() -> ExitCode {
             let _ = e.print();
             return ExitCode::SUCCESS;
         }
+        Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            // `asst` alone: the help, on stderr.
+            let _ = e.print();
+            return ExitCode::from(2);
+        }
         Err(e) => return fail(2, &e.to_string()),
     };
     match cli.cmd {
