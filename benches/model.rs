@@ -1,0 +1,733 @@
+//! Figures for issue 2, "Benchmark": the exact solver of `src/model/solver.rs` on the paper's
+//! scenarios (Section 4), and a table of error against cost beside two fixed-step RK4 baselines of
+//! Eq (16) written here, independently of `src/model`.
+//!
+//! Run everything with `cargo bench --bench model`, or some sections with
+//! `cargo bench --bench model -- tool parts reference table`. `-- profile [scenario] [reps]` runs
+//! only the exact solver's driving loop, for `valgrind --tool=callgrind` (see
+//! docs/benchmarks-model.md). Without `--bench` among its arguments (as under
+//! `cargo test --all-targets`) the binary runs a tiny smoke workload, so that it stays quick.
+//!
+//! CPU time is the thread's CPU clock (CLOCK_THREAD_CPUTIME_ID), so that other processes on a
+//! shared machine inflate it less than wall time. Figures are printed, never asserted.
+
+use std::hint::black_box;
+
+use asst::model::{EventKind, HarmonicLoading, Loading, Params, Tool, scenario};
+
+/// Output (communication) step of the benchmark [s].
+const DT_OUT: f64 = 1e-3;
+/// Issue 2's target: at most 100 ns of CPU per 1 ms output step (0.5 ms for the 5 s scenario).
+const TARGET_NS_PER_STEP: f64 = 100.0;
+/// Issue 2's target: every event within 1e-12 s.
+const TARGET_EVENT_ERR: f64 = 1e-12;
+
+// ------------------------------------------------------------------------------------------------
+// Timing
+
+/// CPU time of the calling thread [s].
+fn cpu_seconds() -> f64 {
+    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: clock_gettime only writes one timespec into `ts`, a valid and exclusively borrowed
+    // local; CLOCK_THREAD_CPUTIME_ID is supported by every Linux kernel we run on.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Timing {
+    median: f64,
+    min: f64,
+    reps: usize,
+}
+
+/// Median and minimum CPU time of `reps` runs of `f`, after one warm-up run.
+fn time_runs(reps: usize, mut f: impl FnMut()) -> Timing {
+    f();
+    let mut v: Vec<f64> = (0..reps.max(1))
+        .map(|_| {
+            let a = cpu_seconds();
+            f();
+            cpu_seconds() - a
+        })
+        .collect();
+    v.sort_by(f64::total_cmp);
+    Timing {
+        median: v[v.len() / 2],
+        min: v[0],
+        reps: v.len(),
+    }
+}
+
+/// As [`time_runs`], with as many repetitions as fit in about `budget` seconds (3 to `max_reps`).
+fn time_budget(budget: f64, max_reps: usize, mut f: impl FnMut()) -> Timing {
+    let a = cpu_seconds();
+    f();
+    let once = (cpu_seconds() - a).max(1e-9);
+    let reps = ((budget / once) as usize).clamp(3, max_reps);
+    time_runs(reps, f)
+}
+
+/// PASS/MISS beside a target; a smoke run (unoptimised, tiny workload) gives no verdict.
+fn pass(full: bool, ok: bool) -> &'static str {
+    match (full, ok) {
+        (false, _) => "n/a (smoke run)",
+        (true, true) => "PASS",
+        (true, false) => "MISS",
+    }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Traces and their comparison
+
+/// Events compared by class: a re-activation is an activation from rest, as a fixed-step method
+/// cannot tell the two apart.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Class {
+    Activation,
+    Turn,
+    Return,
+}
+
+impl Class {
+    fn of(kind: EventKind) -> Self {
+        match kind {
+            EventKind::Activation | EventKind::Reactivation => Self::Activation,
+            EventKind::Turn => Self::Turn,
+            EventKind::Return => Self::Return,
+        }
+    }
+}
+
+/// Phi_b at t = i DT_OUT, i = 1..=n, and the events in time order.
+#[derive(Clone, Debug, Default)]
+struct Trace {
+    phi_b: Vec<f64>,
+    events: Vec<(f64, Class)>,
+}
+
+impl Trace {
+    fn clear(&mut self) {
+        self.phi_b.clear();
+        self.events.clear();
+    }
+}
+
+/// Worst event time error of `a` against `b`: per class, the Hausdorff distance of the two sets
+/// of event times, so that a missed event and a spurious one both count (infinite when a class
+/// occurs in one trace only).
+fn event_error(a: &[(f64, Class)], b: &[(f64, Class)]) -> f64 {
+    let one_way = |x: &[(f64, Class)], y: &[(f64, Class)]| {
+        x.iter()
+            .map(|&(t, c)| {
+                y.iter()
+                    .filter(|e| e.1 == c)
+                    .map(|e| (e.0 - t).abs())
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max)
+    };
+    one_way(a, b).max(one_way(b, a))
+}
+
+/// max |Phi_b(a) - Phi_b(b)| on the shared output grid.
+fn phi_b_error(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len(), "traces on different grids");
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+// ------------------------------------------------------------------------------------------------
+// The exact solver, driven as an FMI master would
+
+/// The typical driving loop of the model API: advance, set the inputs anchored at the new time,
+/// read all outputs, every `dt` up to n dt.
+fn run_tool(params: Params, loading: &HarmonicLoading, n: usize, dt: f64, trace: &mut Trace) {
+    trace.clear();
+    let mut tool = Tool::new(params, 0.0, loading.inputs_at(0.0)).expect("valid parameters");
+    for i in 1..=n {
+        let t = i as f64 * dt;
+        tool.advance_to(t).expect("advance");
+        tool.set_inputs(loading.inputs_at(t), false).expect("finite inputs");
+        let o = black_box(tool.outputs());
+        trace.phi_b.push(o.Phi_b);
+    }
+    trace
+        .events
+        .extend(tool.events().iter().map(|e| (e.t, Class::of(e.kind))));
+}
+
+// ------------------------------------------------------------------------------------------------
+// The fixed-step RK4 baselines (Section 4's method) and the independent reference
+
+/// How a fixed-step RK4 run finds its switches.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Locate {
+    /// The paper's method: the state is checked once per step, at its end; a switch happens at a
+    /// step boundary.
+    StepEnd,
+    /// The sign change of the event function inside a step is located by linear interpolation
+    /// between the step's ends; the step is re-integrated to that instant and restarted there.
+    Linear,
+    /// As `Linear`, but the instant is the root of the event function along the RK4 sub-step
+    /// itself (bisection to adjacent floats, each trial a fresh RK4 sub-step from the step start):
+    /// event times as accurate as RK4's local error. Used as the independent reference.
+    Root,
+}
+
+impl Locate {
+    fn name(self) -> &'static str {
+        match self {
+            Self::StepEnd => "RK4, check per step (paper)",
+            Self::Linear => "RK4, linear event interp.",
+            Self::Root => "RK4, root on sub-step (ref.)",
+        }
+    }
+}
+
+/// Eq (16) under the loading of Section 4, with the constants of Eqs (8), (9) and (13) computed
+/// here from Table 2 (not taken from `src/model`).
+///
+/// With Phi_t = Omega_t t, U_t = V_t t, W_b = W_0 + W_1 sin(w t), T_b = T_0 + T_1 sin(w t):
+/// T_e = r_i W_b + T_b (Eq 11; the top accelerations vanish) and, while activated,
+/// Phi_b'' = Phi_t'' - (T_e - T_i) / M_eq with T_i = T_a + D_b alpha r_i dPhi_dot + K_b alpha r_i dPhi
+/// (Eqs 12, 16). Non-activated, Phi_b = Phi_t (Eq 15).
+#[derive(Clone, Copy, Debug)]
+struct Rk4 {
+    h: f64,
+    locate: Locate,
+    /// Integrate the relative coordinate (Eq 14: x = dPhi, x' = dPhi_dot) instead of the bottom's
+    /// (Phi_b, omega_b) of Eq (16): the same equation, without the rounding of Phi_b ~ 15 rad.
+    relative: bool,
+    m_eq: f64,
+    c: f64,
+    k: f64,
+    t_a: f64,
+    /// T_e = te0 + te1 sin(w t).
+    te0: f64,
+    te1: f64,
+    w: f64,
+    omega_t: f64,
+}
+
+type State = [f64; 2];
+
+impl Rk4 {
+    fn new(p: &Params, loading: &HarmonicLoading, h: f64, locate: Locate, relative: bool) -> Self {
+        let alpha = p.r_s * p.theta.tan();
+        let r_i = p.r_s * (p.theta - p.mu.atan()).tan();
+        Self {
+            h,
+            locate,
+            relative,
+            m_eq: p.M_b * alpha * r_i + p.I_b,
+            c: p.D_b * alpha * r_i,
+            k: p.K_b * alpha * r_i,
+            t_a: r_i * (p.P + p.M_b * p.g),
+            te0: r_i * loading.W_0 + loading.T_0,
+            te1: r_i * loading.W_1 + loading.T_1,
+            w: loading.omega,
+            omega_t: loading.Omega_t,
+        }
+    }
+
+    #[inline]
+    fn te(&self, t: f64) -> f64 {
+        self.te0 + self.te1 * (self.w * t).sin()
+    }
+
+    /// (dPhi, dPhi_dot) of a state at t.
+    #[inline]
+    fn rel(&self, t: f64, y: &State) -> (f64, f64) {
+        if self.relative {
+            (y[0], y[1])
+        } else {
+            (self.omega_t * t - y[0], self.omega_t - y[1])
+        }
+    }
+
+    /// The state at rest (non-activated) at t.
+    #[inline]
+    fn rest(&self, t: f64) -> State {
+        if self.relative {
+            [0.0, 0.0]
+        } else {
+            [self.omega_t * t, self.omega_t]
+        }
+    }
+
+    #[inline]
+    fn f(&self, t: f64, y: &State, te: f64) -> State {
+        let (x, v) = self.rel(t, y);
+        let xdd = (te - self.t_a - self.c * v - self.k * x) / self.m_eq;
+        // Phi_t'' = 0 for the paper's loading, so Phi_b'' = -dPhi''.
+        if self.relative { [y[1], xdd] } else { [y[1], -xdd] }
+    }
+
+    /// One classical RK4 step of length h from (t, y), given T_e(t); returns y(t + h), T_e(t + h).
+    #[inline]
+    fn step(&self, t: f64, y: &State, h: f64, te_t: f64) -> (State, f64) {
+        let te_m = self.te(t + 0.5 * h);
+        let te_e = self.te(t + h);
+        let k1 = self.f(t, y, te_t);
+        let y2 = [y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1]];
+        let k2 = self.f(t + 0.5 * h, &y2, te_m);
+        let y3 = [y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1]];
+        let k3 = self.f(t + 0.5 * h, &y3, te_m);
+        let y4 = [y[0] + h * k3[0], y[1] + h * k3[1]];
+        let k4 = self.f(t + h, &y4, te_e);
+        (
+            [
+                y[0] + h / 6.0 * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0]),
+                y[1] + h / 6.0 * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1]),
+            ],
+            te_e,
+        )
+    }
+
+    /// The first float in (a, b] where g <= 0, given g(a) > 0 >= g(b).
+    fn bisect(g: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+        loop {
+            let m = 0.5 * (a + b);
+            if m <= a || m >= b {
+                return b;
+            }
+            if g(m) > 0.0 { a = m } else { b = m }
+        }
+    }
+
+    /// Runs to n_out DT_OUT, recording Phi_b at every output time and the events.
+    fn run(&self, n_out: usize, trace: &mut Trace) {
+        trace.clear();
+        let per_out = (DT_OUT / self.h).round() as usize;
+        assert!(per_out >= 1 && (per_out as f64 * self.h - DT_OUT).abs() < 1e-12 * DT_OUT);
+        let mut sim = Sim {
+            active: false,
+            dir: 1.0,
+            y: self.rest(0.0),
+            te: self.te(0.0),
+        };
+        let mut countdown = per_out;
+        for n in 0..n_out * per_out {
+            let t0 = n as f64 * self.h;
+            let t1 = (n + 1) as f64 * self.h;
+            match self.locate {
+                Locate::StepEnd => self.step_end(&mut sim, t0, t1, &mut trace.events),
+                Locate::Linear | Locate::Root => self.step_inside(&mut sim, t0, t1, &mut trace.events),
+            }
+            countdown -= 1;
+            if countdown == 0 {
+                countdown = per_out;
+                let x = if sim.active { self.rel(t1, &sim.y).0 } else { 0.0 };
+                trace.phi_b.push(self.omega_t * t1 - x);
+            }
+        }
+    }
+
+    fn activate(&self, sim: &mut Sim, t: f64, events: &mut Vec<(f64, Class)>) {
+        sim.active = true;
+        sim.dir = 1.0;
+        sim.y = self.rest(t);
+        events.push((t, Class::Activation));
+    }
+
+    /// The paper's method: one RK4 step, then the state is checked at the step's end.
+    #[inline]
+    fn step_end(&self, sim: &mut Sim, t0: f64, t1: f64, events: &mut Vec<(f64, Class)>) {
+        if !sim.active && sim.te > self.t_a {
+            self.activate(sim, t0, events);
+        }
+        if !sim.active {
+            sim.te = self.te(t1);
+            return;
+        }
+        let (y, te) = self.step(t0, &sim.y, t1 - t0, sim.te);
+        sim.y = y;
+        sim.te = te;
+        let (x, v) = self.rel(t1, &sim.y);
+        if x <= 0.0 {
+            events.push((t1, Class::Return));
+            sim.active = false;
+            sim.y = self.rest(t1);
+            if te > self.t_a {
+                self.activate(sim, t1, events);
+            }
+        } else if sim.dir * v < 0.0 {
+            events.push((t1, Class::Turn));
+            sim.dir = -sim.dir;
+        }
+    }
+
+    /// Events located inside the step (linear interpolation or root), restarted there.
+    fn step_inside(&self, sim: &mut Sim, t0: f64, t1: f64, events: &mut Vec<(f64, Class)>) {
+        let mut t = t0;
+        let mut guard = 0;
+        while t < t1 {
+            guard += 1;
+            assert!(guard < 1000, "RK4 baseline stuck at t = {t}");
+            if !sim.active {
+                if sim.te > self.t_a {
+                    self.activate(sim, t, events);
+                    continue;
+                }
+                let te1 = self.te(t1);
+                if te1 > self.t_a {
+                    let (g0, g1) = (self.t_a - sim.te, self.t_a - te1);
+                    let ts = match self.locate {
+                        Locate::Root => Self::bisect(|s| self.t_a - self.te(s), t, t1),
+                        _ => (t + (t1 - t) * g0 / (g0 - g1)).clamp(t, t1),
+                    };
+                    t = ts;
+                    sim.te = self.te(ts);
+                    self.activate(sim, ts, events);
+                } else {
+                    t = t1;
+                    sim.te = te1;
+                }
+                continue;
+            }
+            let h = t1 - t;
+            let (y1, te1) = self.step(t, &sim.y, h, sim.te);
+            let (x0, v0) = self.rel(t, &sim.y);
+            let (x1, v1) = self.rel(t1, &y1);
+            let turn = sim.dir * v1 < 0.0;
+            let ret = x1 < 0.0;
+            if !turn && !ret {
+                sim.y = y1;
+                sim.te = te1;
+                t = t1;
+                continue;
+            }
+            let (y_start, te_start, dir) = (sim.y, sim.te, sim.dir);
+            let along = |s: f64| self.rel(s, &self.step(t, &y_start, s - t, te_start).0);
+            let t_turn = if !turn {
+                f64::INFINITY
+            } else if dir * v0 <= 0.0 {
+                t
+            } else if self.locate == Locate::Root {
+                Self::bisect(|s| dir * along(s).1, t, t1)
+            } else {
+                (t + h * v0 / (v0 - v1)).clamp(t, t1)
+            };
+            let t_ret = if !ret {
+                f64::INFINITY
+            } else if x0 <= 0.0 {
+                t
+            } else if self.locate == Locate::Root {
+                Self::bisect(|s| along(s).0, t, t1)
+            } else {
+                (t + h * x0 / (x0 - x1)).clamp(t, t1)
+            };
+            let ts = t_turn.min(t_ret);
+            if ts > t {
+                let (y, te) = self.step(t, &sim.y, ts - t, sim.te);
+                sim.y = y;
+                sim.te = te;
+            }
+            t = ts;
+            if t_turn <= t_ret {
+                events.push((ts, Class::Turn));
+                sim.dir = -sim.dir;
+            } else {
+                events.push((ts, Class::Return));
+                sim.active = false;
+                sim.y = self.rest(ts);
+                if sim.te > self.t_a {
+                    self.activate(sim, ts, events);
+                }
+            }
+        }
+    }
+}
+
+/// The running state of an RK4 baseline.
+#[derive(Clone, Copy, Debug)]
+struct Sim {
+    active: bool,
+    /// +1 compressing, -1 expanding.
+    dir: f64,
+    y: State,
+    /// T_e at the current time.
+    te: f64,
+}
+
+// ------------------------------------------------------------------------------------------------
+// Sections
+
+struct Bench {
+    full: bool,
+    sections: Vec<String>,
+}
+
+impl Bench {
+    fn wants(&self, s: &str) -> bool {
+        self.sections.is_empty() || self.sections.iter().any(|x| x == s)
+    }
+}
+
+fn n_out(t_end: f64) -> usize {
+    (t_end / DT_OUT).round() as usize
+}
+
+/// CPU time of the whole scenario through the model API, median of many repetitions.
+fn section_tool(b: &Bench) {
+    println!("== Exact solver (asst::model::Tool), 5 s, output every 1 ms ==");
+    println!("   loop: advance_to(i*dt); set_inputs(loading.inputs_at(t), false); outputs()");
+    println!(
+        "{:<10} {:>6} {:>12} {:>12} {:>12} {:>7}   target",
+        "scenario", "reps", "median [ms]", "min [ms]", "ns/step", "events"
+    );
+    let names: &[&str] = if b.full {
+        &["figure7", "figure8a", "figure8b", "figure8c", "figure9"]
+    } else {
+        &["figure7"]
+    };
+    let mut trace = Trace::default();
+    for name in names {
+        let s = scenario(name).expect("named scenario");
+        let n = n_out(s.t_end);
+        let reps = if b.full { 200 } else { 1 };
+        let tm = time_runs(reps, || run_tool(s.params, &s.loading, n, DT_OUT, &mut trace));
+        let ns = tm.median / n as f64 * 1e9;
+        let target_ms = TARGET_NS_PER_STEP * n as f64 * 1e-6;
+        println!(
+            "{:<10} {:>6} {:>12.4} {:>12.4} {:>12.1} {:>7}   < {:.1} ms: {}",
+            name,
+            tm.reps,
+            tm.median * 1e3,
+            tm.min * 1e3,
+            ns,
+            trace.events.len(),
+            target_ms,
+            pass(b.full, ns <= TARGET_NS_PER_STEP)
+        );
+    }
+    println!();
+}
+
+/// The driving loop taken apart through the public API (the paper's loading extrapolates exactly
+/// from its anchor, so the loop without set_inputs follows the same trajectory).
+fn section_parts(b: &Bench) {
+    println!("== Cost of the parts of the driving loop, figure7 (ns per 1 ms output step, median) ==");
+    let s = scenario("figure7").expect("figure7");
+    let n = n_out(s.t_end);
+    let reps = if b.full { 100 } else { 1 };
+    let loading = s.loading;
+    let per = |t: Timing| t.median / n as f64 * 1e9;
+    let full = time_runs(reps, || {
+        let mut tool = Tool::new(s.params, 0.0, loading.inputs_at(0.0)).unwrap();
+        for i in 1..=n {
+            let t = i as f64 * DT_OUT;
+            tool.advance_to(t).unwrap();
+            tool.set_inputs(loading.inputs_at(t), false).unwrap();
+            black_box(tool.outputs());
+        }
+    });
+    let adv_out = time_runs(reps, || {
+        let mut tool = Tool::new(s.params, 0.0, loading.inputs_at(0.0)).unwrap();
+        for i in 1..=n {
+            tool.advance_to(i as f64 * DT_OUT).unwrap();
+            black_box(tool.outputs());
+        }
+    });
+    let adv = time_runs(reps, || {
+        let mut tool = Tool::new(s.params, 0.0, loading.inputs_at(0.0)).unwrap();
+        for i in 1..=n {
+            tool.advance_to(i as f64 * DT_OUT).unwrap();
+        }
+        black_box(tool.memory());
+    });
+    let mut tool = Tool::new(s.params, 0.0, loading.inputs_at(0.0)).unwrap();
+    tool.advance_to(0.3).unwrap();
+    let inputs_at = time_runs(reps, || {
+        for i in 1..=n {
+            black_box(loading.inputs_at(black_box(i as f64 * DT_OUT)));
+        }
+    });
+    let set_inputs = time_runs(reps, || {
+        let inputs = loading.inputs_at(0.3);
+        for _ in 1..=n {
+            tool.set_inputs(black_box(inputs), false).unwrap();
+        }
+    });
+    let outputs = time_runs(reps, || {
+        for _ in 1..=n {
+            black_box(black_box(&tool).outputs());
+        }
+    });
+    let state = time_runs(reps, || {
+        for _ in 1..=n {
+            black_box(black_box(&tool).state());
+        }
+    });
+    println!("  full loop (advance_to + set_inputs + outputs)   {:>8.1}", per(full));
+    println!(
+        "  advance_to + outputs (inputs anchored at 0)     {:>8.1}",
+        per(adv_out)
+    );
+    println!("  advance_to only                                 {:>8.1}", per(adv));
+    println!(
+        "  loading.inputs_at (4 signals, 2 sin_cos)        {:>8.1}",
+        per(inputs_at)
+    );
+    println!(
+        "  set_inputs (Forcing + Particular + cell)        {:>8.1}",
+        per(set_inputs)
+    );
+    println!(
+        "  outputs() (at t = 0.3 s, compression)           {:>8.1}",
+        per(outputs)
+    );
+    println!("    of which state()                              {:>8.1}", per(state));
+    println!();
+}
+
+/// The exact solver against an independent high-accuracy run: the RK4 of Eq (14) at small steps
+/// with events located on the RK4 sub-step itself.
+fn section_reference(b: &Bench) -> f64 {
+    println!("== Exact solver against an independent reference (RK4 of Eq 14, events as roots on the sub-step) ==");
+    let mut worst = 0.0f64;
+    let names: &[&str] = if b.full { &["figure7", "figure9"] } else { &["figure7"] };
+    for name in names {
+        let s = scenario(name).expect("scenario");
+        let n = if b.full { n_out(s.t_end) } else { 50 };
+        let mut exact = Trace::default();
+        run_tool(s.params, &s.loading, n, DT_OUT, &mut exact);
+        let steps: &[f64] = if b.full { &[4e-5, 2e-5, 1e-5] } else { &[1e-4] };
+        let mut prev: Option<Trace> = None;
+        for &h in steps {
+            let mut r = Trace::default();
+            Rk4::new(&s.params, &s.loading, h, Locate::Root, true).run(n, &mut r);
+            let de = event_error(&exact.events, &r.events);
+            let dp = phi_b_error(&exact.phi_b, &r.phi_b);
+            let self_diff = prev
+                .as_ref()
+                .map(|p| {
+                    format!(
+                        "; vs h = {:.0e}: events {:.2e} s, Phi_b {:.2e} rad",
+                        2.0 * h,
+                        event_error(&p.events, &r.events),
+                        phi_b_error(&p.phi_b, &r.phi_b)
+                    )
+                })
+                .unwrap_or_default();
+            println!(
+                "  {name:<8} h = {h:.0e}: {} events (exact {}), exact vs ref: events {de:.2e} s, Phi_b {dp:.2e} rad{self_diff}",
+                r.events.len(),
+                exact.events.len()
+            );
+            if h == *steps.last().unwrap() {
+                worst = worst.max(de);
+            }
+            prev = Some(r);
+        }
+    }
+    println!(
+        "  worst event time difference, exact vs finest reference: {worst:.2e} s (target {TARGET_EVENT_ERR:.0e} s): {}",
+        pass(b.full, worst <= TARGET_EVENT_ERR)
+    );
+    println!();
+    worst
+}
+
+/// Error against cost: the exact solver beside the RK4 baselines at three steps.
+fn section_table(b: &Bench) {
+    let names: &[&str] = if b.full { &["figure7", "figure9"] } else { &["figure7"] };
+    for name in names {
+        let s = scenario(name).expect("scenario");
+        let n = if b.full { n_out(s.t_end) } else { 20 };
+        println!(
+            "== Error against cost, {name}, {} s, output every 1 ms ==",
+            n as f64 * DT_OUT
+        );
+        println!("   errors against the exact solver's events and Phi_b (see 'reference' for its own check);");
+        println!(
+            "{:<30} {:>8} {:>12} {:>12} {:>14} {:>14} {:>8}",
+            "method", "step [s]", "ns/1ms step", "total [ms]", "event err [s]", "Phi_b err[rad]", "events"
+        );
+        let budget = if b.full { 0.4 } else { 0.0 };
+        let mut exact = Trace::default();
+        let tm = time_budget(budget, 200, || run_tool(s.params, &s.loading, n, DT_OUT, &mut exact));
+        let mut reference = Trace::default();
+        let h_ref = if b.full { 1e-5 } else { 1e-4 };
+        println!("   exact-solver row: against the independent RK4 reference (h = {h_ref:.0e}, root-located events)");
+        Rk4::new(&s.params, &s.loading, h_ref, Locate::Root, true).run(n, &mut reference);
+        let row = |method: &str, step: &str, tm: Timing, t: &Trace, against: &Trace| {
+            println!(
+                "{:<30} {:>8} {:>12.1} {:>12.4} {:>14.2e} {:>14.2e} {:>4}/{:<3}",
+                method,
+                step,
+                tm.median / n as f64 * 1e9,
+                tm.median * 1e3,
+                event_error(&t.events, &against.events),
+                phi_b_error(&t.phi_b, &against.phi_b),
+                t.events.len(),
+                against.events.len()
+            );
+        };
+        row("exact (asst::model::Tool)", "1e-3*", tm, &exact, &reference);
+        let steps: &[f64] = if b.full { &[1e-3, 1e-4, 1e-5] } else { &[1e-3] };
+        for locate in [Locate::StepEnd, Locate::Linear, Locate::Root] {
+            for &h in steps {
+                let rk = Rk4::new(&s.params, &s.loading, h, locate, false);
+                let mut t = Trace::default();
+                let tm = time_budget(budget, 200, || rk.run(n, &mut t));
+                row(locate.name(), &format!("{h:.0e}"), tm, &t, &exact);
+            }
+        }
+        println!("   * the exact solver's step is the 1 ms communication step; it locates events inside it.");
+        println!(
+            "   target: events within {TARGET_EVENT_ERR:.0e} s at <= {TARGET_NS_PER_STEP} ns per 1 ms step \
+             ({:.2} ms for the run): exact solver {:.1} ns/step: {}",
+            TARGET_NS_PER_STEP * n as f64 * 1e-6,
+            tm.median / n as f64 * 1e9,
+            pass(b.full, tm.median / n as f64 * 1e9 <= TARGET_NS_PER_STEP)
+        );
+        println!();
+    }
+}
+
+/// Only the exact solver's loop, for a profiler: `profile [scenario] [reps]`.
+fn profile(args: &[String]) {
+    let name = args.first().map(String::as_str).unwrap_or("figure7");
+    let reps: usize = args.get(1).and_then(|r| r.parse().ok()).unwrap_or(20);
+    let s = scenario(name).unwrap_or_else(|| panic!("unknown scenario {name}"));
+    let n = n_out(s.t_end);
+    let mut trace = Trace::default();
+    let a = cpu_seconds();
+    for _ in 0..reps {
+        run_tool(s.params, &s.loading, n, DT_OUT, &mut trace);
+    }
+    let dt = cpu_seconds() - a;
+    println!(
+        "profile {name}: {reps} runs, {:.1} ns per 1 ms step, {} events per run",
+        dt / (reps * n) as f64 * 1e9,
+        trace.events.len()
+    );
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let full = args.iter().any(|a| a == "--bench");
+    let words: Vec<String> = args.iter().filter(|a| !a.starts_with('-')).cloned().collect();
+    if words.first().map(String::as_str) == Some("profile") {
+        profile(&words[1..]);
+        return;
+    }
+    let b = Bench { full, sections: words };
+    if !full {
+        println!("benches/model.rs: smoke run (use `cargo bench --bench model` for the figures)");
+    }
+    if b.wants("tool") {
+        section_tool(&b);
+    }
+    if b.wants("parts") {
+        section_parts(&b);
+    }
+    if b.wants("reference") {
+        section_reference(&b);
+    }
+    if b.wants("table") {
+        section_table(&b);
+    }
+}
