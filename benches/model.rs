@@ -706,10 +706,60 @@ fn profile(args: &[String]) {
     );
 }
 
+/// `dump <scenario> <dt> <file> [NAME=VALUE ...]`: the exact solver's outputs every dt and its events, as text with
+/// round-trip precision, to check that an optimisation of the solver leaves its results unchanged
+/// (compare two dumps with `cmp`, or with a tolerance).
+fn dump(args: &[String]) {
+    let name = args.first().map(String::as_str).unwrap_or("figure7");
+    let dt: f64 = args.get(1).and_then(|r| r.parse().ok()).unwrap_or(DT_OUT);
+    let path = args.get(2).map(String::as_str).unwrap_or("dump.txt");
+    let mut s = scenario(name).unwrap_or_else(|| panic!("unknown scenario {name}"));
+    for set in args.iter().skip(3) {
+        let (k, v) = set.split_once('=').expect("NAME=VALUE");
+        s.params.set(k, v.parse().expect("a number")).expect("a parameter name");
+    }
+    let n = (s.t_end / dt).round() as usize;
+    let mut tool = Tool::new(s.params, 0.0, s.loading.inputs_at(0.0)).expect("valid");
+    let mut text = String::from("t Phi_b U_b omega_b v_b dPhi dPhi_dot T_e T_i T_top F_top state\n");
+    for i in 1..=n {
+        let t = i as f64 * dt;
+        tool.advance_to(t).expect("advance");
+        tool.set_inputs(s.loading.inputs_at(t), false).expect("inputs");
+        let o = tool.outputs();
+        text += &format!(
+            "{:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {}\n",
+            o.t,
+            o.Phi_b,
+            o.U_b,
+            o.omega_b,
+            o.v_b,
+            o.dPhi,
+            o.dPhi_dot,
+            o.T_e,
+            o.T_i,
+            o.T_top,
+            o.F_top,
+            o.state.code()
+        );
+    }
+    for e in tool.events() {
+        text += &format!("event {:e} {} {:e} {:e}\n", e.t, e.kind.name(), e.dPhi, e.dPhi_dot);
+    }
+    std::fs::write(path, text).expect("write dump");
+    println!(
+        "dump {name}: {n} steps of {dt} s, {} events -> {path}",
+        tool.events().len()
+    );
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let full = args.iter().any(|a| a == "--bench");
     let words: Vec<String> = args.iter().filter(|a| !a.starts_with('-')).cloned().collect();
+    if words.first().map(String::as_str) == Some("dump") {
+        dump(&words[1..]);
+        return;
+    }
     if words.first().map(String::as_str) == Some("profile") {
         profile(&words[1..]);
         return;
