@@ -537,8 +537,10 @@ fn section_parts(b: &Bench) {
         }
         black_box(tool.memory());
     });
+    // In compression, just re-anchored, as outputs() is called in the loop.
     let mut tool = Tool::new(s.params, 0.0, loading.inputs_at(0.0)).unwrap();
     tool.advance_to(0.3).unwrap();
+    tool.set_inputs(loading.inputs_at(0.3), false).unwrap();
     let inputs_at = time_runs(reps, || {
         for i in 1..=n {
             black_box(loading.inputs_at(black_box(i as f64 * DT_OUT)));
@@ -560,25 +562,18 @@ fn section_parts(b: &Bench) {
             black_box(black_box(&tool).state());
         }
     });
-    println!("  full loop (advance_to + set_inputs + outputs)   {:>8.1}", per(full));
-    println!(
-        "  advance_to + outputs (inputs anchored at 0)     {:>8.1}",
-        per(adv_out)
-    );
-    println!("  advance_to only                                 {:>8.1}", per(adv));
-    println!(
-        "  loading.inputs_at (4 signals, 2 sin_cos)        {:>8.1}",
-        per(inputs_at)
-    );
-    println!(
-        "  set_inputs (Forcing + Particular + cell)        {:>8.1}",
-        per(set_inputs)
-    );
-    println!(
-        "  outputs() (at t = 0.3 s, compression)           {:>8.1}",
-        per(outputs)
-    );
-    println!("    of which state()                              {:>8.1}", per(state));
+    let rows = [
+        ("full loop (advance_to + set_inputs + outputs)", per(full)),
+        ("advance_to + outputs, never re-anchored", per(adv_out)),
+        ("advance_to only, never re-anchored", per(adv)),
+        ("loading.inputs_at", per(inputs_at)),
+        ("set_inputs (Forcing, Particular, grid)", per(set_inputs)),
+        ("outputs() (t = 0.3 s, compression, re-anchored)", per(outputs)),
+        ("  of which state()", per(state)),
+    ];
+    for (what, ns) in rows {
+        println!("  {what:<48} {ns:>8.1}");
+    }
     println!();
 }
 
@@ -640,7 +635,9 @@ fn section_table(b: &Bench) {
             "== Error against cost, {name}, {} s, output every 1 ms ==",
             n as f64 * DT_OUT
         );
-        println!("   errors against the exact solver's events and Phi_b (see 'reference' for its own check);");
+        let h_ref = if b.full { 1e-5 } else { 1e-4 };
+        println!("   RK4 rows: errors against the exact solver's events and Phi_b (checked itself in 'reference');");
+        println!("   exact-solver row: against the independent RK4 reference (h = {h_ref:.0e}, root-located events)");
         println!(
             "{:<30} {:>8} {:>12} {:>12} {:>14} {:>14} {:>8}",
             "method", "step [s]", "ns/1ms step", "total [ms]", "event err [s]", "Phi_b err[rad]", "events"
@@ -649,8 +646,6 @@ fn section_table(b: &Bench) {
         let mut exact = Trace::default();
         let tm = time_budget(budget, 200, || run_tool(s.params, &s.loading, n, DT_OUT, &mut exact));
         let mut reference = Trace::default();
-        let h_ref = if b.full { 1e-5 } else { 1e-4 };
-        println!("   exact-solver row: against the independent RK4 reference (h = {h_ref:.0e}, root-located events)");
         Rk4::new(&s.params, &s.loading, h_ref, Locate::Root, true).run(n, &mut reference);
         let row = |method: &str, step: &str, tm: Timing, t: &Trace, against: &Trace| {
             println!(
