@@ -5,7 +5,9 @@
 //! Run everything with `cargo bench --bench model`, or some sections with
 //! `cargo bench --bench model -- tool parts reference table`. `-- profile [scenario] [reps]` runs
 //! only the exact solver's driving loop, for `valgrind --tool=callgrind` (see
-//! docs/benchmarks-model.md). Without `--bench` among its arguments (as under
+//! docs/benchmarks-model.md); `-- dump <scenario> <dt> <file> [NAME=VALUE ...]` writes every
+//! output and event with round-trip digits, to check a solver change bit for bit. Without
+//! `--bench` among its arguments (as under
 //! `cargo test --all-targets`) the binary runs a tiny smoke workload, so that it stays quick.
 //!
 //! CPU time is the thread's CPU clock (CLOCK_THREAD_CPUTIME_ID), so that other processes on a
