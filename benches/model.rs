@@ -539,6 +539,11 @@ fn section_parts(b: &Bench) {
         }
         black_box(tool.memory());
     });
+    let one_call = time_runs(reps, || {
+        let mut tool = Tool::new(s.params, 0.0, loading.inputs_at(0.0)).unwrap();
+        tool.advance_to(s.t_end).unwrap();
+        black_box(tool.memory());
+    });
     // In compression, just re-anchored, as outputs() is called in the loop.
     let mut tool = Tool::new(s.params, 0.0, loading.inputs_at(0.0)).unwrap();
     tool.advance_to(0.3).unwrap();
@@ -568,6 +573,7 @@ fn section_parts(b: &Bench) {
         ("full loop (advance_to + set_inputs + outputs)", per(full)),
         ("advance_to + outputs, never re-anchored", per(adv_out)),
         ("advance_to only, never re-anchored", per(adv)),
+        ("the 5 s in one advance_to (all events located)", per(one_call)),
         ("loading.inputs_at", per(inputs_at)),
         ("set_inputs (Forcing, Particular, grid)", per(set_inputs)),
         ("outputs() (t = 0.3 s, compression, re-anchored)", per(outputs)),
