@@ -1,6 +1,6 @@
 //! Eqs (9)-(14): the torques on the tool and the forcing of the activated oscillator.
 
-use super::inputs::{Harmonic, Inputs};
+use super::inputs::{Harmonic, Inputs, SinCosMemo};
 use super::params::{Derived, Params};
 
 /// The most harmonic terms a forcing can hold: one per input.
@@ -34,22 +34,27 @@ impl Forcing {
 
     /// F = T_e - T_a with T_e of Eq (11): r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b.
     pub fn new(p: &Params, d: &Derived, u: &Inputs) -> Self {
+        let mut f = Forcing::default();
+        f.rebuild(p, d, u);
+        f
+    }
+
+    /// Becomes the forcing of `u`, in place (no struct built and copied each step).
+    #[inline]
+    pub fn rebuild(&mut self, p: &Params, d: &Derived, u: &Inputs) {
         let (r_i, m_b) = (d.r_i, p.M_b);
-        let mut f = Forcing {
-            poly: [
-                r_i * m_b * u.U_t.c[2] + p.I_b * u.Phi_t.c[2] + r_i * u.W_b.c[0] + u.T_b.c[0] - d.T_a,
-                r_i * u.W_b.c[1] + u.T_b.c[1],
-                r_i * u.W_b.c[2] + u.T_b.c[2],
-            ],
-            ..Default::default()
-        };
+        self.poly = [
+            r_i * m_b * u.U_t.c[2] + p.I_b * u.Phi_t.c[2] + r_i * u.W_b.c[0] + u.T_b.c[0] - d.T_a,
+            r_i * u.W_b.c[1] + u.T_b.c[1],
+            r_i * u.W_b.c[2] + u.T_b.c[2],
+        ];
+        self.n_harmonics = 0;
         // The second derivative of a harmonic is -omega^2 times itself.
         let w2 = |h: &Harmonic| -h.omega * h.omega;
-        f.add_harmonic(r_i * m_b * w2(&u.U_t.harmonic), &u.U_t.harmonic);
-        f.add_harmonic(p.I_b * w2(&u.Phi_t.harmonic), &u.Phi_t.harmonic);
-        f.add_harmonic(r_i, &u.W_b.harmonic);
-        f.add_harmonic(1.0, &u.T_b.harmonic);
-        f
+        self.add_harmonic(r_i * m_b * w2(&u.U_t.harmonic), &u.U_t.harmonic);
+        self.add_harmonic(p.I_b * w2(&u.Phi_t.harmonic), &u.Phi_t.harmonic);
+        self.add_harmonic(r_i, &u.W_b.harmonic);
+        self.add_harmonic(1.0, &u.T_b.harmonic);
     }
 
     pub fn harmonics(&self) -> &[Harmonic] {
@@ -63,6 +68,20 @@ impl Forcing {
         let mut out = [f0 + tau * (f1 + 0.5 * tau * f2), f1 + tau * f2, f2];
         for h in self.harmonics() {
             let [v, dv, ddv, _] = h.eval(tau);
+            out[0] += v;
+            out[1] += dv;
+            out[2] += ddv;
+        }
+        out
+    }
+
+    /// As [`Forcing::eval`], with sines and cosines taken from (and kept in) `memo`.
+    #[inline(always)]
+    pub fn eval_with(&self, tau: f64, memo: &SinCosMemo) -> [f64; 3] {
+        let [f0, f1, f2] = self.poly;
+        let mut out = [f0 + tau * (f1 + 0.5 * tau * f2), f1 + tau * f2, f2];
+        for h in self.harmonics() {
+            let [v, dv, ddv, _] = h.eval_with(tau, memo);
             out[0] += v;
             out[1] += dv;
             out[2] += ddv;

@@ -5,6 +5,52 @@
 //! derivatives over a communication step) and the paper's loading (constant plus harmonic)
 //! without approximation.
 
+use std::cell::Cell;
+
+/// Entries of a [`SinCosMemo`]. A master stepping by h re-anchors the inputs every step, so the
+/// solver evaluates sin and cos of omega (t_{n+1} - t_n); that difference, rounded, takes only a
+/// handful of values (for t_n = n 1e-3 over 5 s, 4 values cover 92 % of the steps).
+const MEMO_ENTRIES: usize = 4;
+
+/// The sines and cosines of the last arguments asked for: a step length that repeats costs no
+/// `sin_cos`, and terms of one frequency evaluated at one instant share one. A pure cache: the
+/// values are bit for bit those of `x.sin_cos()`.
+#[derive(Clone, Debug)]
+pub struct SinCosMemo {
+    entries: [Cell<[f64; 3]>; MEMO_ENTRIES],
+    next: Cell<usize>,
+}
+
+impl Default for SinCosMemo {
+    fn default() -> Self {
+        Self {
+            entries: std::array::from_fn(|_| Cell::new([f64::NAN, 0.0, 1.0])),
+            next: Cell::new(0),
+        }
+    }
+}
+
+impl SinCosMemo {
+    #[inline]
+    pub fn sin_cos(&self, x: f64) -> (f64, f64) {
+        // At an anchor: sin(+-0) = +-0 and cos(0) = 1 exactly.
+        if x == 0.0 {
+            return (x, 1.0);
+        }
+        for e in &self.entries {
+            let [a, s, c] = e.get();
+            if a == x {
+                return (s, c);
+            }
+        }
+        let (s, c) = x.sin_cos();
+        let i = self.next.get();
+        self.entries[i].set([x, s, c]);
+        self.next.set((i + 1) % MEMO_ENTRIES);
+        (s, c)
+    }
+}
+
 /// a cos(omega tau) + b sin(omega tau).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Harmonic {
@@ -46,6 +92,26 @@ impl Harmonic {
             return [self.a, w * self.b, -w * w * self.a, -w * w * w * self.b];
         }
         let (s, c) = (w * tau).sin_cos();
+        self.eval_sc(s, c)
+    }
+
+    /// As [`Harmonic::eval`], with sin and cos taken from (and kept in) `memo`, and without the
+    /// test for a zero term: for the solver's forcing and particular terms, never zero by
+    /// construction (a zero term would still evaluate to zeros).
+    #[inline]
+    pub fn eval_with(&self, tau: f64, memo: &SinCosMemo) -> [f64; 4] {
+        if tau == 0.0 {
+            let w = self.omega;
+            return [self.a, w * self.b, -w * w * self.a, -w * w * w * self.b];
+        }
+        let (s, c) = memo.sin_cos(self.omega * tau);
+        self.eval_sc(s, c)
+    }
+
+    /// The value and its first three derivatives where sin(omega tau) = s and cos(omega tau) = c.
+    #[inline]
+    fn eval_sc(&self, s: f64, c: f64) -> [f64; 4] {
+        let w = self.omega;
         let f = self.a * c + self.b * s;
         let df = w * (self.b * c - self.a * s);
         [f, df, -w * w * f, -w * w * df]
@@ -117,10 +183,11 @@ impl Signal {
     }
 
     pub fn is_finite(&self) -> bool {
-        self.c.iter().all(|v| v.is_finite())
-            && [self.harmonic.omega, self.harmonic.a, self.harmonic.b]
-                .iter()
-                .all(|v| v.is_finite())
+        // v - v is 0 for a finite v and NaN for an infinity or a NaN: one test, no branches.
+        #[allow(clippy::eq_op)]
+        let z = |v: f64| v - v;
+        let h = &self.harmonic;
+        z(self.c[0]) + z(self.c[1]) + z(self.c[2]) + z(h.omega) + z(h.a) + z(h.b) == 0.0
     }
 }
 
@@ -150,7 +217,7 @@ impl Inputs {
     }
 
     pub fn is_finite(&self) -> bool {
-        self.Phi_t.is_finite() && self.U_t.is_finite() && self.W_b.is_finite() && self.T_b.is_finite()
+        self.Phi_t.is_finite() & self.U_t.is_finite() & self.W_b.is_finite() & self.T_b.is_finite()
     }
 }
 

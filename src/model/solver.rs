@@ -17,7 +17,7 @@
 use std::cell::OnceCell;
 
 use super::dynamics::{self, Forcing, MAX_HARMONICS};
-use super::inputs::{Harmonic, Inputs};
+use super::inputs::{Harmonic, Inputs, Signal, SinCosMemo};
 use super::params::{Derived, ParamError, Params};
 use super::state::{Event, EventCounts, EventKind, ToolState};
 
@@ -82,24 +82,31 @@ impl Default for Gain {
 impl Particular {
     /// The particular solution for `f`. The frequency responses of `previous` are reused for the
     /// harmonics whose frequency has not changed, which is every step of a steady loading.
+    #[cfg(test)]
     fn new(d: &Derived, f: &Forcing, previous: &Particular) -> Self {
+        let mut p = *previous;
+        p.update(d, f);
+        p
+    }
+
+    /// Becomes the particular solution for `f`, in place (no struct built and copied each step),
+    /// keeping the frequency responses of the harmonics whose frequency has not changed.
+    fn update(&mut self, d: &Derived, f: &Forcing) {
         let (m, c, k) = (d.M_eq, d.c, d.k);
         let [f0, f1, f2] = f.poly;
         let q2 = f2 / k;
         let q1 = (f1 - c * q2) / k;
         let q0 = (f0 - m * q2 - c * q1) / k;
-        let mut p = Particular {
-            q: [q0, q1, q2],
-            ..Default::default()
-        };
+        self.q = [q0, q1, q2];
+        let previous_n = self.n;
         for (i, h) in f.harmonics().iter().enumerate() {
             let w = h.omega;
-            let gain = match previous.gains.get(i) {
-                Some(&(omega, g)) if i < previous.n && omega == w => g,
+            let gain = match self.gains[i] {
+                (omega, g) if i < previous_n && omega == w => g,
                 _ => Self::gain(d, w),
             };
-            p.gains[i] = (w, gain);
-            p.terms[i] = match gain {
+            self.gains[i] = (w, gain);
+            self.terms[i] = match gain {
                 // A cos + B sin with (k - m w^2) A + c w B = a and (k - m w^2) B - c w A = b.
                 Gain::Regular { re, im } => (
                     Harmonic {
@@ -119,9 +126,8 @@ impl Particular {
                     true,
                 ),
             };
-            p.n += 1;
         }
-        p
+        self.n = f.harmonics().len();
     }
 
     /// The oscillator's response to a harmonic of frequency w: 1 / (k - m w^2 + i c w).
@@ -144,11 +150,18 @@ impl Particular {
 
     /// x_p, x_p', x_p'', x_p''' at tau.
     #[inline]
+    #[cfg(test)]
     fn eval(&self, tau: f64) -> [f64; 4] {
+        self.eval_with(tau, &SinCosMemo::default())
+    }
+
+    /// As [`Particular::eval`], with sines and cosines taken from (and kept in) `memo`.
+    #[inline(always)]
+    fn eval_with(&self, tau: f64, memo: &SinCosMemo) -> [f64; 4] {
         let [q0, q1, q2] = self.q;
         let mut out = [q0 + tau * (q1 + 0.5 * tau * q2), q1 + tau * q2, q2, 0.0];
         for (h, resonant) in &self.terms[..self.n] {
-            let s = h.eval(tau);
+            let s = h.eval_with(tau, memo);
             if *resonant {
                 out[0] += tau * s[0];
                 out[1] += s[0] + tau * s[1];
@@ -188,14 +201,21 @@ impl Free {
 
     /// (e^{-sigma s} C(s), e^{-sigma s} S(s)), without overflow in the over-damped case.
     #[inline]
+    #[cfg(test)]
     fn basis(&self, s: f64) -> (f64, f64) {
+        self.basis_with(s, &SinCosMemo::default())
+    }
+
+    /// As [`Free::basis`], with sin and cos taken from (and kept in) `memo`.
+    #[inline(always)]
+    fn basis_with(&self, s: f64, memo: &SinCosMemo) -> (f64, f64) {
         if self.lambda > 0.0 {
             let e = if self.sigma == 0.0 {
                 1.0
             } else {
                 (-self.sigma * s).exp()
             };
-            let (sn, cs) = (self.root * s).sin_cos();
+            let (sn, cs) = memo.sin_cos(self.root * s);
             (e * cs, e * sn / self.root)
         } else if self.lambda < 0.0 {
             let bs = self.root * s;
@@ -321,6 +341,9 @@ pub struct Tool {
     v: f64,
     counts: EventCounts,
     events: Vec<Event>,
+    /// sin_cos of the forcing's phase and of the free response's phase (pure caches).
+    trig: SinCosMemo,
+    trig_free: SinCosMemo,
 }
 
 #[inline]
@@ -458,6 +481,8 @@ impl Tool {
             v: 0.0,
             counts: EventCounts::default(),
             events: Vec::new(),
+            trig: SinCosMemo::default(),
+            trig_free: SinCosMemo::default(),
         };
         tool.load_inputs(inputs);
         tool.trigger_at_rest(false);
@@ -521,13 +546,16 @@ impl Tool {
     fn load_inputs(&mut self, inputs: Inputs) {
         self.t_in = self.t;
         self.inputs = inputs;
-        let forcing = Forcing::new(&self.p, &self.d, &inputs);
-        let same_frequencies = forcing.n_harmonics == self.forcing.n_harmonics
+        let previous_n = self.forcing.n_harmonics;
+        let previous_omegas = self.forcing.harmonics.map(|h| h.omega);
+        self.forcing.rebuild(&self.p, &self.d, &inputs);
+        let forcing = &self.forcing;
+        let same_frequencies = forcing.n_harmonics == previous_n
             && forcing
                 .harmonics()
                 .iter()
-                .zip(self.forcing.harmonics())
-                .all(|(a, b)| a.omega == b.omega);
+                .zip(&previous_omegas)
+                .all(|(a, &w)| a.omega == w);
         if !same_frequencies || self.cell == 0.0 {
             self.cell = self.free.period(&self.d).min(forcing.shortest_period()) / CELLS_PER_PERIOD;
             let fastest_forcing = forcing.harmonics().iter().map(|h| h.omega.abs()).fold(0.0, f64::max);
@@ -535,8 +563,7 @@ impl Tool {
                 .max(self.d.omega_n)
                 .max(fastest_forcing);
         }
-        self.part = Particular::new(&self.d, &forcing, &self.part);
-        self.forcing = forcing;
+        self.part.update(&self.d, &self.forcing);
     }
 
     /// New inputs from the current time on, anchored at it.
@@ -639,7 +666,7 @@ impl Tool {
     }
 
     /// x, x', x'', x''' of a segment at tau.
-    #[inline]
+    #[inline(always)]
     fn eval_segment(&self, seg: &Segment, tau: f64) -> [f64; 4] {
         let s = tau - seg.tau_s;
         if s < seg.reach {
@@ -659,18 +686,18 @@ impl Tool {
             }
             return out;
         }
-        let (ec, es) = self.free.basis(s);
+        let (ec, es) = self.free.basis_with(s, &self.trig_free);
         let y = seg.y0 * ec + seg.w * es;
         let dy = seg.w * ec - self.free.lambda * seg.y0 * es - self.free.sigma * y;
         let m = self.d.M_eq;
         let ddy = -(self.d.c * dy + self.d.k * y) / m;
         let dddy = -(self.d.c * ddy + self.d.k * dy) / m;
-        let p = self.part.eval(tau);
+        let p = self.part.eval_with(tau, &self.trig);
         [p[0] + y, p[1] + dy, p[2] + ddy, p[3] + dddy]
     }
 
     fn segment(&self, tau: f64) -> Segment {
-        let p = self.part.eval(tau);
+        let p = self.part.eval_with(tau, &self.trig);
         let y0 = self.x - p[0];
         let w0 = self.v - p[1];
         Segment {
@@ -729,9 +756,9 @@ impl Tool {
             }
             if !self.active {
                 // Non-activated (Eq 15): wait for T_e > T_a.
-                let forcing = &self.forcing;
+                let (forcing, trig) = (&self.forcing, &self.trig);
                 let g = |s: f64| {
-                    let [f, df, ddf] = forcing.eval(s);
+                    let [f, df, ddf] = forcing.eval_with(s, trig);
                     [f, df, ddf, 0.0]
                 };
                 let at_lo = g(tau);
@@ -837,8 +864,16 @@ impl Tool {
             return ToolState::NonActivated;
         }
         let tau = self.t - self.t_in;
-        let f = self.forcing.eval(tau);
+        let f = self.forcing.eval_with(tau, &self.trig);
         let a = (f[0] - self.d.c * self.v - self.d.k * self.x) / self.d.M_eq;
+        self.state_with(a)
+    }
+
+    /// The state holding just after the current time, given dPhi'' now.
+    fn state_with(&self, a: f64) -> ToolState {
+        if !self.active {
+            return ToolState::NonActivated;
+        }
         match sign_after(&[self.v, a]) {
             s if s > 0.0 => ToolState::Compression,
             s if s < 0.0 => ToolState::Expansion,
@@ -849,11 +884,20 @@ impl Tool {
     /// All outputs at the current time.
     pub fn outputs(&self) -> Outputs {
         let tau = self.t - self.t_in;
-        let [phi_t, omega_t, alpha_t] = self.inputs.Phi_t.eval(tau);
-        let [u_t, v_t, a_t] = self.inputs.U_t.eval(tau);
-        let w_b = self.inputs.W_b.eval(tau)[0];
-        let t_b = self.inputs.T_b.eval(tau)[0];
-        let f = self.forcing.eval(tau)[0];
+        // Just after set_inputs the time is the anchor: the signals are their own coefficients.
+        let signal = |s: &Signal| {
+            if tau == 0.0 {
+                let h = s.harmonic.eval(0.0);
+                [s.c[0] + h[0], s.c[1] + h[1], s.c[2] + h[2]]
+            } else {
+                s.eval(tau)
+            }
+        };
+        let [phi_t, omega_t, alpha_t] = signal(&self.inputs.Phi_t);
+        let [u_t, v_t, a_t] = signal(&self.inputs.U_t);
+        let w_b = signal(&self.inputs.W_b)[0];
+        let t_b = signal(&self.inputs.T_b)[0];
+        let f = self.forcing.eval_with(tau, &self.trig)[0];
         let d = &self.d;
         let (x, v) = (self.x, self.v);
         let acc = if self.active {
@@ -881,7 +925,7 @@ impl Tool {
             T_a: d.T_a,
             T_top: self.p.I_b * (alpha_t - acc) + t_b,
             F_top: self.p.M_b * (a_t - d.alpha * acc) - self.p.M_b * self.p.g + w_b,
-            state: self.state(),
+            state: self.state_with(acc),
         }
     }
 }
@@ -889,7 +933,6 @@ impl Tool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::inputs::Signal;
 
     fn derived(d_b: f64, k_b: f64) -> Derived {
         let mut p = Params::table2();
