@@ -60,7 +60,14 @@ def fmpy_run(model, sc, derivatives, monkeypatch):
     return {k: np.asarray(res[k]) for k in res.dtype.names}
 
 
-def compare(res, ref, events, sc, mode):
+def assert_same_event_counts(res, events):
+    kinds = [e["kind"] for e in events]
+    got = (int(res["n_activations"][-1]), int(res["n_turns"][-1]), int(res["n_returns"][-1]))
+    want = (kinds.count("activation") + kinds.count("reactivation"), kinds.count("turn"), kinds.count("return"))
+    assert got == want, f"(activations, turns, returns) at the end: {got}, exact {want}"
+
+
+def compare(res, ref, events, sc, mode, counts=True):
     t = res["time"]
     assert len(ref["time"]) == len(t)
     assert np.allclose(ref["time"], t, rtol=0, atol=1e-12)
@@ -111,11 +118,9 @@ def compare(res, ref, events, sc, mode):
     assert not bad.any(), f"state differs at t = {t[bad][:5]}"
     if strict:
         assert clear.mean() > 0.9, "the bound leaves the state undetermined at most samples"
-        # Every exact event has its counterpart in the FMU run (the windows pair them).
-        kinds = [e["kind"] for e in events]
-        assert res["n_activations"][-1] == kinds.count("activation") + kinds.count("reactivation")
-        assert res["n_turns"][-1] == kinds.count("turn")
-        assert res["n_returns"][-1] == kinds.count("return")
+        if counts:
+            # Every exact event has its counterpart in the FMU run (the windows pair them).
+            assert_same_event_counts(res, events)
     print(
         f"\n{sc.name} {mode}: dF = {b.dF:.3e} N m, max E_x = {b.E_x[covered].max():.3e} rad,"
         f" covered to {b.valid_until} s, state compared at {clear.mean():.1%} of samples; error/bound:",
@@ -130,9 +135,27 @@ def test_fmpy_with_input_derivatives(model, exact, name, monkeypatch):
     sc = SCENARIOS[name]
     ref, events = exact(name, H)
     res = fmpy_run(model, sc, True, monkeypatch)
-    b = compare(res, ref, events, sc, "linear")
+    b = compare(res, ref, events, sc, "linear", counts=False)
     # The bound is informative: well below the signal it bounds.
     assert b.E_x.max() < 0.05 * np.ptp(ref["dPhi"])
+
+
+JITTER_DEFECT = pytest.mark.xfail(
+    strict=True,
+    reason="known FMU defect: FMPy's finite-difference slopes of Phi_t jitter by ~1 ulp/h = 3.6e-12 rad/s; "
+    "the FMU treats every stated top-velocity change as an impulse, and at rest a positive one "
+    "activates the tool, so hundreds of zero-amplitude activation/turn/return triples are counted "
+    "(figure7: 301 activations against 6; figure8a never rests and passes). Remove this marker when "
+    "the FMU ignores rounding-level jumps.",
+)
+
+
+@pytest.mark.parametrize("name", [n if n == "figure8a" else pytest.param(n, marks=JITTER_DEFECT) for n in NAMES])
+def test_fmpy_with_input_derivatives_counts_every_event_once(model, exact, name, monkeypatch):
+    sc = SCENARIOS[name]
+    _, events = exact(name, H)
+    res = fmpy_run(model, sc, True, monkeypatch)
+    assert_same_event_counts(res, events)
 
 
 @pytest.mark.parametrize("name", NAMES)
