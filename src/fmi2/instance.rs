@@ -222,6 +222,21 @@ pub struct Instance<M: FmuModel> {
     /// FMU states handed out, by the handle the importer holds (the address of the box, stable
     /// while it lives here). A handle not in this map is not ours, or freed.
     states: HashMap<usize, Box<Snapshot<M>>>,
+    /// Table index + 1 by value reference (0: none), for references below its length.
+    by_vr: Vec<u16>,
+}
+
+/// A direct lookup of value references below 4096 (the table's binary search above).
+fn vr_index(vars: &[Variable]) -> Vec<u16> {
+    let top = vars.iter().map(|v| v.vr).max().map_or(0, |m| m as usize + 1);
+    if top > 4096 || vars.len() >= u16::MAX as usize {
+        return Vec::new();
+    }
+    let mut idx = vec![0u16; top];
+    for (i, v) in vars.iter().enumerate() {
+        idx[v.vr as usize] = i as u16 + 1;
+    }
+    idx
 }
 
 fn var_kind(v: &Variable) -> &'static str {
@@ -274,6 +289,7 @@ impl<M: FmuModel> Instance<M> {
             clock: Clock::new(M::INFO.default_start),
             model,
             states: HashMap::new(),
+            by_vr: vr_index(M::INFO.variables),
         });
         inst.trace(|| format!("{F}: instance {name:?} of {} created", M::INFO.model_name));
         Some(inst)
@@ -362,7 +378,12 @@ impl<M: FmuModel> Instance<M> {
 
     fn var(&mut self, f: &str, vr: u32, ty: VarType) -> Result<&'static Variable, Fail> {
         let vars = M::INFO.variables;
-        match find(vars, vr) {
+        let found = match self.by_vr.get(vr as usize) {
+            Some(&i) => i.checked_sub(1).map(usize::from),
+            None if self.by_vr.is_empty() => find(vars, vr),
+            None => None,
+        };
+        match found {
             None => Err(self.fail(f, format_args!("unknown value reference {vr}"))),
             Some(i) if vars[i].ty != ty => {
                 let v = &vars[i];

@@ -14,7 +14,7 @@
 
 use crate::fmi2::variables::{Causality, Initial, ModelInfo, SimpleType, Unit, VarType, Variability, Variable};
 use crate::fmi2::{FmuModel, StateReader, StateWriter};
-use crate::model::{Event, Inputs, Memory, Params, Signal, Tool};
+use crate::model::{Event, Inputs, Memory, Outputs, Params, Signal, Tool};
 use std::fmt;
 
 include!("table.rs");
@@ -54,6 +54,10 @@ pub struct ToolFmu {
     applied: bool,
     /// Something was set since the inputs were last applied.
     stale: bool,
+    /// Some input value or derivative was set since the last step.
+    set_since_step: bool,
+    /// The outputs of `tool` as it is (cleared whenever `tool` changes).
+    out: Option<Outputs>,
 }
 
 /// One model event as a log line (category logEvents).
@@ -107,6 +111,7 @@ impl ToolFmu {
     /// Applies the current inputs at the current communication point. `keep_base`: keep the tool
     /// as it was, so that inputs set afterwards are applied to the same start.
     fn apply(&mut self, keep_base: bool) -> Result<(), String> {
+        self.out = None;
         if !self.started {
             let (inputs, _, _) = self.signals(self.t0);
             self.tool = Some(Tool::new(self.params, self.t0, inputs).map_err(param_error)?);
@@ -132,7 +137,10 @@ impl ToolFmu {
         let Some(tool) = self.tool.as_mut() else {
             return Err("no tool".into());
         };
-        let r = if stated_phi == stated_u {
+        let r = if !self.set_since_step && inputs == tool.inputs_now() {
+            // The inputs continue exactly as in force (e.g. held loads and a top at rest).
+            Ok(())
+        } else if stated_phi == stated_u {
             tool.set_inputs(inputs, stated_phi)
         } else {
             // Only the stated velocity jumps as an impulse: first take the estimated one as a
@@ -160,12 +168,21 @@ impl ToolFmu {
         self.tool.as_ref().ok_or_else(|| "no tool".to_string())
     }
 
+    /// The outputs of [`ToolFmu::current`], computed once per state of the tool.
+    fn outputs(&mut self) -> Result<&Outputs, String> {
+        if self.stale || self.out.is_none() {
+            let o = self.current()?.outputs();
+            self.out = Some(o);
+        }
+        self.out.as_ref().ok_or_else(|| "no outputs".to_string())
+    }
+
     fn input_index(var: &Variable) -> Option<usize> {
-        match var.name {
-            "Phi_t" => Some(PHI_T),
-            "U_t" => Some(U_T),
-            "W_b" => Some(W_B),
-            "T_b" => Some(T_B),
+        match var.vr {
+            vr::PHI_T => Some(PHI_T),
+            vr::U_T => Some(U_T),
+            vr::W_B => Some(W_B),
+            vr::T_B => Some(T_B),
             _ => None,
         }
     }
@@ -286,6 +303,8 @@ impl FmuModel for ToolFmu {
             started: false,
             applied: false,
             stale: true,
+            set_since_step: false,
+            out: None,
         }
     }
 
@@ -297,11 +316,12 @@ impl FmuModel for ToolFmu {
     fn set_real(&mut self, var: &Variable, value: f64) -> Result<(), String> {
         if let Some(i) = Self::input_index(var) {
             self.u[i] = value;
+            self.set_since_step = true;
         } else {
-            match var.name {
-                "omega_t_start" => self.omega_t_start = value,
-                "v_t_start" => self.v_t_start = value,
-                name => self.params.set(name, value).ok_or_else(|| unknown(var))?,
+            match var.vr {
+                vr::OMEGA_T_START => self.omega_t_start = value,
+                vr::V_T_START => self.v_t_start = value,
+                _ => self.params.set(var.name, value).ok_or_else(|| unknown(var))?,
             }
         }
         self.stale = true;
@@ -319,6 +339,7 @@ impl FmuModel for ToolFmu {
         }
         self.du[i][order as usize - 1] = Some(value);
         self.stale = true;
+        self.set_since_step = true;
         Ok(())
     }
 
@@ -333,49 +354,49 @@ impl FmuModel for ToolFmu {
         }
         match var.causality {
             Causality::Parameter => {
-                return match var.name {
-                    "omega_t_start" => Ok(self.omega_t_start),
-                    "v_t_start" => Ok(self.v_t_start),
-                    name => self.params.get(name).ok_or_else(|| unknown(var)),
+                return match var.vr {
+                    vr::OMEGA_T_START => Ok(self.omega_t_start),
+                    vr::V_T_START => Ok(self.v_t_start),
+                    _ => self.params.get(var.name).ok_or_else(|| unknown(var)),
                 };
             }
             Causality::CalculatedParameter => {
                 let d = self.params.validate().map_err(param_error)?;
-                return match var.name {
-                    "alpha" => Ok(d.alpha),
-                    "r_i" => Ok(d.r_i),
-                    "M_eq" => Ok(d.M_eq),
-                    "T_a" => Ok(d.T_a),
+                return match var.vr {
+                    vr::ALPHA => Ok(d.alpha),
+                    vr::R_I => Ok(d.r_i),
+                    vr::M_EQ => Ok(d.M_eq),
+                    vr::T_A => Ok(d.T_a),
                     _ => Err(unknown(var)),
                 };
             }
             _ => {}
         }
-        let o = self.current()?.outputs();
-        Ok(match var.name {
-            "Phi_b" => o.Phi_b,
-            "U_b" => o.U_b,
-            "omega_b" => o.omega_b,
-            "v_b" => o.v_b,
-            "dPhi" => o.dPhi,
-            "dU" => o.dU,
-            "T_e" => o.T_e,
-            "T_i" => o.T_i,
-            "T_top" => o.T_top,
-            "F_top" => o.F_top,
+        let o = self.outputs()?;
+        Ok(match var.vr {
+            vr::PHI_B => o.Phi_b,
+            vr::U_B => o.U_b,
+            vr::OMEGA_B => o.omega_b,
+            vr::V_B => o.v_b,
+            vr::D_PHI => o.dPhi,
+            vr::D_U => o.dU,
+            vr::T_E => o.T_e,
+            vr::T_I => o.T_i,
+            vr::T_TOP => o.T_top,
+            vr::F_TOP => o.F_top,
             _ => return Err(unknown(var)),
         })
     }
 
     fn get_integer(&mut self, var: &Variable) -> Result<i32, String> {
-        let tool = self.current()?;
-        let c = tool.counts();
+        let state = self.outputs()?.state;
+        let c = self.current()?.counts();
         let clamp = |n: u64| i32::try_from(n).unwrap_or(i32::MAX);
-        Ok(match var.name {
-            "state" => tool.state().code(),
-            "n_activations" => clamp(c.activations.saturating_add(c.reactivations)),
-            "n_turns" => clamp(c.turns),
-            "n_returns" => clamp(c.returns),
+        Ok(match var.vr {
+            vr::STATE => state.code(),
+            vr::N_ACTIVATIONS => clamp(c.activations.saturating_add(c.reactivations)),
+            vr::N_TURNS => clamp(c.turns),
+            vr::N_RETURNS => clamp(c.returns),
             _ => return Err(unknown(var)),
         })
     }
@@ -392,17 +413,17 @@ impl FmuModel for ToolFmu {
         let now = tool.inputs_now();
         let phi_t_dd = now.Phi_t.eval(0.0)[2];
         let u_t_dd = now.U_t.eval(0.0)[2];
-        Ok(match var.name {
-            "Phi_b" => o.omega_b,
-            "U_b" => o.v_b,
-            "omega_b" => phi_t_dd - o.dPhi_ddot,
-            "v_b" => u_t_dd - d.alpha * o.dPhi_ddot,
-            "dPhi" => o.dPhi_dot,
-            "dU" => o.dU_dot,
-            "T_i" => d.c * o.dPhi_ddot + d.k * o.dPhi_dot,
+        Ok(match var.vr {
+            vr::PHI_B => o.omega_b,
+            vr::U_B => o.v_b,
+            vr::OMEGA_B => phi_t_dd - o.dPhi_ddot,
+            vr::V_B => u_t_dd - d.alpha * o.dPhi_ddot,
+            vr::D_PHI => o.dPhi_dot,
+            vr::D_U => o.dU_dot,
+            vr::T_I => d.c * o.dPhi_ddot + d.k * o.dPhi_dot,
             // Eq (11) differentiated; the FMU's inputs are quadratic over a step, so U_t''' and
             // Phi_t''' vanish.
-            "T_e" => d.r_i * now.W_b.eval(0.0)[1] + now.T_b.eval(0.0)[1],
+            vr::T_E => d.r_i * now.W_b.eval(0.0)[1] + now.T_b.eval(0.0)[1],
             _ => return Err(format!("the derivative of {} is not provided", var.name)),
         })
     }
@@ -412,6 +433,7 @@ impl FmuModel for ToolFmu {
             self.apply(false)?;
         }
         self.prev = Some((t, self.u[PHI_T], self.u[U_T]));
+        self.out = None;
         let tool = self.tool.as_mut().ok_or("no tool")?;
         tool.advance_to(t_end).map_err(|e| e.to_string())?;
         self.started = true;
@@ -419,6 +441,7 @@ impl FmuModel for ToolFmu {
         self.stale = false;
         self.base = None;
         self.du = [[None; 2]; 4];
+        self.set_since_step = false;
         Ok(())
     }
 
@@ -453,6 +476,7 @@ impl FmuModel for ToolFmu {
         w.bool(self.started);
         w.bool(self.applied);
         w.bool(self.stale);
+        w.bool(self.set_since_step);
         write_tool(w, &self.tool);
         write_tool(w, &self.base);
     }
@@ -486,6 +510,7 @@ impl FmuModel for ToolFmu {
         m.started = r.bool()?;
         m.applied = r.bool()?;
         m.stale = r.bool()?;
+        m.set_since_step = r.bool()?;
         m.tool = read_tool(r, m.params)?;
         m.base = read_tool(r, m.params)?;
         if m.started && m.tool.is_none() {

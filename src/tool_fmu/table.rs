@@ -5,6 +5,43 @@
 // Value references are unique over all types: inputs 0-3, Real outputs 10-19, parameters
 // 100-110, calculated parameters 200-203, Integer outputs 300-303.
 
+/// Value references, by variable (the table below uses these; the FMU dispatches on them).
+pub mod vr {
+    pub const PHI_T: u32 = 0;
+    pub const U_T: u32 = 1;
+    pub const W_B: u32 = 2;
+    pub const T_B: u32 = 3;
+    pub const PHI_B: u32 = 10;
+    pub const U_B: u32 = 11;
+    pub const OMEGA_B: u32 = 12;
+    pub const V_B: u32 = 13;
+    pub const D_PHI: u32 = 14;
+    pub const D_U: u32 = 15;
+    pub const T_E: u32 = 16;
+    pub const T_I: u32 = 17;
+    pub const T_TOP: u32 = 18;
+    pub const F_TOP: u32 = 19;
+    pub const M_B: u32 = 100;
+    pub const I_B: u32 = 101;
+    pub const K_B: u32 = 102;
+    pub const D_B: u32 = 103;
+    pub const THETA: u32 = 104;
+    pub const P: u32 = 105;
+    pub const R_S: u32 = 106;
+    pub const MU: u32 = 107;
+    pub const G: u32 = 108;
+    pub const OMEGA_T_START: u32 = 109;
+    pub const V_T_START: u32 = 110;
+    pub const ALPHA: u32 = 200;
+    pub const R_I: u32 = 201;
+    pub const M_EQ: u32 = 202;
+    pub const T_A: u32 = 203;
+    pub const STATE: u32 = 300;
+    pub const N_ACTIVATIONS: u32 = 301;
+    pub const N_TURNS: u32 = 302;
+    pub const N_RETURNS: u32 = 303;
+}
+
 /// Units of the UnitDefinitions.
 pub const UNITS: [Unit; 12] = [
     Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1 },
@@ -205,39 +242,39 @@ const I_ACT: &[&str] = &["W_b", "T_b", "M_b", "I_b", "theta", "P", "r_s", "mu", 
 
 /// The ASST variables, sorted by value reference.
 pub const VARIABLES: [Variable; 33] = [
-    input(0, "Phi_t", "Angle", "rad", 0.0, "Rotation of the top section Phi_t, positive in the sense of drilling rotation"),
-    input(1, "U_t", "Length", "m", 0.0, "Axial displacement of the top section U_t, positive downwards"),
-    input(2, "W_b", "Force", "N", 8e4, "Weight on bit W_b: axial load of the rock on the bit, positive when it pushes the bit upwards (start: 8e4 N, the mean load of Section 4.1)"),
-    input(3, "T_b", "Torque", "N.m", 8e3, "Torque on bit T_b: the rock's resisting torque, positive against the rotation (start: 8e3 N.m, the mean load of Section 4.1)"),
-    output(10, "Phi_b", "Angle", "rad", "Rotation of the lower part (BHA below the tool) Phi_b = Phi_t - dPhi", D_PHI_T, D_PHI_T),
-    output(11, "U_b", "Length", "m", "Axial displacement of the lower part U_b = U_t - dU, positive downwards", D_U_T, D_U_T),
-    output(12, "omega_b", "AngularVelocity", "rad/s", "Angular velocity of the lower part, dPhi_b/dt", D_PHI_T, &["omega_t_start"]),
-    output(13, "v_b", "Velocity", "m/s", "Axial velocity of the lower part dU_b/dt, positive downwards", D_U_T, &["v_t_start"]),
-    output(14, "dPhi", "Angle", "rad", "Relative rotation dPhi = Phi_t - Phi_b >= 0: the lag of the bit behind the top (Eq 1)", NO_DEPS, NO_DEPS),
-    output(15, "dU", "Length", "m", "Axial contraction of the tool dU = U_t - U_b = alpha dPhi >= 0 (Eq 1): the bit retracts by dU", NO_DEPS, NO_DEPS),
-    output(16, "T_e", "Torque", "N.m", "External torque compressing the tool, T_e = r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b (Eq 11)", D_LOADS, I_T_E),
-    output(17, "T_i", "Torque", "N.m", "Internal torque that expands the tool, T_i = T_a + D_b alpha r_i dPhi' + K_b alpha r_i dPhi (Eq 12)", NO_DEPS, I_T_A),
-    output(18, "T_top", "Torque", "N.m", "Torque the top section passes to the lower part, I_b Phi_b'' + T_b (Eq 7), positive in the sense of rotation; the lower part acts on the top with its opposite", D_LOADS, I_ACT),
-    output(19, "F_top", "Force", "N", "Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6), positive downwards; the lower part acts on the top with its opposite", D_LOADS, I_ACT),
-    parameter(100, "M_b", "Mass", "kg", 1.11e4, Some(0.0), None, "Mass of the BHA below the tool M_b (Table 2), > 0"),
-    parameter(101, "I_b", "Inertia", "kg.m2", 60.8, Some(0.0), None, "Inertia of the BHA below the tool I_b (Table 2), > 0"),
-    parameter(102, "K_b", "TranslationalSpringConstant", "N/m", 9.5e5, Some(0.0), None, "Axial spring stiffness K_b (Table 2), > 0"),
-    parameter(103, "D_b", "TranslationalDampingConstant", "N.s/m", 0.0, Some(0.0), None, "Axial damping D_b (Table 2), >= 0"),
-    parameter(104, "theta", "Angle", "rad", std::f64::consts::FRAC_PI_4, Some(0.0), Some(std::f64::consts::FRAC_PI_2), "Lead angle of the helical spline theta (Table 2); atan(mu) < theta < pi/2 so that r_i > 0"),
-    parameter(105, "P", "Force", "N", 1e5, Some(0.0), None, "Static pre-load of the spring P (Eq 2, Table 2), >= 0"),
-    parameter(106, "r_s", "Length", "m", 0.081, Some(0.0), None, "Mean radius of the spline thread r_s (Table 2), > 0"),
-    parameter(107, "mu", "Coefficient", "", 0.19, Some(0.0), None, "Friction coefficient of the thread mu (Table 2), >= 0"),
-    parameter(108, "g", "Acceleration", "m/s2", 9.81, Some(0.0), None, "Gravitational acceleration g, >= 0"),
-    parameter(109, "omega_t_start", "AngularVelocity", "rad/s", 0.0, None, None, "Angular velocity of the top assumed over the first step when the master gives no input derivative (0: the top starts from rest)"),
-    parameter(110, "v_t_start", "Velocity", "m/s", 0.0, None, None, "Axial velocity of the top assumed over the first step when the master gives no input derivative, positive downwards"),
-    calculated(200, "alpha", "LeadPerAngle", "m/rad", "Constraint constant alpha = r_s tan(theta): dU = alpha dPhi (Eq 1)", I_ALPHA),
-    calculated(201, "r_i", "Length", "m", "Effective radius of the internal constraint r_i = r_s tan(theta - atan(mu)) (Eq 8)", I_R_I),
-    calculated(202, "M_eq", "Inertia", "kg.m2", "Equivalent inertia M_eq = M_b alpha r_i + I_b (Eq 9)", I_M_EQ),
-    calculated(203, "T_a", "Torque", "N.m", "Activation torque T_a = r_i (P + M_b g) (Eq 13)", I_T_A),
-    int_output(300, "state", "ToolStateCode", "State of Table 1 holding just after the current time: 0 non-activated, 1 compression, 2 transient equilibrium (lasting), 3 expansion", Some(3.0), D_LOADS, I_ACT),
-    int_output(301, "n_activations", "", "Number of activations since the start, re-activations at a return included", None, D_LOADS, I_ACT),
-    int_output(302, "n_turns", "", "Number of turns (dPhi' = 0 with dPhi > 0) since the start", None, NO_DEPS, NO_DEPS),
-    int_output(303, "n_returns", "", "Number of returns (plastic stops at dPhi = 0) since the start", None, NO_DEPS, NO_DEPS),
+    input(vr::PHI_T, "Phi_t", "Angle", "rad", 0.0, "Rotation of the top section Phi_t, positive in the sense of drilling rotation"),
+    input(vr::U_T, "U_t", "Length", "m", 0.0, "Axial displacement of the top section U_t, positive downwards"),
+    input(vr::W_B, "W_b", "Force", "N", 8e4, "Weight on bit W_b: axial load of the rock on the bit, positive when it pushes the bit upwards (start: 8e4 N, the mean load of Section 4.1)"),
+    input(vr::T_B, "T_b", "Torque", "N.m", 8e3, "Torque on bit T_b: the rock's resisting torque, positive against the rotation (start: 8e3 N.m, the mean load of Section 4.1)"),
+    output(vr::PHI_B, "Phi_b", "Angle", "rad", "Rotation of the lower part (BHA below the tool) Phi_b = Phi_t - dPhi", D_PHI_T, D_PHI_T),
+    output(vr::U_B, "U_b", "Length", "m", "Axial displacement of the lower part U_b = U_t - dU, positive downwards", D_U_T, D_U_T),
+    output(vr::OMEGA_B, "omega_b", "AngularVelocity", "rad/s", "Angular velocity of the lower part, dPhi_b/dt", D_PHI_T, &["omega_t_start"]),
+    output(vr::V_B, "v_b", "Velocity", "m/s", "Axial velocity of the lower part dU_b/dt, positive downwards", D_U_T, &["v_t_start"]),
+    output(vr::D_PHI, "dPhi", "Angle", "rad", "Relative rotation dPhi = Phi_t - Phi_b >= 0: the lag of the bit behind the top (Eq 1)", NO_DEPS, NO_DEPS),
+    output(vr::D_U, "dU", "Length", "m", "Axial contraction of the tool dU = U_t - U_b = alpha dPhi >= 0 (Eq 1): the bit retracts by dU", NO_DEPS, NO_DEPS),
+    output(vr::T_E, "T_e", "Torque", "N.m", "External torque compressing the tool, T_e = r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b (Eq 11)", D_LOADS, I_T_E),
+    output(vr::T_I, "T_i", "Torque", "N.m", "Internal torque that expands the tool, T_i = T_a + D_b alpha r_i dPhi' + K_b alpha r_i dPhi (Eq 12)", NO_DEPS, I_T_A),
+    output(vr::T_TOP, "T_top", "Torque", "N.m", "Torque the top section passes to the lower part, I_b Phi_b'' + T_b (Eq 7), positive in the sense of rotation; the lower part acts on the top with its opposite", D_LOADS, I_ACT),
+    output(vr::F_TOP, "F_top", "Force", "N", "Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6), positive downwards; the lower part acts on the top with its opposite", D_LOADS, I_ACT),
+    parameter(vr::M_B, "M_b", "Mass", "kg", 1.11e4, Some(0.0), None, "Mass of the BHA below the tool M_b (Table 2), > 0"),
+    parameter(vr::I_B, "I_b", "Inertia", "kg.m2", 60.8, Some(0.0), None, "Inertia of the BHA below the tool I_b (Table 2), > 0"),
+    parameter(vr::K_B, "K_b", "TranslationalSpringConstant", "N/m", 9.5e5, Some(0.0), None, "Axial spring stiffness K_b (Table 2), > 0"),
+    parameter(vr::D_B, "D_b", "TranslationalDampingConstant", "N.s/m", 0.0, Some(0.0), None, "Axial damping D_b (Table 2), >= 0"),
+    parameter(vr::THETA, "theta", "Angle", "rad", std::f64::consts::FRAC_PI_4, Some(0.0), Some(std::f64::consts::FRAC_PI_2), "Lead angle of the helical spline theta (Table 2); atan(mu) < theta < pi/2 so that r_i > 0"),
+    parameter(vr::P, "P", "Force", "N", 1e5, Some(0.0), None, "Static pre-load of the spring P (Eq 2, Table 2), >= 0"),
+    parameter(vr::R_S, "r_s", "Length", "m", 0.081, Some(0.0), None, "Mean radius of the spline thread r_s (Table 2), > 0"),
+    parameter(vr::MU, "mu", "Coefficient", "", 0.19, Some(0.0), None, "Friction coefficient of the thread mu (Table 2), >= 0"),
+    parameter(vr::G, "g", "Acceleration", "m/s2", 9.81, Some(0.0), None, "Gravitational acceleration g, >= 0"),
+    parameter(vr::OMEGA_T_START, "omega_t_start", "AngularVelocity", "rad/s", 0.0, None, None, "Angular velocity of the top assumed over the first step when the master gives no input derivative (0: the top starts from rest)"),
+    parameter(vr::V_T_START, "v_t_start", "Velocity", "m/s", 0.0, None, None, "Axial velocity of the top assumed over the first step when the master gives no input derivative, positive downwards"),
+    calculated(vr::ALPHA, "alpha", "LeadPerAngle", "m/rad", "Constraint constant alpha = r_s tan(theta): dU = alpha dPhi (Eq 1)", I_ALPHA),
+    calculated(vr::R_I, "r_i", "Length", "m", "Effective radius of the internal constraint r_i = r_s tan(theta - atan(mu)) (Eq 8)", I_R_I),
+    calculated(vr::M_EQ, "M_eq", "Inertia", "kg.m2", "Equivalent inertia M_eq = M_b alpha r_i + I_b (Eq 9)", I_M_EQ),
+    calculated(vr::T_A, "T_a", "Torque", "N.m", "Activation torque T_a = r_i (P + M_b g) (Eq 13)", I_T_A),
+    int_output(vr::STATE, "state", "ToolStateCode", "State of Table 1 holding just after the current time: 0 non-activated, 1 compression, 2 transient equilibrium (lasting), 3 expansion", Some(3.0), D_LOADS, I_ACT),
+    int_output(vr::N_ACTIVATIONS, "n_activations", "", "Number of activations since the start, re-activations at a return included", None, D_LOADS, I_ACT),
+    int_output(vr::N_TURNS, "n_turns", "", "Number of turns (dPhi' = 0 with dPhi > 0) since the start", None, NO_DEPS, NO_DEPS),
+    int_output(vr::N_RETURNS, "n_returns", "", "Number of returns (plastic stops at dPhi = 0) since the start", None, NO_DEPS, NO_DEPS),
 ];
 
 /// Everything modelDescription.xml says.
