@@ -205,9 +205,8 @@ fn an_illegal_call_sequence_is_an_error_naming_the_function_and_moves_to_error()
 #[test]
 fn parameters_are_fixed_after_initialization_and_checked_at_its_end() {
     let i = fresh();
-    // Inputs have no initial attribute: not settable in the instantiated state (condition 1).
-    assert_eq!(i.set("W_b", 1.0), fmi2Status::fmi2Error);
-    unsafe { fmi2Reset(i.c) };
+    // Inputs are accepted in the instantiated state (a leniency: FMPy sets them there).
+    assert_eq!(i.set("W_b", 1.0), fmi2Status::fmi2OK);
     assert_eq!(i.set("P", 2e5), fmi2Status::fmi2OK);
     assert_eq!(i.set("P", f64::NAN), fmi2Status::fmi2Error);
     assert!(i.lines().last().unwrap().2.contains("P = NaN"));

@@ -558,13 +558,15 @@ impl<M: FmuModel> Instance<M> {
 
     /// Whether a variable may be set now: conditions 1, 3 and 6 of the Co-Simulation state
     /// table of FMI 2.0 (section 4.2.4). Instantiated: variability != constant with initial =
-    /// exact or approx (not inputs); initialization mode: those with initial = exact, and inputs;
+    /// exact or approx; initialization mode: those with initial = exact, and inputs;
     /// stepComplete: inputs and tunable parameters (fixed parameters are fixed from then on).
+    /// One leniency: inputs are accepted in the instantiated state too (the standard leaves
+    /// them out because they have no initial attribute; FMPy sets input start values there).
     fn settable(&mut self, f: &str, var: &Variable) -> Result<(), Fail> {
         let exact_or_approx = matches!(var.initial, Some(Initial::Exact | Initial::Approx));
         let ok = var.variability != Variability::Constant
             && match self.life {
-                LifeState::Instantiated => exact_or_approx,
+                LifeState::Instantiated => exact_or_approx || var.causality == Causality::Input,
                 LifeState::InitializationMode => {
                     var.initial == Some(Initial::Exact) || var.causality == Causality::Input
                 }
