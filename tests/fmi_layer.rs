@@ -211,6 +211,9 @@ fn parameters_are_fixed_after_initialization_and_checked_at_its_end() {
     assert_eq!(i.set("P", f64::NAN), fmi2Status::fmi2Error);
     assert!(i.lines().last().unwrap().2.contains("P = NaN"));
     unsafe { fmi2Reset(i.c) };
+    assert_eq!(i.set("T_b", -1e300), fmi2Status::fmi2Error);
+    assert!(i.lines().last().unwrap().2.contains("T_b = -1e300: absurd magnitude"));
+    unsafe { fmi2Reset(i.c) };
     // theta below atan(mu): r_i < 0, reported at the end of initialization naming theta.
     unsafe { fmi2EnterInitializationMode(i.c) };
     assert_eq!(i.set("theta", 0.1), fmi2Status::fmi2OK);

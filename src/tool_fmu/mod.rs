@@ -26,6 +26,9 @@ const PHI_T: usize = 0;
 const U_T: usize = 1;
 const W_B: usize = 2;
 const T_B: usize = 3;
+/// Inputs and parameters beyond this magnitude are refused as absurd (1e12 N, N.m, rad, kg, ...:
+/// far beyond any drilling load, and where products in the solution start to lose all digits).
+pub const MAX_MAGNITUDE: f64 = 1e12;
 /// Layout version of [`ToolFmu`]'s part of a serialized FMU state.
 const STATE_VERSION: u32 = 1;
 
@@ -314,6 +317,9 @@ impl FmuModel for ToolFmu {
     }
 
     fn set_real(&mut self, var: &Variable, value: f64) -> Result<(), String> {
+        if value.abs() > MAX_MAGNITUDE {
+            return Err(format!("absurd magnitude (|value| > {MAX_MAGNITUDE:e})"));
+        }
         if let Some(i) = Self::input_index(var) {
             self.u[i] = value;
             self.set_since_step = true;
@@ -334,6 +340,9 @@ impl FmuModel for ToolFmu {
 
     fn set_input_derivative(&mut self, var: &Variable, order: i32, value: f64) -> Result<(), String> {
         let i = Self::input_index(var).ok_or_else(|| unknown(var))?;
+        if value.abs() > MAX_MAGNITUDE {
+            return Err(format!("absurd magnitude (|value| > {MAX_MAGNITUDE:e})"));
+        }
         if !(1..=2).contains(&order) {
             return Err(format!("derivative order {order} is not accepted (orders 1 and 2)"));
         }
