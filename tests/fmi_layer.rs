@@ -516,3 +516,167 @@ fn a_panic_inside_the_model_is_fmi2_fatal_and_never_unwinds_into_the_host() {
         "{lines:?}"
     );
 }
+
+fn reals(i: &Inst, names: &[&str]) -> Vec<f64> {
+    names.iter().map(|n| i.get(n).1).collect()
+}
+
+fn ints(i: &Inst, names: &[&str]) -> Vec<f64> {
+    names
+        .iter()
+        .map(|n| {
+            let vr = [vr(n)];
+            let mut v = 0;
+            assert_eq!(
+                unsafe { fmi2GetInteger(i.c, vr.as_ptr(), 1, &mut v) },
+                fmi2Status::fmi2OK
+            );
+            v as f64
+        })
+        .collect()
+}
+
+/// Values of all outputs (Real and Integer) by name.
+fn outputs_now(i: &Inst, outs: &[(&'static str, bool)]) -> Vec<f64> {
+    outs.iter()
+        .map(|&(n, is_int)| if is_int { ints(i, &[n])[0] } else { reals(i, &[n])[0] })
+        .collect()
+}
+
+/// The ModelStructure is exact at communication points: perturbing an input changes exactly
+/// the outputs that list it (an unlisted input never changes an output; a listed one changes it
+/// somewhere along Figure 7).
+#[test]
+fn output_dependencies_are_the_true_direct_feedthrough() {
+    let outs: Vec<(&'static str, bool)> = VARIABLES
+        .iter()
+        .filter(|v| v.causality == asst::fmi2::variables::Causality::Output)
+        .map(|v| (v.name, v.ty == asst::fmi2::variables::VarType::Integer))
+        .collect();
+    let inputs = ["Phi_t", "U_t", "W_b", "T_b"];
+    let delta = [1e-3, 1e-4, 2e4, 2e3];
+    let i = fresh();
+    unsafe {
+        fmi2SetupExperiment(i.c, 0, 0.0, 0.0, 1, 5.0);
+        fmi2EnterInitializationMode(i.c);
+    }
+    i.set("omega_t_start", std::f64::consts::PI);
+    unsafe { fmi2ExitInitializationMode(i.c) };
+    let loading = asst::model::HarmonicLoading::paper();
+    let mut seen = vec![[false; 4]; outs.len()];
+    let dt = 1e-3;
+    for k in 0..5000 {
+        let t = k as f64 * dt;
+        use asst::model::Loading;
+        let inp = loading.inputs_at(t);
+        let v = [
+            inp.Phi_t.eval(0.0)[0],
+            inp.U_t.eval(0.0)[0],
+            inp.W_b.eval(0.0)[0],
+            inp.T_b.eval(0.0)[0],
+        ];
+        for (n, x) in inputs.iter().zip(v) {
+            assert_eq!(i.set(n, x), fmi2Status::fmi2OK);
+        }
+        if k % 25 == 0 {
+            let mut s: fmi2FMUstate = std::ptr::null_mut();
+            unsafe { fmi2GetFMUstate(i.c, &mut s) };
+            let base = outputs_now(&i, &outs);
+            for (j, n) in inputs.iter().enumerate() {
+                assert_eq!(i.set(n, v[j] + delta[j]), fmi2Status::fmi2OK);
+                let now = outputs_now(&i, &outs);
+                for (o, (&(name, _), (a, b))) in outs.iter().zip(base.iter().zip(&now)).enumerate() {
+                    let listed = VARIABLES
+                        .iter()
+                        .find(|x| x.name == name)
+                        .unwrap()
+                        .output_deps
+                        .contains(n);
+                    if a != b {
+                        assert!(listed, "{name} changed with {n} at t = {t} but does not list it");
+                        seen[o][j] = true;
+                    }
+                }
+                unsafe { fmi2SetFMUstate(i.c, s) };
+            }
+            unsafe { fmi2FreeFMUstate(i.c, &mut s) };
+        }
+        assert_eq!(unsafe { fmi2DoStep(i.c, t, dt, 1) }, fmi2Status::fmi2OK);
+    }
+    for (o, &(name, _)) in outs.iter().enumerate() {
+        let v = VARIABLES.iter().find(|x| x.name == name).unwrap();
+        for (j, n) in inputs.iter().enumerate() {
+            if v.output_deps.contains(n) {
+                assert!(seen[o][j], "{name} lists {n} but never changed with it");
+            }
+        }
+    }
+}
+
+/// InitialUnknowns are exact: in initialization mode, perturbing a known (input or exact
+/// parameter) by 1 % changes exactly the Real initial unknowns that list it; the Integer ones
+/// (a threshold T_e > T_a, not crossed by 1 %) change only with a known they list.
+#[test]
+fn initial_dependencies_are_exact() {
+    use asst::fmi2::variables::VarType;
+    let unknowns: Vec<&asst::fmi2::Variable> = VARIABLES.iter().filter(|v| v.is_initial_unknown()).collect();
+    let knowns: Vec<&asst::fmi2::Variable> = VARIABLES.iter().filter(|v| v.is_initial_known()).collect();
+    let i = fresh();
+    unsafe {
+        fmi2SetupExperiment(i.c, 0, 0.0, 0.0, 0, 0.0);
+        fmi2EnterInitializationMode(i.c);
+        // Top accelerations, so that T_e shows its dependence on M_b and I_b (Eq 11).
+        let vrs = [vr("Phi_t"), vr("U_t")];
+        let orders = [2, 2];
+        let values = [1.0, 0.1];
+        assert_eq!(
+            fmi2SetRealInputDerivatives(i.c, vrs.as_ptr(), 2, orders.as_ptr(), values.as_ptr()),
+            fmi2Status::fmi2OK
+        );
+    }
+    let read = |i: &Inst| -> Vec<f64> {
+        unknowns
+            .iter()
+            .map(|u| {
+                if u.ty == VarType::Integer {
+                    ints(i, &[u.name])[0]
+                } else {
+                    i.get(u.name).1
+                }
+            })
+            .collect()
+    };
+    let base = read(&i);
+    for k in &knowns {
+        let v0 = i.get(k.name).1;
+        let v1 = if v0 == 0.0 { 1.0 } else { v0 * 1.01 };
+        assert_eq!(i.set(k.name, v1), fmi2Status::fmi2OK, "{}", k.name);
+        let now = read(&i);
+        for (u, (a, b)) in unknowns.iter().zip(base.iter().zip(&now)) {
+            let listed = u.initial_deps.contains(&k.name);
+            if u.ty == VarType::Real {
+                assert_eq!(
+                    a != b,
+                    listed,
+                    "initial {} vs {}: changed = {}, listed = {listed}",
+                    u.name,
+                    k.name,
+                    a != b
+                );
+            } else {
+                assert!(
+                    a == b || listed,
+                    "initial {} changed with {} but does not list it",
+                    u.name,
+                    k.name
+                );
+            }
+        }
+        assert_eq!(i.set(k.name, v0), fmi2Status::fmi2OK);
+    }
+    assert_eq!(read(&i), base);
+    // Across the threshold the Integer unknowns follow T_b: with T_b = 0, T_e = r_i W_b < T_a.
+    assert_eq!(ints(&i, &["state", "n_activations"]), [1.0, 1.0]);
+    assert_eq!(i.set("T_b", 0.0), fmi2Status::fmi2OK);
+    assert_eq!(ints(&i, &["state", "n_activations"]), [0.0, 0.0]);
+}
