@@ -182,3 +182,24 @@ fn impulse_while_activated_adds_the_jump() {
         }
     }
 }
+
+/// Rounding in a master's stated derivatives is not an impact: finite-difference slopes of a
+/// sampled Phi_t = pi t jitter by about an ulp over h (3.6e-12 rad/s at h = 1 ms). Such a jump at
+/// rest must not activate the tool, while a jump a thousand times above the threshold does.
+#[test]
+fn rounding_level_jumps_are_not_impulses() {
+    let p = table2_by_hand();
+    let t1 = 0.25;
+    let threshold = IMPULSE_THRESHOLD * (1.0 + PI);
+    for (jump, activates) in [(3.6e-12, false), (0.5 * threshold, false), (1e3 * threshold, true)] {
+        let mut tool = Tool::new(p, 0.0, top(0.0, 0.0, PI, 0.0, 0.0)).unwrap();
+        tool.advance_to(t1).unwrap();
+        // The relative-velocity jump I_b dOmega / M_eq must exceed the threshold, so scale the
+        // stated top jump up by M_eq / I_b.
+        let h = hand(&p);
+        let d_omega = jump * h.M_eq / h.I_b;
+        tool.set_inputs(top(t1, PI * t1, PI + d_omega, 0.0, 0.0), true).unwrap();
+        let activated = tool.events().iter().any(|e| e.kind == EventKind::Activation);
+        assert_eq!(activated, activates, "relative-velocity jump {jump:e} rad/s");
+    }
+}

@@ -27,6 +27,10 @@ const CELLS_PER_PERIOD: f64 = 16.0;
 /// stiffness, but no input may make the solver spin).
 pub const MAX_EVENTS_PER_ADVANCE: usize = 100_000;
 
+/// Relative size below which a stated jump of the top velocity is rounding, not an impulse
+/// (see [`Tool::set_inputs`]).
+pub const IMPULSE_THRESHOLD: f64 = 1e-9;
+
 /// Why an advance was refused.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SolveError {
@@ -572,6 +576,11 @@ impl Tool {
     /// impulse: Eq (9) integrated over the jump gives
     /// M_eq d(dPhi_dot) = I_b dOmega_t + r_i M_b dV_t. Without it, the relative motion is kept and
     /// only the top's kinematics change (a corrected estimate of the top velocity, not an event).
+    ///
+    /// A jump of d(dPhi_dot) within [`IMPULSE_THRESHOLD`] of the top's speed
+    /// (1 rad/s + |Omega_t| + |V_t| / alpha) is rounding in the caller's derivatives (finite
+    /// differences of a sampled signal jitter by an ulp over h), not an impact: it is taken as a
+    /// correction. Otherwise every such jitter at rest would activate the tool for an instant.
     pub fn set_inputs(&mut self, inputs: Inputs, impulse: bool) -> Result<(), SolveError> {
         if !inputs.is_finite() {
             return Err(SolveError::NonFiniteInputs);
@@ -579,10 +588,12 @@ impl Tool {
         let old = if impulse { self.inputs_now() } else { inputs };
         self.load_inputs(inputs);
         if impulse {
-            let d_omega = inputs.Phi_t.eval(0.0)[1] - old.Phi_t.eval(0.0)[1];
-            let d_vel = inputs.U_t.eval(0.0)[1] - old.U_t.eval(0.0)[1];
+            let (omega_t, v_t) = (inputs.Phi_t.eval(0.0)[1], inputs.U_t.eval(0.0)[1]);
+            let d_omega = omega_t - old.Phi_t.eval(0.0)[1];
+            let d_vel = v_t - old.U_t.eval(0.0)[1];
             let dv = (self.p.I_b * d_omega + self.d.r_i * self.p.M_b * d_vel) / self.d.M_eq;
-            if dv != 0.0 {
+            let speed = 1.0 + omega_t.abs() + v_t.abs() / self.d.alpha;
+            if dv.abs() > IMPULSE_THRESHOLD * speed {
                 self.apply_relative_velocity_jump(dv);
             }
         }
