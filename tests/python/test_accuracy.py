@@ -135,27 +135,9 @@ def test_fmpy_with_input_derivatives(model, exact, name, monkeypatch):
     sc = SCENARIOS[name]
     ref, events = exact(name, H)
     res = fmpy_run(model, sc, True, monkeypatch)
-    b = compare(res, ref, events, sc, "linear", counts=False)
+    b = compare(res, ref, events, sc, "linear")
     # The bound is informative: well below the signal it bounds.
     assert b.E_x.max() < 0.05 * np.ptp(ref["dPhi"])
-
-
-JITTER_DEFECT = pytest.mark.xfail(
-    strict=True,
-    reason="known FMU defect: FMPy's finite-difference slopes of Phi_t jitter by ~1 ulp/h = 3.6e-12 rad/s; "
-    "the FMU treats every stated top-velocity change as an impulse, and at rest a positive one "
-    "activates the tool, so hundreds of zero-amplitude activation/turn/return triples are counted "
-    "(figure7: 301 activations against 6; figure8a never rests and passes). Remove this marker when "
-    "the FMU ignores rounding-level jumps.",
-)
-
-
-@pytest.mark.parametrize("name", [n if n == "figure8a" else pytest.param(n, marks=JITTER_DEFECT) for n in NAMES])
-def test_fmpy_with_input_derivatives_counts_every_event_once(model, exact, name, monkeypatch):
-    sc = SCENARIOS[name]
-    _, events = exact(name, H)
-    res = fmpy_run(model, sc, True, monkeypatch)
-    assert_same_event_counts(res, events)
 
 
 @pytest.mark.parametrize("name", NAMES)
