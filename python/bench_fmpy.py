@@ -104,14 +104,21 @@ def one_run(md, unzipdir, sc, tab, derivatives, timed):
 
 
 def call_overhead_ns(md, unzipdir):
-    """ns per timed ctypes call of a function that does nothing (fmi2GetTypesPlatform)."""
+    """ns per timed ctypes call of a function that does nothing (fmi2GetTypesPlatform), and of
+    fmi2GetReal for no variable (ctypes' conversion of four arguments, the FMU's entry checks)."""
+    import ctypes
+
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier)
+    fmu.instantiate()
     acc, count = collections.Counter(), collections.Counter()
     f = Timed("p", fmu._functions["fmi2GetTypesPlatform"], acc, count)
+    g = Timed("g", fmu._functions["fmi2GetReal"], acc, count)
+    vr, val = (ctypes.c_uint32 * 1)(0), (ctypes.c_double * 1)()
     for _ in range(20000):
         f()
-    fmu.freeLibrary()
-    return acc["p"] / count["p"]
+        g(fmu.component, vr, 0, val)
+    fmu.freeInstance()
+    return acc["p"] / count["p"], acc["g"] / count["g"]
 
 
 def main():
@@ -125,7 +132,7 @@ def main():
     sc = SCENARIOS["figure7"]
     tab = table(sc)
     steps = int(round(sc.t_end / H))
-    overhead = call_overhead_ns(md, unzipdir)
+    overhead, empty_get = call_overhead_ns(md, unzipdir)
     lines = []
     for derivatives in (True, False):
         label = "set_input_derivatives=True" if derivatives else "inputs held (no derivatives)"
@@ -150,7 +157,7 @@ def main():
               f"{net / twall * 100:.2f} % net of {overhead:.0f} ns ctypes+timer per call")
         print(f"  fmi2DoStep {do_step:.0f} ns per call gross; per function (ms): "
               + ", ".join(f"{k} {v * 1e-6:.1f}" for k, v in acc.most_common(6)))
-    print(f"ctypes call + timer overhead: {overhead:.0f} ns per call")
+    print(f"ctypes call + timer overhead: {overhead:.0f} ns per call; fmi2GetReal of no variable {empty_get:.0f} ns")
     if args.write:
         cpu = ""
         try:
@@ -171,6 +178,10 @@ def main():
                 "| input mode | wall time | per step | fmi2 calls per step | inside the FMU | net | fmi2DoStep |",
                 "| --- | --- | --- | --- | --- | --- | --- |",
                 *lines,
+                "",
+                f"For scale: fmi2GetReal for no variable costs {empty_get:.0f} ns per call here (ctypes converts four "
+                "arguments, the FMU checks its state), so most of the time 'inside' is the price of crossing "
+                "from Python into C, not the model; benches/fmu_step.rs measures the FMU natively.",
                 "",
                 "Wall-clock figures on a shared machine: a load average above the core count inflates all of "
                 "them. The share inside the FMU is the figure to watch: FMPy's own Python work per step "
