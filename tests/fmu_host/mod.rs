@@ -14,13 +14,30 @@ use std::sync::Mutex;
 pub const OK: u32 = b::fmi2Status_fmi2OK;
 pub const ERROR: u32 = b::fmi2Status_fmi2Error;
 
-/// The cdylib cargo built next to this test binary (target/<profile>/libasst.so).
+/// The cdylib of this very build next to this test binary (target/<profile>/libasst.so).
+///
+/// `cargo test` builds the library as an rlib for the tests but does not refresh the cdylib, so
+/// it is built here, once per test binary, with the profile of the running tests: an importer test
+/// must never load a stale library.
 pub fn cdylib_path() -> PathBuf {
-    let exe = std::env::current_exe().expect("test executable");
-    let dir = exe.parent().and_then(|d| d.parent()).expect("target/<profile>");
-    let so = dir.join("libasst.so");
-    assert!(so.is_file(), "{} not built", so.display());
-    so
+    static SO: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    SO.get_or_init(|| {
+        let exe = std::env::current_exe().expect("test executable");
+        let dir = exe.parent().and_then(|d| d.parent()).expect("target/<profile>");
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let mut cmd = std::process::Command::new(cargo);
+        cmd.args(["build", "--lib", "--quiet", "--manifest-path"])
+            .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml"));
+        if dir.file_name().is_some_and(|n| n == "release") {
+            cmd.arg("--release");
+        }
+        let status = cmd.status().expect("run cargo build --lib");
+        assert!(status.success(), "cargo build --lib failed");
+        let so = dir.join("libasst.so");
+        assert!(so.is_file(), "{} not built", so.display());
+        so
+    })
+    .clone()
 }
 
 /// Packages the cdylib into `dir/ASST.fmu` with the package-fmu binary.
