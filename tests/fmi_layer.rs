@@ -680,3 +680,15 @@ fn initial_dependencies_are_exact() {
     assert_eq!(i.set("T_b", 0.0), fmi2Status::fmi2OK);
     assert_eq!(ints(&i, &["state", "n_activations"]), [0.0, 0.0]);
 }
+
+#[test]
+fn parameters_of_an_absurdly_stiff_tool_are_refused_at_the_end_of_initialization() {
+    let i = fresh();
+    unsafe { fmi2EnterInitializationMode(i.c) };
+    for (n, v) in [("M_b", 1e-6), ("I_b", 1e-6), ("K_b", 1e12)] {
+        assert_eq!(i.set(n, v), fmi2Status::fmi2OK);
+    }
+    assert_eq!(unsafe { fmi2ExitInitializationMode(i.c) }, fmi2Status::fmi2Error);
+    let l = i.lines();
+    assert!(l.last().unwrap().2.contains("natural frequency"), "{l:?}");
+}

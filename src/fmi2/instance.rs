@@ -900,10 +900,11 @@ impl<M: FmuModel> Instance<M> {
             return Err("FMU state holds a non-finite time".into());
         }
         let model_len = r.u64()?;
-        if model_len != (bytes.len() - r.pos - 8) as u64 {
+        let model_end = bytes.len() - 8;
+        if r.pos > model_end || model_len != (model_end - r.pos) as u64 {
             return Err("FMU state model section has the wrong length".into());
         }
-        let mut mr = StateReader::new(&bytes[r.pos..bytes.len() - 8]);
+        let mut mr = StateReader::new(&bytes[r.pos..model_end]);
         let model = M::read_state(&mut mr)?;
         mr.finish()?;
         Ok(Snapshot { life, clock, model })

@@ -29,6 +29,10 @@ const T_B: usize = 3;
 /// Inputs and parameters beyond this magnitude are refused as absurd (1e12 N, N.m, rad, kg, ...:
 /// far beyond any drilling load, and where products in the solution start to lose all digits).
 pub const MAX_MAGNITUDE: f64 = 1e12;
+/// The highest natural frequency sqrt(k / M_eq) of the activated tool accepted [rad/s] (Table 2:
+/// 6.2 rad/s, Figure 9: 19.6 rad/s). The solver brackets events on cells of 1/16 of the free
+/// period, so this bounds its work per simulated second (some 2.5e5 cells) for any parameters.
+pub const MAX_OMEGA_N: f64 = 1e5;
 /// Layout version of [`ToolFmu`]'s part of a serialized FMU state.
 const STATE_VERSION: u32 = 1;
 
@@ -212,7 +216,23 @@ fn read_signal(r: &mut StateReader<'_>) -> Result<Signal, String> {
     s.harmonic.omega = r.finite()?;
     s.harmonic.a = r.finite()?;
     s.harmonic.b = r.finite()?;
+    // The FMU's inputs are quadratics over a step: it never holds a harmonic term.
+    if !s.harmonic.is_zero() || s.harmonic.omega != 0.0 {
+        return Err("FMU state holds a harmonic input term, which this FMU never creates".into());
+    }
     Ok(s)
+}
+
+/// The parameters' derived constants, refused beyond [`MAX_OMEGA_N`].
+fn checked_derived(p: &Params) -> Result<crate::model::Derived, String> {
+    let d = p.validate().map_err(param_error)?;
+    if d.omega_n.is_nan() || d.omega_n > MAX_OMEGA_N {
+        return Err(format!(
+            "the parameters give the activated tool a natural frequency sqrt(k / M_eq) = {:e} rad/s, above {MAX_OMEGA_N:e} rad/s (M_b = {}, I_b = {}, K_b = {})",
+            d.omega_n, p.M_b, p.I_b, p.K_b
+        ));
+    }
+    Ok(d)
 }
 
 fn write_memory(w: &mut StateWriter, m: &Memory) {
@@ -353,7 +373,7 @@ impl FmuModel for ToolFmu {
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
-        self.params.validate().map_err(param_error)?;
+        checked_derived(&self.params)?;
         self.current().map(|_| ())
     }
 
@@ -524,6 +544,9 @@ impl FmuModel for ToolFmu {
         m.base = read_tool(r, m.params)?;
         if m.started && m.tool.is_none() {
             return Err("FMU state: stepped but holds no tool".into());
+        }
+        if m.tool.is_some() {
+            checked_derived(&m.params)?;
         }
         Ok(m)
     }
