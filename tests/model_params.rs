@@ -202,3 +202,21 @@ fn extreme_magnitudes_never_give_nan() {
         }
     }
 }
+
+/// A natural frequency above MAX_OMEGA_N would make every step cost ~1/omega_n of work (the
+/// solver brackets events on cells of 1/16 of the free period): such a set is refused by name.
+#[test]
+fn a_natural_frequency_beyond_the_bound_is_refused() {
+    let mut p = asst::model::Params::table2();
+    p.M_b = 1e-6;
+    p.I_b = 1e-6;
+    p.K_b = 1e12;
+    let e = p.validate().expect_err("omega_n = 6.7e7 rad/s must be refused");
+    assert_eq!(e.name, "K_b");
+    assert_eq!(e.value, 1e12);
+    assert!(e.to_string().contains("natural frequency"), "{e}");
+    // Figure 9's stiff spring stays far inside the bound.
+    let mut p = asst::model::Params::table2();
+    p.K_b = 9.5e6;
+    assert!(p.validate().unwrap().omega_n < asst::model::MAX_OMEGA_N);
+}

@@ -9,7 +9,7 @@ pub mod solver;
 pub mod state;
 
 pub use inputs::{Harmonic, HarmonicLoading, Inputs, Loading, Signal};
-pub use params::{Derived, ParamError, Params};
+pub use params::{Derived, MAX_OMEGA_N, ParamError, Params};
 pub use scenario::{SCENARIOS, Scenario, scenario};
 pub use solver::{IMPULSE_THRESHOLD, Memory, Outputs, SolveError, Tool};
 pub use state::{Event, EventCounts, EventKind, ToolState};

@@ -2,6 +2,11 @@
 
 use std::fmt;
 
+/// The highest natural frequency sqrt(k / M_eq) of the activated tool accepted [rad/s] (Table 2:
+/// 6.2 rad/s, Figure 9: 19.6 rad/s). The solver brackets events on cells of 1/16 of the free
+/// period, so this bounds its work per simulated second (some 2.5e5 cells) for any parameters.
+pub const MAX_OMEGA_N: f64 = 1e5;
+
 /// The physical parameters of the tool (Table 2) and gravity.
 ///
 /// Names follow the paper so that code and paper can be read side by side.
@@ -137,7 +142,7 @@ impl Params {
     ///
     /// Rejected: any non-finite value; non-positive M_b, I_b, K_b, r_s; negative D_b, P, mu, g;
     /// theta outside (atan(mu), pi/2), where r_i = r_s tan(theta - phi_mu) would be <= 0 or alpha
-    /// infinite.
+    /// infinite; a natural frequency above [`MAX_OMEGA_N`].
     #[allow(non_snake_case)]
     pub fn validate(&self) -> Result<Derived, ParamError> {
         let err = |name: &'static str, value: f64, allowed: &str| ParamError {
@@ -191,6 +196,17 @@ impl Params {
             omega_n: (k / M_eq).sqrt(),
             zeta: c / (2.0 * (k * M_eq).sqrt()),
         };
+        if d.omega_n.is_nan() || d.omega_n > MAX_OMEGA_N {
+            return Err(err(
+                "K_b",
+                self.K_b,
+                &format!(
+                    "a value for which the natural frequency sqrt(K_b alpha r_i / M_eq) stays <= {MAX_OMEGA_N:e} rad/s \
+                     (here {:e} rad/s with M_b = {}, I_b = {})",
+                    d.omega_n, self.M_b, self.I_b
+                ),
+            ));
+        }
         // Extreme but finite inputs can still overflow a product.
         for (name, v) in [("M_b", d.M_eq), ("K_b", d.k), ("D_b", d.c), ("P", d.T_a)] {
             if !v.is_finite() || (name != "D_b" && name != "P" && v <= 0.0) {

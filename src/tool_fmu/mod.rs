@@ -29,10 +29,6 @@ const T_B: usize = 3;
 /// Inputs and parameters beyond this magnitude are refused as absurd (1e12 N, N.m, rad, kg, ...:
 /// far beyond any drilling load, and where products in the solution start to lose all digits).
 pub const MAX_MAGNITUDE: f64 = 1e12;
-/// The highest natural frequency sqrt(k / M_eq) of the activated tool accepted [rad/s] (Table 2:
-/// 6.2 rad/s, Figure 9: 19.6 rad/s). The solver brackets events on cells of 1/16 of the free
-/// period, so this bounds its work per simulated second (some 2.5e5 cells) for any parameters.
-pub const MAX_OMEGA_N: f64 = 1e5;
 /// Layout version of [`ToolFmu`]'s part of a serialized FMU state.
 const STATE_VERSION: u32 = 1;
 
@@ -223,16 +219,10 @@ fn read_signal(r: &mut StateReader<'_>) -> Result<Signal, String> {
     Ok(s)
 }
 
-/// The parameters' derived constants, refused beyond [`MAX_OMEGA_N`].
+/// The parameters' derived constants, or why the set has no physical meaning
+/// (`Params::validate`, which also bounds the natural frequency).
 fn checked_derived(p: &Params) -> Result<crate::model::Derived, String> {
-    let d = p.validate().map_err(param_error)?;
-    if d.omega_n.is_nan() || d.omega_n > MAX_OMEGA_N {
-        return Err(format!(
-            "the parameters give the activated tool a natural frequency sqrt(k / M_eq) = {:e} rad/s, above {MAX_OMEGA_N:e} rad/s (M_b = {}, I_b = {}, K_b = {})",
-            d.omega_n, p.M_b, p.I_b, p.K_b
-        ));
-    }
-    Ok(d)
+    p.validate().map_err(param_error)
 }
 
 fn write_memory(w: &mut StateWriter, m: &Memory) {
