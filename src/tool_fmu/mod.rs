@@ -212,7 +212,17 @@ fn read_signal(r: &mut StateReader<'_>) -> Result<Signal, String> {
     s.harmonic.omega = r.finite()?;
     s.harmonic.a = r.finite()?;
     s.harmonic.b = r.finite()?;
+    // The FMU's inputs are quadratics over a step: it never holds a harmonic term.
+    if !s.harmonic.is_zero() || s.harmonic.omega != 0.0 {
+        return Err("FMU state holds a harmonic input term, which this FMU never creates".into());
+    }
     Ok(s)
+}
+
+/// The parameters' derived constants, or why the set has no physical meaning
+/// (`Params::validate`, which also bounds the natural frequency).
+fn checked_derived(p: &Params) -> Result<crate::model::Derived, String> {
+    p.validate().map_err(param_error)
 }
 
 fn write_memory(w: &mut StateWriter, m: &Memory) {
@@ -353,7 +363,7 @@ impl FmuModel for ToolFmu {
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
-        self.params.validate().map_err(param_error)?;
+        checked_derived(&self.params)?;
         self.current().map(|_| ())
     }
 
@@ -524,6 +534,9 @@ impl FmuModel for ToolFmu {
         m.base = read_tool(r, m.params)?;
         if m.started && m.tool.is_none() {
             return Err("FMU state: stepped but holds no tool".into());
+        }
+        if m.tool.is_some() {
+            checked_derived(&m.params)?;
         }
         Ok(m)
     }
