@@ -195,3 +195,57 @@ fn restored_memory_continues_identically() {
         }
     }
 }
+
+/// Constant forcing above T_a with D_b = 0: dPhi = (F/k)(1 - cos omega_n t) touches the stop with
+/// zero speed once per period, a grazing return. Its events (kinds and times) must not depend on
+/// how time is cut: 1e-4 s, 1 ms, 12.3 ms and irregular steps of 1 to 20 ms give the same list.
+#[test]
+fn grazing_returns_do_not_depend_on_the_step() {
+    let p = Params::table2();
+    let inputs = |t: f64| Inputs {
+        Phi_t: Signal::quadratic(std::f64::consts::PI * t, std::f64::consts::PI, 0.0),
+        U_t: Signal::ZERO,
+        W_b: Signal::constant(8e4),
+        T_b: Signal::constant(8e3),
+    };
+    let run = |times: &[f64]| {
+        let mut tool = Tool::new(p, 0.0, inputs(0.0)).unwrap();
+        for &t in times {
+            tool.advance_to(t).unwrap();
+            tool.set_inputs(inputs(t), false).unwrap();
+        }
+        tool.events().to_vec()
+    };
+    let t_end = 5.0;
+    let grid = |dt: f64| {
+        (1..=(t_end / dt).round() as usize)
+            .map(|i| i as f64 * dt)
+            .collect::<Vec<_>>()
+    };
+    // Irregular steps from a fixed linear congruential sequence (1 to 20 ms).
+    let mut irregular = Vec::new();
+    let (mut t, mut seed) = (0.0, 12345u64);
+    while t < t_end {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        t = (t + 1e-3 * (1 + (seed >> 33) % 20) as f64).min(t_end);
+        irregular.push(t);
+    }
+    let reference = run(&grid(1e-3));
+    let kinds: Vec<_> = reference.iter().map(|e| e.kind).collect();
+    assert_eq!(
+        kinds.iter().filter(|k| **k == EventKind::Return).count(),
+        4,
+        "{reference:#?}"
+    );
+    for (name, times) in [
+        ("1e-4", grid(1e-4)),
+        ("12.3e-3", grid(12.3e-3)),
+        ("irregular", irregular),
+    ] {
+        let ev = run(&times);
+        assert_eq!(ev.iter().map(|e| e.kind).collect::<Vec<_>>(), kinds, "steps {name}");
+        for (a, b) in ev.iter().zip(&reference) {
+            assert!((a.t - b.t).abs() < 1e-12, "steps {name}: {} vs {}", a.t, b.t);
+        }
+    }
+}

@@ -263,7 +263,7 @@ struct Segment {
     w: f64,
     x0: f64,
     v0: f64,
-    /// The size of the terms the closed form adds up, which sets its absolute rounding error.
+    /// The size of the terms the closed form adds up: the scale of the deflection.
     scale: f64,
     /// x^(n)(tau_s) / n!, computed the first time an evaluation falls within reach.
     taylor: OnceCell<[f64; TAYLOR_TERMS]>,
@@ -456,10 +456,17 @@ fn first_root(
     }
 }
 
+/// An expansion that turns back within this fraction of the segment's deflection scale from
+/// dPhi = 0 touches the stop: a grazing return. The fraction is far above the closed form's
+/// rounding and above the drift of restarting it every step (1e-17 of the scale per step), and
+/// far below any motion of meaning (1e-9 of 0.4 rad is 3e-11 m of axial travel), so the events do
+/// not depend on how time is cut.
+const GRAZING: f64 = 1e-9;
+
 impl Segment {
-    /// The absolute rounding error of dPhi from the closed form, with a margin.
-    fn rounding(&self) -> f64 {
-        256.0 * f64::EPSILON * self.scale
+    /// How close to dPhi = 0 a turn from expansion counts as touching the stop [rad].
+    fn grazing(&self) -> f64 {
+        GRAZING * self.scale
     }
 }
 
@@ -820,10 +827,10 @@ impl Tool {
                 Search::Root(tt) => (tt, true, g(tt)),
                 Search::Clear(at) => (tau_end, false, at),
             };
-            if sgn < 0.0 && turn && at[0].abs() <= seg.rounding() {
-                // The expansion ends with dPhi_dot = 0 at dPhi = 0 within rounding (dPhi is at its
-                // minimum there): a grazing return. dPhi has a double root, which only the simple
-                // root of dPhi_dot locates well.
+            if sgn < 0.0 && turn && at[0].abs() <= seg.grazing() {
+                // The expansion ends with dPhi_dot = 0 at dPhi = 0 within [`GRAZING`] (dPhi is at
+                // its minimum there): a grazing return. dPhi has a double root, which only the
+                // simple root of dPhi_dot locates well.
                 tau = stop;
                 self.t = self.t_in + stop;
                 self.return_to_rest(self.t, at[1]);
