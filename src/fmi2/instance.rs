@@ -121,6 +121,11 @@ const CATEGORY_NAMES: [&CStr; 6] = [
     c"logAll",
 ];
 const ALL_CATEGORIES: u8 = 0b11_1111;
+/// Debug builds only: fmi2SetDebugLogging with this category panics inside the instance, so that
+/// tests/fmi_hostile.rs can check that a panic becomes fmi2Fatal with a log line and never
+/// reaches the host (issue 4). In release builds the category is unknown (fmi2Error).
+#[cfg(debug_assertions)]
+pub const TEST_PANIC_CATEGORY: &str = "asst-test-panic";
 /// Messages about failed calls are delivered even when debug logging is off.
 const STATUS_CATEGORIES: u8 = 0b01_1110;
 
@@ -398,6 +403,10 @@ impl<M: FmuModel> Instance<M> {
         if categories.is_empty() {
             self.categories = if on { ALL_CATEGORIES } else { STATUS_CATEGORIES };
             return Ok(());
+        }
+        #[cfg(debug_assertions)]
+        if categories.contains(&Some(TEST_PANIC_CATEGORY)) {
+            panic!("test-only panic path (debug builds): log category {TEST_PANIC_CATEGORY}");
         }
         let mut bits = 0u8;
         for c in categories {
