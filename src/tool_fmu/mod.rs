@@ -414,6 +414,29 @@ impl FmuModel for ToolFmu {
         self.prev = Some((t, self.u[PHI_T], self.u[U_T]));
         let tool = self.tool.as_mut().ok_or("no tool")?;
         tool.advance_to(t_end).map_err(|e| e.to_string())?;
+        // Finite but absurd inputs (a torque near f64::MAX) can overflow an output product:
+        // refuse the step here rather than fail on a later fmi2GetReal (issue 4).
+        let o = tool.outputs();
+        let outs = [
+            ("Phi_b", o.Phi_b),
+            ("U_b", o.U_b),
+            ("omega_b", o.omega_b),
+            ("v_b", o.v_b),
+            ("dPhi", o.dPhi),
+            ("dU", o.dU),
+            ("T_e", o.T_e),
+            ("T_i", o.T_i),
+            ("T_top", o.T_top),
+            ("F_top", o.F_top),
+        ];
+        if let Some((name, v)) = outs.iter().find(|(_, v)| !v.is_finite()) {
+            let u = self.u;
+            return Err(format!(
+                "output {name} = {v} is not finite: the inputs Phi_t = {:e}, U_t = {:e}, W_b = {:e}, T_b = {:e} \
+                 are beyond what the model can represent",
+                u[PHI_T], u[U_T], u[W_B], u[T_B]
+            ));
+        }
         self.started = true;
         self.applied = false;
         self.stale = false;
