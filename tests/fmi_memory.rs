@@ -1,0 +1,58 @@
+//! 10 000 instantiate/step/free cycles through the C API leave the resident set size where it
+//! was (issue 4, item 4). Alone in its test binary: other tests running in parallel threads
+//! would move the RSS. Valgrind memcheck of a whole simulation: scripts/valgrind.sh.
+
+mod robust_support;
+use robust_support::*;
+
+fn rss_pages() -> i64 {
+    let s = std::fs::read_to_string("/proc/self/statm").unwrap();
+    s.split_whitespace().nth(1).unwrap().parse().unwrap()
+}
+
+fn cycle(k: usize) {
+    let i = Inst::initialized(&format!("cycle-{k}"), None);
+    let md = &fmu().md;
+    let vrs: Vec<u32> = INPUTS.iter().map(|n| md.vr(n)).collect();
+    let (reals, ints) = output_vrs();
+    for s in 0..10 {
+        let t = s as f64 * DT;
+        assert_eq!(i.set_reals(&vrs, &paper_inputs(t)), OK);
+        assert_eq!(i.do_step(t, DT), OK);
+        assert_eq!(i.get_reals(&reals).0, OK);
+        assert_eq!(i.get_integers(&ints).0, OK);
+    }
+    let mut st = snapshot(&i);
+    let mut n = 0;
+    unsafe {
+        assert_eq!((fmu().f.serialized_fmu_state_size)(i.c, st, &mut n), OK);
+        let mut buf = vec![0u8; n];
+        assert_eq!((fmu().f.serialize_fmu_state)(i.c, st, buf.as_mut_ptr(), n), OK);
+        assert_eq!((fmu().f.free_fmu_state)(i.c, &mut st), OK);
+    }
+    assert_eq!(i.terminate(), OK);
+}
+
+/// 10 000 cycles: after a warm-up of 1 000 the RSS may not grow by more than 64 pages (256 KiB,
+/// allocator noise); a leak of even 32 bytes per cycle would show as 70 pages.
+#[test]
+fn ten_thousand_instantiate_step_free_cycles_do_not_grow() {
+    for k in 0..1000 {
+        cycle(k);
+    }
+    let before = rss_pages();
+    for k in 1000..10_000 {
+        cycle(k);
+    }
+    let after = rss_pages();
+    eprintln!(
+        "RSS over 9000 cycles after warm-up: {before} -> {after} pages ({} pages)",
+        after - before
+    );
+    assert!(
+        after - before <= 64,
+        "RSS grew by {} pages over 9000 cycles",
+        after - before
+    );
+    assert_no_violations();
+}
