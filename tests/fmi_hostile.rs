@@ -1522,11 +1522,11 @@ fn fmu_states_freed_twice_or_foreign() {
     for what in ["free", "set", "size", "serialize"] {
         let id = format!("{what} a state already freed");
         let case = at(StepComplete, &id);
+        // a second live state first, so that its address cannot be the freed one's
+        let keep = snapshot(&case.inst);
         let mut st = snapshot(&case.inst);
         let stale = st;
         assert_eq!(unsafe { (f.free_fmu_state)(case.inst.c, &mut st) }, OK);
-        // keep the allocator from reusing the address for the next call's purposes
-        let keep = snapshot(&case.inst);
         let mut stale_mut = stale;
         let mut size = 0;
         let mut buf = vec![0u8; 1 << 16];
@@ -1545,10 +1545,7 @@ fn fmu_states_freed_twice_or_foreign() {
             }
         };
         let log = case.inst.take_log();
-        if stale == keep {
-            // the allocator gave the same address to the new state: indistinguishable, skip
-            continue;
-        }
+        assert_ne!(stale, keep);
         if cat.check(&id, rc, &[ERROR], &log, fname, &[]) {
             cat.check_state(&id, &case, Error);
         }
