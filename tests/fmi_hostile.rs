@@ -1634,3 +1634,43 @@ fn an_internal_panic_is_fatal_not_a_crash() {
     drop(case); // fmi2FreeInstance of a fatal instance must not crash either
     assert_no_violations();
 }
+
+/// With debug logging on (every category, including the call trace of logAll), a bad call still
+/// gives exactly one line at fmi2Error among the trace lines at fmi2OK.
+#[test]
+fn one_error_line_also_with_debug_logging_on() {
+    let mut cat = Category::new("bad calls, logging on");
+    let md = &fmu().md;
+    let phi_t = md.vr("Phi_t");
+    type Call = Box<dyn Fn(&Inst) -> Status>;
+    let bad: Vec<(&str, &str, Call)> = vec![
+        (
+            "NaN input",
+            "fmi2SetReal",
+            Box::new(move |i| i.set_reals(&[phi_t], &[f64::NAN])),
+        ),
+        (
+            "unknown vr",
+            "fmi2GetReal",
+            Box::new(|i| i.get_reals(&[fmu().md.unused_vr()]).0),
+        ),
+        ("h < 0", "fmi2DoStep", Box::new(|i| i.do_step(DT, -1.0))),
+        (
+            "illegal state",
+            "fmi2EnterInitializationMode",
+            Box::new(|i| i.enter_init()),
+        ),
+    ];
+    for (id, fname, call) in bad {
+        let i = Inst::try_new(id, true).unwrap();
+        assert_eq!(i.setup(0.0, None), OK);
+        assert_eq!(i.enter_init(), OK);
+        assert_eq!(i.exit_init(), OK);
+        assert_eq!(step_paper(&i, 0.0), OK);
+        i.take_log();
+        let rc = call(&i);
+        let problems: Vec<LogLine> = i.take_log().into_iter().filter(|l| l.status != OK).collect();
+        cat.check(id, rc, &[ERROR], &problems, fname, &[]);
+    }
+    cat.finish();
+}
