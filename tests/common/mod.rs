@@ -1,271 +1,208 @@
-//! An FMI 2.0 host for the integration tests: the packaged FMU is unzipped and its XML parsed by
-//! the `fmi` crate, and the shared library is called through the raw C bindings it loads
-//! (`Fmi2Binding`, libloading), like any importer does.
+//! Shared helpers of the model's integration tests: the paper's data written out by hand, the
+//! constants of Sections 2-3 computed from their formulas (not from `asst::model::Derived`), and
+//! drivers that run the tool through its public API the way an importer does.
 
-#![allow(dead_code)]
+#![allow(dead_code, non_snake_case)]
 
-use fmi::fmi2::binding as b;
-use fmi::fmi2::import::Fmi2Import;
-use fmi::traits::FmiImport;
-use std::ffi::{CStr, CString, c_char, c_void};
-use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+pub mod reference;
 
-pub const OK: u32 = b::fmi2Status_fmi2OK;
-pub const ERROR: u32 = b::fmi2Status_fmi2Error;
+use asst::model::*;
+use std::f64::consts::PI;
 
-/// The cdylib cargo built next to this test binary (target/<profile>/libasst.so).
-pub fn cdylib_path() -> PathBuf {
-    let exe = std::env::current_exe().expect("test executable");
-    let dir = exe.parent().and_then(|d| d.parent()).expect("target/<profile>");
-    let so = dir.join("libasst.so");
-    assert!(so.is_file(), "{} not built", so.display());
-    so
+/// Constants of Sections 2-3 computed here from the paper's formulas (Eqs 1, 4, 8, 9, 12, 13).
+#[derive(Clone, Copy, Debug)]
+pub struct Hand {
+    pub alpha: f64,
+    pub phi_mu: f64,
+    pub r_i: f64,
+    pub M_eq: f64,
+    /// D_b alpha r_i (Eq 9).
+    pub c: f64,
+    /// K_b alpha r_i (Eq 9).
+    pub k: f64,
+    pub T_a: f64,
+    pub omega_n: f64,
+    pub M_b: f64,
+    pub I_b: f64,
 }
 
-/// Packages the cdylib into `dir/ASST.fmu` with the package-fmu binary.
-pub fn package(dir: &Path) -> PathBuf {
-    let out = dir.join("ASST.fmu");
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_package-fmu"))
-        .arg("--binary")
-        .arg(cdylib_path())
-        .arg("--out")
-        .arg(&out)
-        .status()
-        .expect("run package-fmu");
-    assert!(status.success(), "package-fmu failed");
+pub fn hand(p: &Params) -> Hand {
+    let alpha = p.r_s * p.theta.tan(); // Eq (1): alpha = L / 2 pi = r_s tan(theta)
+    let phi_mu = p.mu.atan(); // Eq (4)
+    let r_i = p.r_s * (p.theta - phi_mu).tan(); // Eq (8)
+    let M_eq = p.M_b * alpha * r_i + p.I_b; // Eq (9), left-hand side
+    let k = p.K_b * alpha * r_i;
+    Hand {
+        alpha,
+        phi_mu,
+        r_i,
+        M_eq,
+        c: p.D_b * alpha * r_i,
+        k,
+        T_a: r_i * (p.P + p.M_b * p.g), // Eq (13)
+        omega_n: (k / M_eq).sqrt(),
+        M_b: p.M_b,
+        I_b: p.I_b,
+    }
+}
+
+/// Table 2 written out from the paper (not `Params::table2()`), g = 9.81 (DESIGN s.2).
+pub fn table2_by_hand() -> Params {
+    Params {
+        M_b: 1.11e4,
+        I_b: 60.8,
+        K_b: 9.5e5,
+        D_b: 0.0,
+        theta: PI / 4.0,
+        P: 1e5,
+        r_s: 0.081,
+        mu: 0.19,
+        g: 9.81,
+    }
+}
+
+/// The parameters of the paper's scenarios (Section 4), by hand.
+pub fn paper_params(name: &str) -> Params {
+    let mut p = table2_by_hand();
+    match name {
+        "figure7" | "figure8b" => {}
+        "figure8a" => p.P = 0.5e5,
+        "figure8c" => p.P = 1.25e5,
+        "figure9" => p.K_b = 9.5e6,
+        _ => panic!("no such scenario {name}"),
+    }
+    p
+}
+
+pub const PAPER_SCENARIOS: [&str; 5] = ["figure7", "figure8a", "figure8b", "figure8c", "figure9"];
+
+/// The paper's loading of Section 4.1 as plain functions of absolute time:
+/// Phi_t = pi t, U_t = 0, W_b = 1e4 (8 + sin 2 pi t), T_b = 1e3 (8 + sin 2 pi t).
+pub struct PaperLoading;
+
+impl PaperLoading {
+    pub const OMEGA_T: f64 = PI;
+    pub const OMEGA: f64 = 2.0 * PI;
+    pub fn w_b(t: f64) -> f64 {
+        1e4 * (8.0 + (2.0 * PI * t).sin())
+    }
+    pub fn t_b(t: f64) -> f64 {
+        1e3 * (8.0 + (2.0 * PI * t).sin())
+    }
+    /// T_e of Eq (11) for this loading (U_t'' = Phi_t'' = 0).
+    pub fn t_e(h: &Hand, t: f64) -> f64 {
+        h.r_i * Self::w_b(t) + Self::t_b(t)
+    }
+}
+
+/// Inputs that hold constant loads W_b, T_b and a top turning at Omega_t (Phi_t'' = 0, U_t = 0),
+/// anchored at t0.
+pub fn constant_inputs(t0: f64, omega_t: f64, w_b: f64, t_b: f64) -> Inputs {
+    Inputs {
+        Phi_t: Signal::quadratic(omega_t * t0, omega_t, 0.0),
+        U_t: Signal::ZERO,
+        W_b: Signal::constant(w_b),
+        T_b: Signal::constant(t_b),
+    }
+}
+
+/// A run of the tool: the outputs after every step (time i dt) and all events.
+pub struct Run {
+    pub samples: Vec<Outputs>,
+    pub events: Vec<Event>,
+}
+
+/// Drives the tool over [0, t_end] with steps dt, as an importer does: time i dt, `advance_to`,
+/// then the inputs re-anchored with `loading.inputs_at(t)`.
+pub fn run_stepped(params: Params, loading: &impl Loading, t_end: f64, dt: f64) -> Run {
+    let mut tool = Tool::new(params, 0.0, loading.inputs_at(0.0)).expect("valid parameters");
+    let n = (t_end / dt).round() as usize;
+    let mut samples = Vec::with_capacity(n + 1);
+    samples.push(tool.outputs());
+    for i in 1..=n {
+        let t = i as f64 * dt;
+        tool.advance_to(t).expect("advance");
+        tool.set_inputs(loading.inputs_at(t), false).expect("inputs");
+        samples.push(tool.outputs());
+    }
+    Run {
+        samples,
+        events: tool.events().to_vec(),
+    }
+}
+
+/// A fresh tool advanced from 0 to t in one call under the loading anchored at 0.
+pub fn tool_at(params: Params, loading: &impl Loading, t: f64) -> Tool {
+    let mut tool = Tool::new(params, 0.0, loading.inputs_at(0.0)).expect("valid parameters");
+    if t > 0.0 {
+        tool.advance_to(t).expect("advance");
+    }
+    tool
+}
+
+/// Finds a root of f in [a, b] (f(a), f(b) of opposite signs) by bisection to the last bit.
+pub fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+    let fa = f(a);
+    assert!(fa * f(b) <= 0.0, "no sign change in [{a}, {b}]");
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if m <= a || m >= b {
+            break;
+        }
+        if (f(m) > 0.0) == (fa > 0.0) {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// Gauss-Legendre nodes and weights on [-1, 1] with n points: the roots of P_n by Newton's
+/// iteration from Chebyshev-like guesses, weights 2 / ((1 - x^2) P_n'(x)^2).
+pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        let mut dp = 0.0;
+        for _ in 0..100 {
+            // P_n(x) and P_n'(x) by the three-term recurrence.
+            let (mut p0, mut p1) = (1.0, x);
+            for k in 2..=n {
+                let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+                p0 = p1;
+                p1 = p2;
+            }
+            dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+            let dx = p1 / dp;
+            x -= dx;
+            if dx.abs() < 1e-17 {
+                break;
+            }
+        }
+        out.push((x, 2.0 / ((1.0 - x * x) * dp * dp)));
+    }
+    out.reverse();
     out
 }
 
-/// A packaged and imported FMU: the unzipped archive, the parsed XML and the loaded library.
-pub struct Fmu {
-    pub _dir: tempfile::TempDir,
-    pub import: Fmi2Import,
-    pub binding: b::Fmi2Binding,
-}
-
-pub fn load() -> Fmu {
-    let dir = tempfile::tempdir().unwrap();
-    let path = package(dir.path());
-    let import: Fmi2Import = fmi::import::from_path(&path).expect("import the FMU with the fmi crate");
-    let binding = import.binding("ASST").expect("load binaries/linux64/ASST.so");
-    Fmu {
-        _dir: dir,
-        import,
-        binding,
-    }
-}
-
-/// The value reference of a variable of the table.
-pub fn vr(name: &str) -> u32 {
-    asst::tool_fmu::VARIABLES
-        .iter()
-        .find(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable {name}"))
-        .vr
-}
-
-/// Log lines received: (status, category, message).
-#[derive(Default)]
-pub struct Log {
-    pub lines: Mutex<Vec<(u32, String, String)>>,
-}
-
-impl Log {
-    pub fn take(&self) -> Vec<(u32, String, String)> {
-        std::mem::take(&mut *self.lines.lock().unwrap())
-    }
-}
-
-/// The logger, declared with the one variadic argument the FMU passes (format "%s" and a
-/// string). On x86-64 System V a variadic call passes its integer arguments in the same
-/// registers as a non-variadic one, so this reads the text correctly.
-unsafe extern "C" fn logger(
-    env: *mut c_void,
-    _name: *const c_char,
-    status: u32,
-    category: *const c_char,
-    format: *const c_char,
-    text: *const c_char,
-) {
-    // SAFETY: env is the &Log given to fmi2Instantiate; the strings are the FMU's valid C strings.
-    unsafe {
-        let log = &*(env as *const Log);
-        let fmt = CStr::from_ptr(format).to_string_lossy();
-        assert_eq!(fmt, "%s", "the FMU must pass its message as %s");
-        assert!(!category.is_null(), "NULL category");
-        let cat = CStr::from_ptr(category).to_string_lossy().into_owned();
-        let msg = CStr::from_ptr(text).to_string_lossy().into_owned();
-        log.lines.lock().unwrap().push((status, cat, msg));
-    }
-}
-
-type Logger6 = unsafe extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, *const c_char);
-type LoggerVariadic = unsafe extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, ...);
-
-/// One instance of the FMU.
-pub struct Host<'a> {
-    pub b: &'a b::Fmi2Binding,
-    pub c: b::fmi2Component,
-    pub log: Box<Log>,
-    _callbacks: Box<b::fmi2CallbackFunctions>,
-}
-
-impl<'a> Host<'a> {
-    pub fn new(fmu: &'a Fmu, name: &str, logging_on: bool) -> Self {
-        Self::with_guid(fmu, name, &fmu.import.model_description().guid, logging_on).expect("fmi2Instantiate")
-    }
-
-    pub fn with_guid(fmu: &'a Fmu, name: &str, guid: &str, logging_on: bool) -> Option<Self> {
-        let log = Box::<Log>::default();
-        // SAFETY: same size and calling convention on x86-64 System V (see `logger`).
-        let lg: b::fmi2CallbackLogger =
-            Some(unsafe { std::mem::transmute::<Logger6, LoggerVariadic>(logger as Logger6) });
-        let callbacks = Box::new(b::fmi2CallbackFunctions {
-            logger: lg,
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*log as *const Log as *mut c_void,
-        });
-        let name = CString::new(name).unwrap();
-        let guid = CString::new(guid).unwrap();
-        // SAFETY: valid strings and callbacks that outlive the instance.
-        let c = unsafe {
-            fmu.binding.fmi2Instantiate(
-                name.as_ptr(),
-                b::fmi2Type_fmi2CoSimulation,
-                guid.as_ptr(),
-                std::ptr::null(),
-                &*callbacks,
-                0,
-                logging_on as i32,
-            )
-        };
-        if c.is_null() {
-            return None;
-        }
-        Some(Self {
-            b: &fmu.binding,
-            c,
-            log,
-            _callbacks: callbacks,
-        })
-    }
-
-    /// Instantiated to stepComplete at t0 with `params` (name, value) set in initialization mode.
-    pub fn init(&self, t0: f64, stop: Option<f64>, params: &[(&str, f64)], inputs: &[f64; 4]) {
-        unsafe {
-            assert_eq!(
-                self.b
-                    .fmi2SetupExperiment(self.c, 0, 0.0, t0, stop.is_some() as i32, stop.unwrap_or(0.0)),
-                OK
-            );
-            assert_eq!(self.b.fmi2EnterInitializationMode(self.c), OK);
-        }
-        for (n, v) in params {
-            assert_eq!(self.set_real(&[vr(n)], &[*v]), OK, "{n}");
-        }
-        assert_eq!(self.set_inputs(inputs), OK);
-        assert_eq!(unsafe { self.b.fmi2ExitInitializationMode(self.c) }, OK);
-    }
-
-    pub fn set_inputs(&self, v: &[f64; 4]) -> u32 {
-        self.set_real(&INPUTS.map(vr), v)
-    }
-
-    pub fn set_real(&self, vrs: &[u32], v: &[f64]) -> u32 {
-        assert_eq!(vrs.len(), v.len());
-        unsafe { self.b.fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
-    }
-
-    pub fn get_real(&self, vrs: &[u32]) -> Vec<f64> {
-        let mut v = vec![f64::NAN; vrs.len()];
-        let s = unsafe { self.b.fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) };
-        assert_eq!(s, OK, "fmi2GetReal: {:?}", self.log.take());
-        v
-    }
-
-    pub fn get_integer(&self, vrs: &[u32]) -> Vec<i32> {
-        let mut v = vec![-1; vrs.len()];
-        let s = unsafe { self.b.fmi2GetInteger(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) };
-        assert_eq!(s, OK, "fmi2GetInteger: {:?}", self.log.take());
-        v
-    }
-
-    pub fn set_derivatives(&self, order: i32, v: &[f64; 4]) -> u32 {
-        let vrs = INPUTS.map(vr);
-        let orders = [order; 4];
-        unsafe {
-            self.b
-                .fmi2SetRealInputDerivatives(self.c, vrs.as_ptr(), 4, orders.as_ptr(), v.as_ptr())
-        }
-    }
-
-    pub fn output_derivatives(&self, vrs: &[u32]) -> (u32, Vec<f64>) {
-        let mut v = vec![f64::NAN; vrs.len()];
-        let orders = vec![1; vrs.len()];
-        let s = unsafe {
-            self.b
-                .fmi2GetRealOutputDerivatives(self.c, vrs.as_ptr(), vrs.len(), orders.as_ptr(), v.as_mut_ptr())
-        };
-        (s, v)
-    }
-
-    pub fn do_step(&self, t: f64, h: f64) -> u32 {
-        unsafe { self.b.fmi2DoStep(self.c, t, h, 1) }
-    }
-
-    pub fn get_state(&self) -> b::fmi2FMUstate {
-        let mut s: b::fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(unsafe { self.b.fmi2GetFMUstate(self.c, &mut s) }, OK);
-        s
-    }
-
-    pub fn set_state(&self, s: b::fmi2FMUstate) -> u32 {
-        unsafe { self.b.fmi2SetFMUstate(self.c, s) }
-    }
-
-    pub fn free_state(&self, mut s: b::fmi2FMUstate) -> u32 {
-        unsafe { self.b.fmi2FreeFMUstate(self.c, &mut s) }
-    }
-
-    pub fn serialize(&self, s: b::fmi2FMUstate) -> Vec<u8> {
-        let mut n = 0usize;
-        assert_eq!(unsafe { self.b.fmi2SerializedFMUstateSize(self.c, s, &mut n) }, OK);
-        let mut bytes = vec![0u8; n];
-        assert_eq!(
-            unsafe {
-                self.b
-                    .fmi2SerializeFMUstate(self.c, s, bytes.as_mut_ptr() as *mut c_char, n)
-            },
-            OK
+/// The integral of f over [a, b], split into `parts` equal pieces, each by the rule `gl`.
+pub fn integrate(f: &mut impl FnMut(f64) -> f64, a: f64, b: f64, parts: usize, gl: &[(f64, f64)]) -> f64 {
+    let h = (b - a) / parts as f64;
+    let mut sum = 0.0;
+    for j in 0..parts {
+        let (lo, hi) = (
+            a + j as f64 * h,
+            if j + 1 == parts { b } else { a + (j + 1) as f64 * h },
         );
-        bytes
+        let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+        for &(x, w) in gl {
+            sum += half * w * f(mid + half * x);
+        }
     }
-
-    pub fn deserialize(&self, bytes: &[u8]) -> (u32, b::fmi2FMUstate) {
-        let mut s: b::fmi2FMUstate = std::ptr::null_mut();
-        let st = unsafe {
-            self.b
-                .fmi2DeSerializeFMUstate(self.c, bytes.as_ptr() as *const c_char, bytes.len(), &mut s)
-        };
-        (st, s)
-    }
-
-    pub fn reset(&self) -> u32 {
-        unsafe { self.b.fmi2Reset(self.c) }
-    }
+    sum
 }
 
-impl Drop for Host<'_> {
-    fn drop(&mut self) {
-        unsafe { self.b.fmi2FreeInstance(self.c) }
-    }
+pub fn kinds(events: &[Event]) -> Vec<EventKind> {
+    events.iter().map(|e| e.kind).collect()
 }
-
-pub const INPUTS: [&str; 4] = ["Phi_t", "U_t", "W_b", "T_b"];
-pub const REAL_OUTPUTS: [&str; 10] = [
-    "Phi_b", "U_b", "omega_b", "v_b", "dPhi", "dU", "T_e", "T_i", "T_top", "F_top",
-];
-pub const INT_OUTPUTS: [&str; 4] = ["state", "n_activations", "n_turns", "n_returns"];
