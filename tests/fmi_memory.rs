@@ -56,3 +56,48 @@ fn ten_thousand_instantiate_step_free_cycles_do_not_grow() {
     );
     assert_no_violations();
 }
+
+/// Valgrind memcheck of the native C host (tests/host/host.c) running the whole Figure 7
+/// simulation through the C API (5000 steps, FMU state round trip, reset, free): no invalid
+/// access, no leak ("definitely", "indirectly" or "possibly" lost). About 20 s.
+/// scripts/valgrind.sh does the same for any binary, e.g. the packaged release build.
+#[test]
+fn valgrind_memcheck_of_a_full_simulation() {
+    use std::process::Command;
+    let host = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("vg-host-{}", std::process::id()));
+    let st = Command::new("gcc")
+        .args(["-O1", "-g", "-Wall", "-Werror", "-o"])
+        .arg(&host)
+        .arg(manifest_dir().join("tests/host/host.c"))
+        .args(["-ldl", "-lm"])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let xml = model_description_file();
+    let out = Command::new("valgrind")
+        .args([
+            "--tool=memcheck",
+            "--error-exitcode=99",
+            "--leak-check=full",
+            "--show-leak-kinds=definite,indirect,possible",
+            "--errors-for-leak-kinds=definite,indirect,possible",
+            "-q",
+        ])
+        .arg(&host)
+        .arg(so_path())
+        .arg(&xml)
+        .arg("simulate")
+        .output()
+        .expect("valgrind must be installed (apt-get install valgrind)");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    eprintln!("{stdout}{stderr}");
+    let _ = std::fs::remove_file(&host);
+    assert!(
+        out.status.success(),
+        "valgrind reports errors or leaks (exit {:?})",
+        out.status.code()
+    );
+    assert!(stdout.contains("steps=5000") && stdout.contains("non_finite=0"));
+    assert!(!stderr.contains("=="), "valgrind said something: {stderr}");
+}
