@@ -102,3 +102,103 @@ fn deserialize_state_seeds() {
     let n = replay("deserialize_state", |b| interp::deserialize_target(log, &md, b));
     eprintln!("deserialize_state: {n} seeds replayed");
 }
+
+/// Writes real serialized FMU states (after 0, 1, 50 and 2000 steps of Figure 7, in
+/// Initialization Mode, terminated, in error, with input derivatives set) into
+/// fuzz/seeds/deserialize_state/, prefixed with the byte 1 (framing fixed up after mutation), as
+/// starting points for the deserializer fuzzer. Run by hand:
+/// `cargo test --test fuzz_replay -- --ignored write_deserialize_seeds`.
+#[test]
+#[ignore = "a tool: writes the deserializer seeds"]
+fn write_deserialize_seeds() {
+    use std::ffi::c_void;
+    unsafe extern "C" {
+        fn fmi2Instantiate(
+            n: *const std::ffi::c_char,
+            t: i32,
+            g: *const std::ffi::c_char,
+            r: *const std::ffi::c_char,
+            cb: *const interp::Callbacks,
+            v: i32,
+            l: i32,
+        ) -> *mut c_void;
+        fn fmi2SetupExperiment(c: *mut c_void, a: i32, b: f64, s: f64, d: i32, e: f64) -> i32;
+        fn fmi2EnterInitializationMode(c: *mut c_void) -> i32;
+        fn fmi2ExitInitializationMode(c: *mut c_void) -> i32;
+        fn fmi2SetReal(c: *mut c_void, vr: *const u32, n: usize, v: *const f64) -> i32;
+        fn fmi2SetRealInputDerivatives(c: *mut c_void, vr: *const u32, n: usize, o: *const i32, v: *const f64) -> i32;
+        fn fmi2DoStep(c: *mut c_void, t: f64, h: f64, p: i32) -> i32;
+        fn fmi2Terminate(c: *mut c_void) -> i32;
+        fn fmi2GetFMUstate(c: *mut c_void, s: *mut *mut c_void) -> i32;
+        fn fmi2SerializedFMUstateSize(c: *mut c_void, s: *mut c_void, n: *mut usize) -> i32;
+        fn fmi2SerializeFMUstate(c: *mut c_void, s: *mut c_void, b: *mut std::ffi::c_char, n: usize) -> i32;
+        fn fmi2FreeInstance(c: *mut c_void);
+    }
+    let md = md();
+    let (guid, _) = interp::model_description(&md);
+    let guid = std::ffi::CString::new(guid).unwrap();
+    let name = std::ffi::CString::new("seeds").unwrap();
+    let mut counts = interp::Counts::default();
+    let cb = interp::Callbacks {
+        logger: Some(logger()),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: &mut counts as *mut interp::Counts as *mut c_void,
+    };
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/deserialize_state");
+    let save = |c: *mut c_void, tag: &str| unsafe {
+        let mut s = std::ptr::null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut s), 0);
+        let mut n = 0;
+        assert_eq!(fmi2SerializedFMUstateSize(c, s, &mut n), 0);
+        let mut b = vec![0u8; n + 1];
+        b[0] = 1;
+        assert_eq!(
+            fmi2SerializeFMUstate(c, s, b[1..].as_mut_ptr() as *mut std::ffi::c_char, n),
+            0
+        );
+        std::fs::write(dir.join(format!("state-{tag}")), b).unwrap();
+    };
+    let pi = std::f64::consts::PI;
+    let inputs = |t: f64| {
+        [
+            pi * t,
+            0.0,
+            1e4 * (8.0 + (2.0 * pi * t).sin()),
+            1e3 * (8.0 + (2.0 * pi * t).sin()),
+        ]
+    };
+    unsafe {
+        let c = fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
+        assert!(!c.is_null());
+        save(c, "instantiated");
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 5.0), 0);
+        assert_eq!(fmi2EnterInitializationMode(c), 0);
+        save(c, "initialization-mode");
+        assert_eq!(fmi2ExitInitializationMode(c), 0);
+        save(c, "step-0");
+        let vrs = [0u32, 1, 2, 3];
+        for i in 0..2000 {
+            let t = i as f64 * 1e-3;
+            assert_eq!(fmi2SetReal(c, vrs.as_ptr(), 4, inputs(t).as_ptr()), 0);
+            if i == 1000 {
+                let (o, d) = ([1, 1], [pi, 0.0]);
+                assert_eq!(
+                    fmi2SetRealInputDerivatives(c, vrs.as_ptr(), 2, o.as_ptr(), d.as_ptr()),
+                    0
+                );
+                save(c, "derivatives-set");
+            }
+            assert_eq!(fmi2DoStep(c, t, 1e-3, 1), 0);
+            if [0, 49, 700, 1999].contains(&i) {
+                save(c, &format!("step-{}", i + 1));
+            }
+        }
+        assert_eq!(fmi2Terminate(c), 0);
+        save(c, "terminated");
+        assert_ne!(fmi2DoStep(c, 2.0, 1e-3, 1), 0);
+        save(c, "error");
+        fmi2FreeInstance(c);
+    }
+}
