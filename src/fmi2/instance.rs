@@ -227,6 +227,21 @@ pub struct Instance<M: FmuModel> {
     /// FMU states handed out, by the handle the importer holds (the address of the box, stable
     /// while it lives here). A handle not in this map is not ours, or freed.
     states: HashMap<usize, Box<Snapshot<M>>>,
+    /// Table index + 1 by value reference (0: none), for references below its length.
+    by_vr: Vec<u16>,
+}
+
+/// A direct lookup of value references below 4096 (the table's binary search above).
+fn vr_index(vars: &[Variable]) -> Vec<u16> {
+    let top = vars.iter().map(|v| v.vr).max().map_or(0, |m| m as usize + 1);
+    if top > 4096 || vars.len() >= u16::MAX as usize {
+        return Vec::new();
+    }
+    let mut idx = vec![0u16; top];
+    for (i, v) in vars.iter().enumerate() {
+        idx[v.vr as usize] = i as u16 + 1;
+    }
+    idx
 }
 
 fn var_kind(v: &Variable) -> &'static str {
@@ -279,6 +294,7 @@ impl<M: FmuModel> Instance<M> {
             clock: Clock::new(M::INFO.default_start),
             model,
             states: HashMap::new(),
+            by_vr: vr_index(M::INFO.variables),
         });
         inst.trace(|| format!("{F}: instance {name:?} of {} created", M::INFO.model_name));
         Some(inst)
@@ -367,7 +383,12 @@ impl<M: FmuModel> Instance<M> {
 
     fn var(&mut self, f: &str, vr: u32, ty: VarType) -> Result<&'static Variable, Fail> {
         let vars = M::INFO.variables;
-        match find(vars, vr) {
+        let found = match self.by_vr.get(vr as usize) {
+            Some(&i) => i.checked_sub(1).map(usize::from),
+            None if self.by_vr.is_empty() => find(vars, vr),
+            None => None,
+        };
+        match found {
             None => Err(self.fail(f, format_args!("unknown value reference {vr}"))),
             Some(i) if vars[i].ty != ty => {
                 let v = &vars[i];
@@ -546,13 +567,15 @@ impl<M: FmuModel> Instance<M> {
 
     /// Whether a variable may be set now: conditions 1, 3 and 6 of the Co-Simulation state
     /// table of FMI 2.0 (section 4.2.4). Instantiated: variability != constant with initial =
-    /// exact or approx (not inputs); initialization mode: those with initial = exact, and inputs;
+    /// exact or approx; initialization mode: those with initial = exact, and inputs;
     /// stepComplete: inputs and tunable parameters (fixed parameters are fixed from then on).
+    /// One leniency: inputs are accepted in the instantiated state too (the standard leaves
+    /// them out because they have no initial attribute; FMPy sets input start values there).
     fn settable(&mut self, f: &str, var: &Variable) -> Result<(), Fail> {
         let exact_or_approx = matches!(var.initial, Some(Initial::Exact | Initial::Approx));
         let ok = var.variability != Variability::Constant
             && match self.life {
-                LifeState::Instantiated => exact_or_approx,
+                LifeState::Instantiated => exact_or_approx || var.causality == Causality::Input,
                 LifeState::InitializationMode => {
                     var.initial == Some(Initial::Exact) || var.causality == Causality::Input
                 }
