@@ -943,15 +943,40 @@ fn parameter_sets_without_physical_meaning() {
     for (name, value) in [
         ("K_b", 1e308),
         ("K_b", 1e30),
+        ("K_b", 1e12),
         ("D_b", 1e308),
+        ("D_b", 1e12),
         ("P", 1e300),
+        ("P", 1e12),
         ("I_b", 1e-300),
         ("I_b", 1e308),
+        ("I_b", 1e12),
+        ("M_b", 1e12),
+        ("M_b", 1e308),
+        ("M_b", f64::MAX),
+        ("g", 1e308),
+        ("r_s", 1e200),
+        ("r_s", 1e12),
     ] {
         let id = format!("{name} = {value:e} (absurd), then a step");
         let case = at(InitializationMode, &id);
+        let rc = case.inst.set_real(name, value);
+        if rc != OK {
+            // refused at once as an absurd magnitude
+            let log = case.inst.take_log();
+            if cat.check(
+                &id,
+                rc,
+                &[ERROR],
+                &log,
+                "fmi2SetReal",
+                &[w(&[name]), value_words(value)],
+            ) {
+                cat.check_state(&id, &case, Error);
+            }
+            continue;
+        }
         cat.tried += 1;
-        assert_eq!(case.inst.set_real(name, value), OK);
         let rc = case.inst.exit_init();
         let log = case.inst.take_log();
         if rc != OK {
@@ -1000,35 +1025,6 @@ fn check_absurd_step(case: &Case, rc: Status, cat: &mut Category, id: &str) {
             status_name(rc)
         )),
     }
-}
-
-/// Model bug (src/model/params.rs, `Params::validate`): when a derived constant overflows, the
-/// error names the parameter under which that constant is checked, not the one that overflowed:
-/// M_b = 1e308 makes T_a = r_i (P + M_b g) infinite and is reported as "P = 100000"; r_s = 1e200
-/// makes alpha r_i overflow and is reported under M_b. The log line names the wrong parameter
-/// and value. Reproducer: `cargo test --test fmi_hostile --
-/// --ignored overflow` or, in Rust, `Params { M_b: 1e308, ..Params::table2() }.validate()`
-/// returns `ParamError { name: "P", value: 100000.0, .. }`.
-#[test]
-#[ignore = "model bug reported to the lead: Params::validate blames P when M_b g overflows"]
-fn overflowing_mass_is_named_in_the_error() {
-    let mut cat = Category::new("overflowing parameters (model bug)");
-    for (name, value) in [("M_b", 1e308), ("M_b", f64::MAX), ("g", 1e308), ("r_s", 1e200)] {
-        let id = format!("{name} = {value:e}");
-        let case = at(InitializationMode, &id);
-        assert_eq!(case.inst.set_real(name, value), OK);
-        let rc = case.inst.exit_init();
-        let log = case.inst.take_log();
-        cat.check(
-            &id,
-            rc,
-            &[ERROR],
-            &log,
-            "fmi2ExitInitializationMode",
-            &[w(&[name]), value_words(value)],
-        );
-    }
-    cat.finish();
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -281,10 +281,10 @@ fn non_monotonic_and_jumping_top_rotation() {
             }),
         ),
         (
-            "top at 1e12 rad",
+            "top at 1e11 rad",
             Box::new(move |t| {
                 let mut u = paper(t);
-                u[0] = 1e12 + t;
+                u[0] = 1e11 + t;
                 u
             }),
         ),
@@ -315,94 +315,62 @@ fn non_monotonic_and_jumping_top_rotation() {
             "{id}: {} steps, {} warnings, {} refused",
             w.steps, w.warnings, w.refused
         );
+        assert_eq!((w.steps, w.refused), (2000, 0), "{id}");
     }
     assert_no_violations();
 }
 
+/// The paper's loading with input `k` (0 Phi_t, 1 U_t, 2 W_b, 3 T_b) replaced by `v(t)`.
+fn with_input(k: usize, v: impl Fn(f64) -> f64 + 'static) -> InputFn {
+    Box::new(move |t| {
+        let mut u = paper_inputs(t);
+        u[k] = v(t);
+        u
+    })
+}
+
+/// +a and -a on alternate steps.
+fn alternating(a: f64) -> impl Fn(f64) -> f64 {
+    move |t| if (t * 1000.0).round() as i64 % 2 == 0 { a } else { -a }
+}
+
 #[test]
 fn huge_torques_and_forces() {
-    let paper = paper_inputs;
-    let cases: Vec<(&str, InputFn)> = vec![
-        (
-            "T_b = 1e300",
-            Box::new(move |t| {
-                let mut u = paper(t);
-                u[3] = 1e300;
-                u
-            }),
-        ),
-        (
-            "T_b = -1e300",
-            Box::new(move |t| {
-                let mut u = paper(t);
-                u[3] = -1e300;
-                u
-            }),
-        ),
-        (
-            "W_b = 1e300",
-            Box::new(move |t| {
-                let mut u = paper(t);
-                u[2] = 1e300;
-                u
-            }),
-        ),
-        (
-            "W_b = -1e300",
-            Box::new(move |t| {
-                let mut u = paper(t);
-                u[2] = -1e300;
-                u
-            }),
-        ),
-        ("all 1e300", Box::new(move |_| [1e300, 1e300, 1e300, 1e300])),
-        (
-            "T_b = f64::MAX",
-            Box::new(move |t| {
-                let mut u = paper(t);
-                u[3] = f64::MAX;
-                u
-            }),
-        ),
-        (
-            "T_b alternating +-1e300",
-            Box::new(move |t| {
-                let mut u = paper(t);
-                u[3] = if (t * 1000.0).round() as i64 % 2 == 0 {
-                    1e300
-                } else {
-                    -1e300
-                };
-                u
-            }),
-        ),
-        (
-            "T_b = 1e12",
-            Box::new(move |t| {
-                let mut u = paper(t);
-                u[3] = 1e12;
-                u
-            }),
-        ),
-        (
-            "W_b tiny 1e-300",
-            Box::new(move |t| {
-                let mut u = paper(t);
-                u[2] = 1e-300;
-                u
-            }),
-        ),
+    // Beyond 1e12 (the FMU's bound on absurd magnitudes, MAX_MAGNITUDE) an input is refused at
+    // once with one line: defined behaviour. Up to it, the run goes on and no output is NaN.
+    let absurd: Vec<(&str, InputFn)> = vec![
+        ("T_b = 1e300", with_input(3, |_| 1e300)),
+        ("T_b = -1e300", with_input(3, |_| -1e300)),
+        ("W_b = 1e300", with_input(2, |_| 1e300)),
+        ("W_b = -1e300", with_input(2, |_| -1e300)),
+        ("all 1e300", Box::new(|_| [1e300; 4])),
+        ("T_b = f64::MAX", with_input(3, |_| f64::MAX)),
+        ("T_b alternating +-1e300", with_input(3, alternating(1e300))),
     ];
-    for (id, f) in cases {
-        // beyond 1e300 the products of the model overflow: the input or the step may be refused
-        let w = drive_ext(id, None, DT, 1000, &*f, id.contains("MAX"));
-        eprintln!(
-            "{id}: {} steps, {} warnings, {} refused",
-            w.steps, w.warnings, w.refused
+    for (id, f) in absurd {
+        let w = drive_ext(id, None, DT, 1000, &*f, true);
+        eprintln!("{id}: {} steps, {} refused", w.steps, w.refused);
+        assert_eq!(
+            (w.steps, w.refused),
+            (0, 1),
+            "{id}: refused at the input or at the first step"
         );
-        if !id.contains("MAX") {
-            assert_eq!(w.refused, 0, "{id}");
-        }
+    }
+    let huge: Vec<(&str, InputFn)> = vec![
+        ("T_b = 1e12", with_input(3, |_| 1e12)),
+        ("T_b = -1e12", with_input(3, |_| -1e12)),
+        ("W_b = 1e12", with_input(2, |_| 1e12)),
+        ("W_b = -1e12", with_input(2, |_| -1e12)),
+        ("all four at 1e12", Box::new(|_| [1e12; 4])),
+        ("T_b alternating +-1e12", with_input(3, alternating(1e12))),
+        ("W_b alternating +-1e12", with_input(2, alternating(1e12))),
+        ("T_b = 1e9", with_input(3, |_| 1e9)),
+        ("W_b tiny 1e-300", with_input(2, |_| 1e-300)),
+    ];
+    for (id, f) in huge {
+        let w = drive(id, None, DT, 1000, &*f);
+        eprintln!("{id}: {} steps, {} warnings", w.steps, w.warnings);
+        assert_eq!((w.steps, w.refused), (1000, 0), "{id}");
     }
     assert_no_violations();
 }

@@ -445,8 +445,8 @@ impl FmuModel for ToolFmu {
         self.out = None;
         let tool = self.tool.as_mut().ok_or("no tool")?;
         tool.advance_to(t_end).map_err(|e| e.to_string())?;
-        // Finite but absurd inputs (a torque near f64::MAX) can overflow an output product:
-        // refuse the step here rather than fail on a later fmi2GetReal (issue 4).
+        // Should inputs or parameters ever overflow an output product (MAX_MAGNITUDE keeps them
+        // far from it), refuse the step here rather than fail on a later fmi2GetReal (issue 4).
         let o = tool.outputs();
         let outs = [
             ("Phi_b", o.Phi_b),
@@ -474,6 +474,8 @@ impl FmuModel for ToolFmu {
         self.base = None;
         self.du = [[None; 2]; 4];
         self.set_since_step = false;
+        // the outputs just checked are those a following fmi2GetReal reads: keep them
+        self.out = Some(o);
         Ok(())
     }
 
