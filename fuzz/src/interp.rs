@@ -14,7 +14,8 @@
 //!   from the standard): a call the table forbids is fmi2Error, and fmi2Error puts the instance
 //!   into the error state; successful calls make the standard's transitions;
 //! * no fmi2GetReal, fmi2GetRealOutputDerivatives or fmi2GetRealStatus ever returns a NaN;
-//! * fmi2Instantiate with valid arguments returns an instance; with bad ones NULL.
+//! * fmi2Instantiate with valid arguments returns an instance; with bad ones NULL;
+//! * fmi2DoStep never returns fmi2Discard (DESIGN s.4, pitfall 7).
 #![allow(dead_code, clippy::missing_safety_doc)]
 
 use std::ffi::{CString, c_char, c_int, c_long, c_void};
@@ -683,6 +684,9 @@ impl Interp {
         };
         // SAFETY: a live instance.
         let rc = self.checked(k, "fmi2DoStep", |c| unsafe { fmi2DoStep(c, t, h, 1) });
+        // fmi2Discard without fmi2Terminated = true makes FMPy retry forever (DESIGN s.4, pitfall
+        // 7); this FMU never discards a step, so stepFailed is unreachable.
+        assert_ne!(rc, DISCARD, "fmi2DoStep returned fmi2Discard");
         if rc == OK || rc == WARNING {
             let mut now = f64::NAN;
             // SAFETY: a live instance.
