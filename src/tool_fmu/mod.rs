@@ -120,6 +120,9 @@ impl ToolFmu {
     fn apply(&mut self, keep_base: bool) -> Result<(), String> {
         self.out = None;
         if !self.started {
+            // A restored FMU state may hold any finite parameters (it skips
+            // fmi2ExitInitializationMode): check them before the first tool is made (issue 4).
+            checked_derived(&self.params)?;
             let (inputs, _, _) = self.signals(self.t0);
             self.tool = Some(Tool::new(self.params, self.t0, inputs).map_err(param_error)?);
             self.applied = true;
