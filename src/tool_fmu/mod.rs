@@ -116,6 +116,9 @@ impl ToolFmu {
     fn apply(&mut self, keep_base: bool) -> Result<(), String> {
         self.out = None;
         if !self.started {
+            // A restored FMU state may hold any finite parameters (it skips
+            // fmi2ExitInitializationMode): check them before the first tool is made (issue 4).
+            checked_derived(&self.params)?;
             let (inputs, _, _) = self.signals(self.t0);
             self.tool = Some(Tool::new(self.params, self.t0, inputs).map_err(param_error)?);
             self.applied = true;
@@ -455,12 +458,37 @@ impl FmuModel for ToolFmu {
         self.out = None;
         let tool = self.tool.as_mut().ok_or("no tool")?;
         tool.advance_to(t_end).map_err(|e| e.to_string())?;
+        // Should inputs or parameters ever overflow an output product (MAX_MAGNITUDE keeps them
+        // far from it), refuse the step here rather than fail on a later fmi2GetReal (issue 4).
+        let o = tool.outputs();
+        let outs = [
+            ("Phi_b", o.Phi_b),
+            ("U_b", o.U_b),
+            ("omega_b", o.omega_b),
+            ("v_b", o.v_b),
+            ("dPhi", o.dPhi),
+            ("dU", o.dU),
+            ("T_e", o.T_e),
+            ("T_i", o.T_i),
+            ("T_top", o.T_top),
+            ("F_top", o.F_top),
+        ];
+        if let Some((name, v)) = outs.iter().find(|(_, v)| !v.is_finite()) {
+            let u = self.u;
+            return Err(format!(
+                "output {name} = {v} is not finite: the inputs Phi_t = {:e}, U_t = {:e}, W_b = {:e}, T_b = {:e} \
+                 are beyond what the model can represent",
+                u[PHI_T], u[U_T], u[W_B], u[T_B]
+            ));
+        }
         self.started = true;
         self.applied = false;
         self.stale = false;
         self.base = None;
         self.du = [[None; 2]; 4];
         self.set_since_step = false;
+        // the outputs just checked are those a following fmi2GetReal reads: keep them
+        self.out = Some(o);
         Ok(())
     }
 
