@@ -220,3 +220,17 @@ fn a_natural_frequency_beyond_the_bound_is_refused() {
     p.K_b = 9.5e6;
     assert!(p.validate().unwrap().omega_n < asst::model::MAX_OMEGA_N);
 }
+
+/// A finite but absurd value whose derived constant overflows is refused under its own name, not
+/// under another parameter of the same product.
+#[test]
+fn an_overflowing_derived_constant_names_its_cause() {
+    for (name, value) in [("M_b", 1e308), ("r_s", 1e200), ("K_b", 1e308)] {
+        let mut p = asst::model::Params::table2();
+        p.set(name, value).unwrap();
+        let e = p
+            .validate()
+            .expect_err("an overflowing derived constant must be refused");
+        assert_eq!((e.name, e.value), (name, value), "{e}");
+    }
+}

@@ -196,6 +196,35 @@ impl Params {
             omega_n: (k / M_eq).sqrt(),
             zeta: c / (2.0 * (k * M_eq).sqrt()),
         };
+        // Extreme but finite values can still overflow (or underflow) a product: name the
+        // parameter whose term carries it.
+        let magnitude = "a magnitude whose derived constants are finite and positive";
+        let ar = alpha * r_i;
+        if !(ar.is_finite() && ar > 0.0) {
+            return Err(err("r_s", self.r_s, magnitude));
+        }
+        if !M_eq.is_finite() {
+            let (name, v) = if self.M_b * ar >= self.I_b {
+                ("M_b", self.M_b)
+            } else {
+                ("I_b", self.I_b)
+            };
+            return Err(err(name, v, magnitude));
+        }
+        if !(k.is_finite() && k > 0.0) {
+            return Err(err("K_b", self.K_b, magnitude));
+        }
+        if !c.is_finite() {
+            return Err(err("D_b", self.D_b, magnitude));
+        }
+        if !T_a.is_finite() {
+            let (name, v) = if self.P >= self.M_b * self.g {
+                ("P", self.P)
+            } else {
+                ("M_b", self.M_b)
+            };
+            return Err(err(name, v, magnitude));
+        }
         if d.omega_n.is_nan() || d.omega_n > MAX_OMEGA_N {
             return Err(err(
                 "K_b",
@@ -206,16 +235,6 @@ impl Params {
                     d.omega_n, self.M_b, self.I_b
                 ),
             ));
-        }
-        // Extreme but finite inputs can still overflow a product.
-        for (name, v) in [("M_b", d.M_eq), ("K_b", d.k), ("D_b", d.c), ("P", d.T_a)] {
-            if !v.is_finite() || (name != "D_b" && name != "P" && v <= 0.0) {
-                return Err(err(
-                    name,
-                    self.get(name).unwrap_or(f64::NAN),
-                    "a magnitude whose derived constants are finite and positive",
-                ));
-            }
         }
         Ok(d)
     }
