@@ -4,6 +4,7 @@
 # status is non-zero if any failed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+scripts/setup-system.sh
 # The debug cdylib and bins first: the Rust importer tests load target/debug/libasst.so.
 cargo build --workspace --locked
 scripts/build-fmu.sh
