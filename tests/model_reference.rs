@@ -278,7 +278,7 @@ fn near_threshold_excursion_1_agrees_with_reference() {
 
 /// max T_e - T_a = 1e-3 N m: excursions of 6.7e-13 rad lasting 0.7 ms.
 #[test]
-#[ignore = "model bug reported to the lead: the return of a 6.7e-13 rad excursion is 1.9e-7 s late (closed form x_p + x_h cancels to ~1e-15 rad absolute)"]
+#[ignore = "known model limit (docs/testing.md): the return of a 6.7e-13 rad excursion is 1.9e-7 s late (closed form x_p + x_h cancels to ~1e-15 rad absolute)"]
 fn near_threshold_excursion_1e3_agrees_with_reference() {
     near_threshold(1e-3);
 }
@@ -317,7 +317,7 @@ fn near_resonant_variant_agrees_with_reference() {
 /// |k - M_eq omega^2| = 1e-12 k): the motion is as regular as at exact resonance, so it must
 /// agree with the reference as well.
 #[test]
-#[ignore = "model bug reported to the lead: near resonance the closed form loses ~3e-17/detune s on events (return speed off by 1.2e-9 at 1e-6; events 2.4e-8 s off at 1e-9, 3.4e-5 s at 1e-12)"]
+#[ignore = "known model limit (docs/testing.md): near resonance the closed form loses ~3e-17/detune s on events (return speed off by 1.2e-9 at 1e-6; events 2.4e-8 s off at 1e-9, 3.4e-5 s at 1e-12)"]
 fn nearer_resonant_variants_agree_with_reference() {
     for detune in [1e-6, 1e-9, 1e-12] {
         resonant(detune, 1e-9);
