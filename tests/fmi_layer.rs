@@ -35,6 +35,19 @@ type Logger6 =
     unsafe extern "C" fn(*mut c_void, *const c_char, fmi2Status, *const c_char, *const c_char, *const c_char);
 type LoggerV = unsafe extern "C" fn(*mut c_void, *const c_char, fmi2Status, *const c_char, *const c_char, ...);
 
+/// The callbacks of these tests: the recording logger, with `log` as componentEnvironment.
+fn callbacks(log: &Log) -> fmi2CallbackFunctions {
+    fmi2CallbackFunctions {
+        // SAFETY: the FMU calls the logger with exactly one variadic argument (the message for
+        // its "%s" format), which is what the six-argument signature reads.
+        logger: Some(unsafe { std::mem::transmute::<Logger6, LoggerV>(logger as Logger6) }),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: log as *const Log as *mut c_void,
+    }
+}
+
 struct Inst {
     c: fmi2Component,
     log: Box<Log>,
@@ -44,13 +57,7 @@ struct Inst {
 impl Inst {
     fn new(guid: &str) -> Option<Self> {
         let log = Box::<Log>::default();
-        let cb = Box::new(fmi2CallbackFunctions {
-            logger: Some(unsafe { std::mem::transmute::<Logger6, LoggerV>(logger as Logger6) }),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*log as *const Log as *mut c_void,
-        });
+        let cb = Box::new(callbacks(&log));
         let g = CString::new(guid).unwrap();
         let c = unsafe {
             fmi2Instantiate(
@@ -109,13 +116,7 @@ fn fresh() -> Inst {
 fn instantiate_checks_its_arguments() {
     assert!(Inst::new("{wrong}").is_none());
     let log = Log::default();
-    let cb = fmi2CallbackFunctions {
-        logger: Some(unsafe { std::mem::transmute::<Logger6, LoggerV>(logger as Logger6) }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: &log as *const Log as *mut c_void,
-    };
+    let cb = callbacks(&log);
     let g = CString::new(GUID).unwrap();
     unsafe {
         assert!(
@@ -483,13 +484,7 @@ impl asst::fmi2::FmuModel for Panicky {
 fn a_panic_inside_the_model_is_fmi2_fatal_and_never_unwinds_into_the_host() {
     use asst::fmi2::exports as x;
     let log = Log::default();
-    let cb = fmi2CallbackFunctions {
-        logger: Some(unsafe { std::mem::transmute::<Logger6, LoggerV>(logger as Logger6) }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: &log as *const Log as *mut c_void,
-    };
+    let cb = callbacks(&log);
     unsafe {
         let c = x::instantiate::<Panicky>(
             c"p".as_ptr(),
