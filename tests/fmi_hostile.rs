@@ -1670,3 +1670,78 @@ fn one_error_line_also_with_debug_logging_on() {
     }
     cat.finish();
 }
+
+// ---------------------------------------------------------------------------------------------
+// 1k. Calls made slow on purpose (issue 13, item 4): parameters, inputs and input derivatives a
+// host sets directly, then one long or busy step. Each call is either done within the timing
+// guard of `Inst` (CALL_TIME_LIMIT, checked by `finish`) or refused with one line that names
+// fmi2DoStep and says what to do; never a silent multi-second computation.
+
+#[test]
+fn calls_made_slow_on_purpose() {
+    let mut cat = Category::new("slow calls");
+    // A light tool with a natural frequency just below MAX_OMEGA_N = 1e5 rad/s: with M_b = 1 kg
+    // and I_b = 0.1 kg m^2, M_eq = 0.1045 kg m^2 and alpha r_i = 0.004466 m^2/rad, so
+    // omega_n = sqrt(K_b alpha r_i / M_eq) = 0.95e5 rad/s at K_b = 2.11e11 N/m.
+    let fast: &'static [(&'static str, f64)] = &[("M_b", 1.0), ("I_b", 0.1), ("K_b", 2.11e11)];
+    let fast_damped: &'static [(&'static str, f64)] = &[("M_b", 1.0), ("I_b", 0.1), ("K_b", 2.11e11), ("D_b", 1e12)];
+    type Params = &'static [(&'static str, f64)];
+    let cases: [(&str, Params, f64, bool); 7] = [
+        ("fastest tool, one step of 100 s", fast, 100.0, false),
+        ("fastest tool, one step of 0.1 s", fast, 0.1, true),
+        ("Table 2, held loads, one step of 1e4 s", &[], 1e4, false),
+        ("Table 2, one step of 1e5 s", &[], 1e5, false),
+        ("K_b = 1e-300, one step of 1e6 s", &[("K_b", 1e-300)], 1e6, true),
+        ("D_b = 1e12, one step of 100 s", &[("D_b", 1e12)], 100.0, true),
+        ("fastest tool, D_b = 1e12, step 1 s", fast_damped, 1.0, true),
+    ];
+    for (id, params, h, must_run) in cases {
+        let i = Inst::new(id);
+        assert_eq!(i.setup(0.0, None), OK);
+        assert_eq!(i.enter_init(), OK);
+        for (name, v) in params {
+            assert_eq!(i.set_real(name, *v), OK, "{id}: {name}");
+        }
+        // Loads above the activation torque: the tool keeps switching.
+        assert_eq!(i.set_real("T_b", 9e3), OK);
+        assert_eq!(i.exit_init(), OK, "{id}: {:?}", i.log());
+        let rc = i.do_step(0.0, h);
+        let log = i.take_log();
+        let words = [w(&["shorter steps", "steps of at most"])];
+        if must_run {
+            cat.check(id, rc, &[OK], &log, "fmi2DoStep", &[]);
+        } else {
+            cat.check(id, rc, &[ERROR], &log, "fmi2DoStep", &words);
+        }
+        // Input derivatives of absurd size on the fastest tool: 1 s steps stay bounded.
+        let j = Inst::new(id);
+        assert_eq!(j.setup(0.0, None), OK);
+        assert_eq!(j.enter_init(), OK);
+        for (name, v) in fast {
+            assert_eq!(j.set_real(name, *v), OK);
+        }
+        assert_eq!(j.exit_init(), OK);
+        let vrs = [fmu().md.vr("Phi_t"), fmu().md.vr("T_b")];
+        for (k, d) in [1e12, -1e12, 1e9].into_iter().enumerate() {
+            let (orders, values) = ([1, 2], [d, d]);
+            let rc = timed("fmi2SetRealInputDerivatives", || unsafe {
+                (fmu().f.set_real_input_derivatives)(j.c, vrs.as_ptr(), 2, orders.as_ptr(), values.as_ptr())
+            });
+            assert_eq!(rc, OK);
+            let rc = j.do_step(k as f64 * 1e-3, 1e-3);
+            let log = j.take_log();
+            cat.check(
+                &format!("{id}: derivatives {d:e}"),
+                rc,
+                &[OK, ERROR],
+                &log,
+                "fmi2DoStep",
+                &[],
+            );
+            if rc != OK {
+                break;
+            }
+        }
+    }
+    cat.finish();
+}

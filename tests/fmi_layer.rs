@@ -406,6 +406,65 @@ fn fmu_state_bytes_are_checked() {
     assert_eq!(unsafe { fmi2FreeFMUstate(i.c, &mut s3) }, fmi2Status::fmi2Error);
 }
 
+/// Issue 13: a well-framed state whose clock or model time could not have been written by the
+/// FMU (an anchor far from the time, so that the next step of 1 ms would end at 7e165 s; a
+/// model time other than the clock's) is refused on deserialization with the field named.
+#[test]
+fn restored_states_with_an_inconsistent_clock_are_refused() {
+    let i = fresh();
+    i.init();
+    for k in 0..3 {
+        unsafe { fmi2DoStep(i.c, k as f64 * 1e-3, 1e-3, 1) };
+    }
+    let mut s: fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(unsafe { fmi2GetFMUstate(i.c, &mut s) }, fmi2Status::fmi2OK);
+    let mut n = 0usize;
+    unsafe { fmi2SerializedFMUstateSize(i.c, s, &mut n) };
+    let mut bytes = vec![0u8; n];
+    unsafe { fmi2SerializeFMUstate(i.c, s, bytes.as_mut_ptr() as *mut c_char, n) };
+    // Layout (docs/fmu.md): the clock's now, anchor and h are the f64 at 46, 54 and 62; the
+    // model section starts at 86 (version, 9 parameters, omega_t_start, v_t_start, t0 ...).
+    let with = |at: usize, v: f64| {
+        let mut b = bytes.clone();
+        b[at..at + 8].copy_from_slice(&v.to_le_bytes());
+        let end = b.len() - 8;
+        let sum = asst::fmi2::xml::fnv1a64(&b[..end], 0);
+        b[end..].copy_from_slice(&sum.to_le_bytes());
+        b
+    };
+    let try_bytes = |b: &[u8]| {
+        let j = fresh();
+        let mut t: fmi2FMUstate = std::ptr::null_mut();
+        let st = unsafe { fmi2DeSerializeFMUstate(j.c, b.as_ptr() as *const c_char, b.len(), &mut t) };
+        (st, j.lines().into_iter().map(|l| l.2).collect::<Vec<_>>())
+    };
+    assert_eq!(try_bytes(&with(54, 0.0)).0, fmi2Status::fmi2OK, "the unchanged anchor");
+    for (what, at, v, words) in [
+        ("anchor", 54, 7.2e165, "is not anchor"),
+        ("step", 62, 1.0, "is not anchor"),
+        ("time", 46, 4e-3, "is not anchor"),
+        ("start after the time", 30, 1.0, "before the start time"),
+    ] {
+        let (st, lines) = try_bytes(&with(at, v));
+        assert_eq!(st, fmi2Status::fmi2Error, "{what}");
+        assert_eq!(lines.len(), 1, "{what}: {lines:?}");
+        assert!(
+            lines[0].starts_with("fmi2DeSerializeFMUstate: FMU state: ") && lines[0].contains(words),
+            "{what}: {lines:?}"
+        );
+    }
+    // Clock and anchor moved together (consistent clock) but the tool left behind.
+    let mut b = with(46, 4e-3);
+    b[54..62].copy_from_slice(&1e-3f64.to_le_bytes());
+    let end = b.len() - 8;
+    let sum = asst::fmi2::xml::fnv1a64(&b[..end], 0);
+    b[end..].copy_from_slice(&sum.to_le_bytes());
+    let (st, lines) = try_bytes(&b);
+    assert_eq!(st, fmi2Status::fmi2Error);
+    assert!(lines[0].contains("the model is at t = 0.003"), "{lines:?}");
+    unsafe { fmi2FreeFMUstate(i.c, &mut s) };
+}
+
 #[test]
 fn unknown_log_categories_are_refused() {
     let i = fresh();

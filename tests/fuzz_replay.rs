@@ -60,12 +60,20 @@ fn seeds(target: &str) -> Vec<(PathBuf, Vec<u8>)> {
     v
 }
 
+/// The longest a seed's run may take (issue 13: the work of every call is bounded).
+const TIME_LIMIT: std::time::Duration = std::time::Duration::from_secs(1);
+
 fn replay(target: &str, run: impl Fn(&[u8])) -> usize {
     let files = seeds(target);
     assert!(!files.is_empty(), "no seeds for {target}");
     for (p, b) in &files {
+        let start = std::time::Instant::now();
         let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(b)));
         assert!(r.is_ok(), "seed {} of {target} fails the oracles", p.display());
+        // Bounded work per call (issue 13): a whole seed, all its calls, within a second even
+        // in this debug build.
+        let took = start.elapsed();
+        assert!(took < TIME_LIMIT, "seed {} of {target} took {took:?}", p.display());
     }
     files.len()
 }

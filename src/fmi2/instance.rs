@@ -197,6 +197,46 @@ impl Clock {
         Ok((end, hh, n))
     }
 
+    /// Why a clock read from a serialized FMU state could not have been written by this layer,
+    /// if it could not: the time must lie between start and stop, and with a repeated step it
+    /// must be its anchor plus n steps (so that the next step of h ends at now + h, not at some
+    /// far-off time an absurd anchor would give: issue 13).
+    fn check(&self) -> Result<(), String> {
+        let Self {
+            start,
+            stop,
+            now,
+            anchor,
+            h,
+            n,
+        } = *self;
+        if now < start {
+            return Err(format!("FMU state: time {now:?} before the start time {start:?}"));
+        }
+        if let Some(stop) = stop
+            && (stop < start || now > stop + Self::tol(stop))
+        {
+            return Err(format!(
+                "FMU state: time {now:?} outside [start, stop] = [{start:?}, {stop:?}]"
+            ));
+        }
+        if n == 0 {
+            if now != start || anchor != start || h != 0.0 {
+                return Err(format!(
+                    "FMU state: no step taken, yet time {now:?}, anchor {anchor:?} and step {h:?} \
+                     are not the start {start:?}, {start:?} and 0"
+                ));
+            }
+            return Ok(());
+        }
+        if h <= 0.0 || anchor < start || (anchor + n as f64 * h - now).abs() > Self::tol(now) {
+            return Err(format!(
+                "FMU state: time {now:?} is not anchor {anchor:?} + {n} steps of {h:?} s"
+            ));
+        }
+        Ok(())
+    }
+
     fn commit(&mut self, plan: (f64, f64, u64)) {
         let (end, h, n) = plan;
         if n == 1 {
@@ -913,9 +953,21 @@ impl<M: FmuModel> Instance<M> {
         if r.pos > model_end || model_len != (model_end - r.pos) as u64 {
             return Err("FMU state model section has the wrong length".into());
         }
+        clock.check()?;
+        if matches!(life, LifeState::Instantiated | LifeState::InitializationMode) && clock.n != 0 {
+            return Err(format!("FMU state: {} steps taken in state {}", clock.n, life.name()));
+        }
         let mut mr = StateReader::new(&bytes[r.pos..model_end]);
         let model = M::read_state(&mut mr)?;
         mr.finish()?;
+        if let Some(t) = model.time()
+            && t != clock.now
+        {
+            return Err(format!(
+                "FMU state: the model is at t = {t:?}, its clock at t = {:?}",
+                clock.now
+            ));
+        }
         Ok(Snapshot { life, clock, model })
     }
 

@@ -46,6 +46,11 @@ pub trait FmuModel: Clone + Send + Sized + 'static {
     fn get_integer(&mut self, var: &Variable) -> Result<i32, String>;
     /// The `order`-th time derivative of a Real output at the current time.
     fn output_derivative(&mut self, var: &Variable, order: i32) -> Result<f64, String>;
+    /// The model's own time, if it keeps one: the layer refuses a restored FMU state whose model
+    /// time differs from the layer's clock.
+    fn time(&self) -> Option<f64> {
+        None
+    }
     /// Advances from `t` to `t_end` (> t; the layer keeps the time).
     fn do_step(&mut self, t: f64, t_end: f64) -> Result<(), String>;
     /// Hands every model event since the last call to `sink` (one line each) and forgets it.

@@ -24,8 +24,20 @@ use super::state::{Event, EventCounts, EventKind, ToolState};
 /// Cells per shortest period used to bracket roots.
 const CELLS_PER_PERIOD: f64 = 16.0;
 /// A guard against a trajectory that switches without end (it cannot with positive masses and
-/// stiffness, but no input may make the solver spin).
-pub const MAX_EVENTS_PER_ADVANCE: usize = 100_000;
+/// stiffness, but no input may make the solver spin): the most segments (stretches between two
+/// events) one advance may take.
+pub const MAX_EVENTS_PER_ADVANCE: usize = 10_000;
+/// The most root-search cells one advance may span, h / cell, checked before any work: a longer
+/// interval is refused ([`SolveError::StepTooLong`]). With 16 cells per shortest period this is
+/// 16 384 periods of the fastest motion in play (a step of 1 s at the highest natural frequency
+/// the parameters may give, `MAX_OMEGA_N`; some 16 000 s with Table 2).
+pub const MAX_CELLS_PER_ADVANCE: f64 = 262_144.0;
+/// The most evaluations of the closed form (the forcing, or x and its derivatives) one advance may
+/// make, in the cell scans and the refinement of its events together: the bound on the work of one
+/// call whatever the inputs (docs/fmu.md). A scan costs one or two evaluations per cell, an event
+/// at most a few hundred, so a step within [`MAX_CELLS_PER_ADVANCE`] exceeds it only with
+/// thousands of events; past it the advance stops with [`SolveError::TooMuchWork`].
+pub const MAX_EVALUATIONS_PER_ADVANCE: u64 = 1 << 20;
 
 /// Relative size below which a stated jump of the top velocity is rounding, not an impulse
 /// (see [`Tool::set_inputs`]).
@@ -42,6 +54,17 @@ pub enum SolveError {
     NonFiniteState { t: f64 },
     /// More than [`MAX_EVENTS_PER_ADVANCE`] events in one advance.
     TooManyEvents { t: f64 },
+    /// The interval spans more than [`MAX_CELLS_PER_ADVANCE`] root-search cells of `cell` s.
+    StepTooLong { h: f64, cell: f64 },
+    /// More than [`MAX_EVALUATIONS_PER_ADVANCE`] evaluations, stopped at t.
+    TooMuchWork { t: f64, events: usize },
+}
+
+impl SolveError {
+    /// The longest interval one advance takes at this cell size [s].
+    pub fn longest_step(cell: f64) -> f64 {
+        MAX_CELLS_PER_ADVANCE * cell
+    }
 }
 
 impl std::fmt::Display for SolveError {
@@ -50,9 +73,23 @@ impl std::fmt::Display for SolveError {
             Self::BadStep(h) => write!(f, "step size h = {h} is not a finite positive number"),
             Self::NonFiniteInputs => write!(f, "the inputs hold a NaN or an infinity"),
             Self::NonFiniteState { t } => write!(f, "the solution is no longer finite at t = {t} s"),
-            Self::TooManyEvents { t } => {
-                write!(f, "more than {MAX_EVENTS_PER_ADVANCE} events in one step, at t = {t} s")
-            }
+            Self::TooManyEvents { t } => write!(
+                f,
+                "more than {MAX_EVENTS_PER_ADVANCE} events in one step, at t = {t} s: take shorter steps"
+            ),
+            Self::StepTooLong { h, cell } => write!(
+                f,
+                "a step of {h:e} s spans {:.0} root-search cells of {cell:e} s (1/16 of the shortest \
+                 period in play), more than the {MAX_CELLS_PER_ADVANCE} one step may take: use steps \
+                 of at most {:e} s",
+                h / cell,
+                Self::longest_step(*cell)
+            ),
+            Self::TooMuchWork { t, events } => write!(
+                f,
+                "the step needs more than {MAX_EVALUATIONS_PER_ADVANCE} evaluations of the solution \
+                 ({events} events before t = {t} s): take shorter steps"
+            ),
         }
     }
 }
@@ -763,19 +800,31 @@ impl Tool {
         if !(h.is_finite() && h > 0.0) {
             return Err(SolveError::BadStep(h));
         }
+        let cell = self.cell;
+        if h / cell > MAX_CELLS_PER_ADVANCE {
+            return Err(SolveError::StepTooLong { h, cell });
+        }
         let tau_end = t_end - self.t_in;
         let mut tau = self.t - self.t_in;
         let mut n_events = 0usize;
-        let cell = self.cell;
+        // Evaluations so far (the bound on the work of this call).
+        let work = std::cell::Cell::new(0u64);
         while tau < tau_end {
             n_events += 1;
             if n_events > MAX_EVENTS_PER_ADVANCE {
                 return Err(SolveError::TooManyEvents { t: self.t });
             }
+            if work.get() > MAX_EVALUATIONS_PER_ADVANCE {
+                return Err(SolveError::TooMuchWork {
+                    t: self.t,
+                    events: n_events - 1,
+                });
+            }
             if !self.active {
                 // Non-activated (Eq 15): wait for T_e > T_a.
                 let (forcing, trig) = (&self.forcing, &self.trig);
                 let g = |s: f64| {
+                    work.set(work.get() + 1);
                     let [f, df, ddf] = forcing.eval_with(s, trig);
                     [f, df, ddf, 0.0]
                 };
@@ -822,7 +871,10 @@ impl Tool {
                 self.return_to_rest(self.t, self.v);
                 continue;
             }
-            let g = |s: f64| self.eval_segment(&seg, s);
+            let g = |s: f64| {
+                work.set(work.get() + 1);
+                self.eval_segment(&seg, s)
+            };
             let (stop, turn, at) = match first_root(g, 1, sgn, tau, tau_end, cell, start) {
                 Search::Root(tt) => (tt, true, g(tt)),
                 Search::Clear(at) => (tau_end, false, at),

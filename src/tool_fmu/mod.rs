@@ -450,6 +450,13 @@ impl FmuModel for ToolFmu {
         })
     }
 
+    fn time(&self) -> Option<f64> {
+        Some(match &self.tool {
+            Some(tool) if self.started => tool.time(),
+            _ => self.t0,
+        })
+    }
+
     fn do_step(&mut self, t: f64, t_end: f64) -> Result<(), String> {
         if !self.applied || self.stale {
             self.apply(false)?;
@@ -562,6 +569,35 @@ impl FmuModel for ToolFmu {
         m.base = read_tool(r, m.params)?;
         if m.started && m.tool.is_none() {
             return Err("FMU state: stepped but holds no tool".into());
+        }
+        // What fmi2SetReal bounds, a restored state holds within the same bounds.
+        let values = m.u.iter().chain(m.du.iter().flatten().flatten());
+        if let Some(v) = values
+            .chain([&m.omega_t_start, &m.v_t_start])
+            .find(|v| v.abs() > MAX_MAGNITUDE)
+        {
+            return Err(format!(
+                "FMU state holds an input or start value of absurd magnitude, {v:e}"
+            ));
+        }
+        let now = m.time().unwrap_or(m.t0);
+        if let (Some(tool), Some(base)) = (&m.tool, &m.base)
+            && base.time() != tool.time()
+        {
+            return Err(format!(
+                "FMU state: the tool is at t = {:?}, its saved start at t = {:?}",
+                tool.time(),
+                base.time()
+            ));
+        }
+        if m.tool.as_ref().is_some_and(|tool| !m.started && tool.time() != m.t0) {
+            return Err(format!(
+                "FMU state: a tool not yet stepped is not at the start time {:?}",
+                m.t0
+            ));
+        }
+        if m.prev.is_some_and(|(tp, ..)| tp >= now) {
+            return Err(format!("FMU state: the previous sample is not before t = {now:?}"));
         }
         if m.tool.is_some() {
             checked_derived(&m.params)?;

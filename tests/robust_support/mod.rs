@@ -408,6 +408,22 @@ unsafe extern "C" fn sink(
     }
 }
 
+/// The longest any one FMI call may take (issue 13: the work of every call is bounded, and a
+/// call past the bound is refused, never a silent multi-second computation). A call that takes
+/// longer is recorded as a violation.
+pub const CALL_TIME_LIMIT: std::time::Duration = std::time::Duration::from_secs(1);
+
+/// Runs one FMI call and records a violation if it takes longer than [`CALL_TIME_LIMIT`].
+pub fn timed<R>(what: &str, call: impl FnOnce() -> R) -> R {
+    let start = std::time::Instant::now();
+    let r = call();
+    let took = start.elapsed();
+    if took > CALL_TIME_LIMIT {
+        violations().lock().unwrap().push(format!("{what} took {took:?}"));
+    }
+    r
+}
+
 pub fn assert_no_violations() {
     let v = violations().lock().unwrap();
     assert!(v.is_empty(), "logger contract violations: {v:#?}");
@@ -496,7 +512,9 @@ impl Inst {
         unsafe { (fmu().f.exit_initialization_mode)(self.c) }
     }
     pub fn do_step(&self, t: f64, h: f64) -> Status {
-        unsafe { (fmu().f.do_step)(self.c, t, h, 1) }
+        timed(&format!("fmi2DoStep({t:?}, {h:?})"), || unsafe {
+            (fmu().f.do_step)(self.c, t, h, 1)
+        })
     }
     pub fn terminate(&self) -> Status {
         unsafe { (fmu().f.terminate)(self.c) }
@@ -506,14 +524,18 @@ impl Inst {
     }
     pub fn set_reals(&self, vrs: &[u32], vals: &[f64]) -> Status {
         assert_eq!(vrs.len(), vals.len());
-        unsafe { (fmu().f.set_real)(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }
+        timed("fmi2SetReal", || unsafe {
+            (fmu().f.set_real)(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr())
+        })
     }
     pub fn set_real(&self, name: &str, v: f64) -> Status {
         self.set_reals(&[fmu().md.vr(name)], &[v])
     }
     pub fn get_reals(&self, vrs: &[u32]) -> (Status, Vec<f64>) {
         let mut out = vec![f64::NAN; vrs.len()];
-        let s = unsafe { (fmu().f.get_real)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        let s = timed("fmi2GetReal", || unsafe {
+            (fmu().f.get_real)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        });
         (s, out)
     }
     pub fn get_real(&self, name: &str) -> f64 {
