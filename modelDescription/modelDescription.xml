@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ASST" guid="{87e182d1-b50a-7e87-aca5-4ea8d672ebd4}" description="Anti Stick-Slip Tool after &apos;Internal Mechanics of Anti Stick-Slip Tool&apos;: a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16)" author="ASST FMU project" version="0.1.0" generationTool="asst 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ASST" guid="{e0583ff9-b9f6-cb7a-c484-4e4479908f69}" description="Anti Stick-Slip Tool after &apos;Internal Mechanics of Anti Stick-Slip Tool&apos;: a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16)" author="ASST FMU project" version="0.1.0" generationTool="asst 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ASST" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -37,6 +37,9 @@
     </Unit>
     <Unit name="m/rad">
       <BaseUnit m="1" rad="-1"/>
+    </Unit>
+    <Unit name="kg.m">
+      <BaseUnit kg="1" m="1"/>
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
@@ -78,6 +81,9 @@
     </SimpleType>
     <SimpleType name="Coefficient" description="Dimensionless coefficient">
       <Real/>
+    </SimpleType>
+    <SimpleType name="InertiaCoupling" description="Load per unit acceleration between the angular and the axial motion">
+      <Real unit="kg.m"/>
     </SimpleType>
     <SimpleType name="ToolStateCode" description="State of Table 1: 0 non-activated, 1 compression, 2 transient equilibrium, 3 expansion">
       <Integer min="0" max="3"/>
@@ -150,78 +156,110 @@
       <Real declaredType="Force" unit="N"/>
     </ScalarVariable>
     <!-- index 15 -->
+    <ScalarVariable name="T_top_mean" valueReference="20" description="T_top averaged over the last communication step, the impulses of the stops included: h T_top_mean is the angular momentum the tool passed up over the step, I_b (omega_b(t + h) - omega_b(t)) + int T_b (Eq 7 integrated); before the first step the value at the start" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Torque" unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="F_top_mean" valueReference="21" description="F_top averaged over the last communication step, the impulses of the stops included: M_b (v_b(t + h) - v_b(t)) / h - M_b g + mean W_b (Eq 6 integrated); before the first step the value at the start" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="T_top0" valueReference="22" description="The part of T_top that does not depend on the top&apos;s accelerations: T_top = T_top0 + J_tt Phi_t&apos;&apos; + J_tu U_t&apos;&apos; in the state holding" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Torque" unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="F_top0" valueReference="23" description="The part of F_top that does not depend on the top&apos;s accelerations: F_top = F_top0 + J_ut Phi_t&apos;&apos; + J_uu U_t&apos;&apos; in the state holding" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="J_tt" valueReference="24" description="Interface inertia dT_top/dPhi_t&apos;&apos;: I_b at rest, I_b M_b alpha r_i / M_eq activated" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Inertia" unit="kg.m2"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="J_tu" valueReference="25" description="Interface inertia dT_top/dU_t&apos;&apos;: 0 at rest, -I_b r_i M_b / M_eq activated" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="InertiaCoupling" unit="kg.m"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="J_ut" valueReference="26" description="Interface inertia dF_top/dPhi_t&apos;&apos;: 0 at rest, -M_b alpha I_b / M_eq activated" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="InertiaCoupling" unit="kg.m"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="J_uu" valueReference="27" description="Interface inertia dF_top/dU_t&apos;&apos;: M_b at rest, M_b I_b / M_eq activated" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Mass" unit="kg"/>
+    </ScalarVariable>
+    <!-- index 23 -->
     <ScalarVariable name="M_b" valueReference="100" description="Mass of the BHA below the tool M_b (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Mass" unit="kg" min="0.0" start="11100.0"/>
     </ScalarVariable>
-    <!-- index 16 -->
+    <!-- index 24 -->
     <ScalarVariable name="I_b" valueReference="101" description="Inertia of the BHA below the tool I_b (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Inertia" unit="kg.m2" min="0.0" start="60.8"/>
     </ScalarVariable>
-    <!-- index 17 -->
+    <!-- index 25 -->
     <ScalarVariable name="K_b" valueReference="102" description="Axial spring stiffness K_b (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="TranslationalSpringConstant" unit="N/m" min="0.0" start="950000.0"/>
     </ScalarVariable>
-    <!-- index 18 -->
+    <!-- index 26 -->
     <ScalarVariable name="D_b" valueReference="103" description="Axial damping D_b (Table 2), &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="TranslationalDampingConstant" unit="N.s/m" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <!-- index 19 -->
+    <!-- index 27 -->
     <ScalarVariable name="theta" valueReference="104" description="Lead angle of the helical spline theta (Table 2); atan(mu) &lt; theta &lt; pi/2 so that r_i &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Angle" unit="rad" min="0.0" max="1.5707963267948966" start="0.7853981633974483"/>
     </ScalarVariable>
-    <!-- index 20 -->
+    <!-- index 28 -->
     <ScalarVariable name="P" valueReference="105" description="Static pre-load of the spring P (Eq 2, Table 2), &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Force" unit="N" min="0.0" start="100000.0"/>
     </ScalarVariable>
-    <!-- index 21 -->
+    <!-- index 29 -->
     <ScalarVariable name="r_s" valueReference="106" description="Mean radius of the spline thread r_s (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Length" unit="m" min="0.0" start="0.081"/>
     </ScalarVariable>
-    <!-- index 22 -->
+    <!-- index 30 -->
     <ScalarVariable name="mu" valueReference="107" description="Friction coefficient of the thread mu (Table 2), &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Coefficient" min="0.0" start="0.19"/>
     </ScalarVariable>
-    <!-- index 23 -->
+    <!-- index 31 -->
     <ScalarVariable name="g" valueReference="108" description="Gravitational acceleration g, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Acceleration" unit="m/s2" min="0.0" start="9.81"/>
     </ScalarVariable>
-    <!-- index 24 -->
-    <ScalarVariable name="omega_t_start" valueReference="109" description="Angular velocity of the top assumed over the first step when the master gives no input derivative (0: the top starts from rest)" causality="parameter" variability="fixed" initial="exact">
+    <!-- index 32 -->
+    <ScalarVariable name="omega_t_start" valueReference="109" description="Angular velocity of the top (and of the tool at rest with it) at the start when the master gives no input derivative (0: the top starts from rest)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="AngularVelocity" unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 25 -->
-    <ScalarVariable name="v_t_start" valueReference="110" description="Axial velocity of the top assumed over the first step when the master gives no input derivative, positive downwards" causality="parameter" variability="fixed" initial="exact">
+    <!-- index 33 -->
+    <ScalarVariable name="v_t_start" valueReference="110" description="Axial velocity of the top (and of the tool at rest with it) at the start when the master gives no input derivative, positive downwards" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Velocity" unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 26 -->
+    <!-- index 34 -->
     <ScalarVariable name="alpha" valueReference="200" description="Constraint constant alpha = r_s tan(theta): dU = alpha dPhi (Eq 1)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="LeadPerAngle" unit="m/rad"/>
     </ScalarVariable>
-    <!-- index 27 -->
+    <!-- index 35 -->
     <ScalarVariable name="r_i" valueReference="201" description="Effective radius of the internal constraint r_i = r_s tan(theta - atan(mu)) (Eq 8)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Length" unit="m"/>
     </ScalarVariable>
-    <!-- index 28 -->
+    <!-- index 36 -->
     <ScalarVariable name="M_eq" valueReference="202" description="Equivalent inertia M_eq = M_b alpha r_i + I_b (Eq 9)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Inertia" unit="kg.m2"/>
     </ScalarVariable>
-    <!-- index 29 -->
+    <!-- index 37 -->
     <ScalarVariable name="T_a" valueReference="203" description="Activation torque T_a = r_i (P + M_b g) (Eq 13)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Torque" unit="N.m"/>
     </ScalarVariable>
-    <!-- index 30 -->
+    <!-- index 38 -->
     <ScalarVariable name="state" valueReference="300" description="State of Table 1 holding just after the current time: 0 non-activated, 1 compression, 2 transient equilibrium (lasting), 3 expansion" causality="output" variability="discrete" initial="calculated">
       <Integer declaredType="ToolStateCode" min="0" max="3"/>
     </ScalarVariable>
-    <!-- index 31 -->
+    <!-- index 39 -->
     <ScalarVariable name="n_activations" valueReference="301" description="Number of activations since the start, re-activations at a return included" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 32 -->
+    <!-- index 40 -->
     <ScalarVariable name="n_turns" valueReference="302" description="Number of turns (dPhi&apos; = 0 with dPhi &gt; 0) since the start" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 33 -->
+    <!-- index 41 -->
     <ScalarVariable name="n_returns" valueReference="303" description="Number of returns (plastic stops at dPhi = 0) since the start" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
@@ -230,38 +268,54 @@
     <Outputs>
       <Unknown index="5" dependencies="1"/>
       <Unknown index="6" dependencies="2"/>
-      <Unknown index="7" dependencies="1"/>
-      <Unknown index="8" dependencies="2"/>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies="3 4"/>
+      <Unknown index="11" dependencies="1 2 3 4"/>
       <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies="3 4"/>
-      <Unknown index="14" dependencies="3 4"/>
-      <Unknown index="30" dependencies="3 4"/>
-      <Unknown index="31" dependencies="3 4"/>
-      <Unknown index="32" dependencies=""/>
-      <Unknown index="33" dependencies=""/>
+      <Unknown index="13" dependencies="1 2 3 4"/>
+      <Unknown index="14" dependencies="1 2 3 4"/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
+      <Unknown index="17" dependencies="1 2 3 4"/>
+      <Unknown index="18" dependencies="1 2 3 4"/>
+      <Unknown index="19" dependencies="1 2 3 4"/>
+      <Unknown index="20" dependencies="1 2 3 4"/>
+      <Unknown index="21" dependencies="1 2 3 4"/>
+      <Unknown index="22" dependencies="1 2 3 4"/>
+      <Unknown index="38" dependencies="1 2 3 4"/>
+      <Unknown index="39" dependencies="1 2 3 4"/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5" dependencies="1"/>
       <Unknown index="6" dependencies="2"/>
-      <Unknown index="7" dependencies="24"/>
-      <Unknown index="8" dependencies="25"/>
+      <Unknown index="7" dependencies="32"/>
+      <Unknown index="8" dependencies="33"/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies="3 4 15 16 19 21 22"/>
-      <Unknown index="12" dependencies="15 19 20 21 22 23"/>
-      <Unknown index="13" dependencies="3 4 15 16 19 20 21 22 23"/>
-      <Unknown index="14" dependencies="3 4 15 16 19 20 21 22 23"/>
-      <Unknown index="26" dependencies="19 21"/>
-      <Unknown index="27" dependencies="19 21 22"/>
-      <Unknown index="28" dependencies="15 16 19 21 22"/>
-      <Unknown index="29" dependencies="15 19 20 21 22 23"/>
-      <Unknown index="30" dependencies="3 4 15 16 19 20 21 22 23"/>
-      <Unknown index="31" dependencies="3 4 15 16 19 20 21 22 23"/>
-      <Unknown index="32" dependencies=""/>
-      <Unknown index="33" dependencies=""/>
+      <Unknown index="11" dependencies="3 4 23 24 27 29 30"/>
+      <Unknown index="12" dependencies="23 27 28 29 30 31"/>
+      <Unknown index="13" dependencies="3 4 23 24 27 28 29 30 31"/>
+      <Unknown index="14" dependencies="3 4 23 24 27 28 29 30 31"/>
+      <Unknown index="15" dependencies="3 4 23 24 27 28 29 30 31"/>
+      <Unknown index="16" dependencies="3 4 23 24 27 28 29 30 31"/>
+      <Unknown index="17" dependencies="3 4 23 24 27 28 29 30 31"/>
+      <Unknown index="18" dependencies="3 4 23 24 27 28 29 30 31"/>
+      <Unknown index="19" dependencies="3 4 23 24 27 28 29 30 31"/>
+      <Unknown index="20" dependencies="3 4 23 24 27 28 29 30 31"/>
+      <Unknown index="21" dependencies="3 4 23 24 27 28 29 30 31"/>
+      <Unknown index="22" dependencies="3 4 23 24 27 28 29 30 31"/>
+      <Unknown index="34" dependencies="27 29"/>
+      <Unknown index="35" dependencies="27 29 30"/>
+      <Unknown index="36" dependencies="23 24 27 29 30"/>
+      <Unknown index="37" dependencies="23 27 28 29 30 31"/>
+      <Unknown index="38" dependencies="3 4 23 24 27 28 29 30 31"/>
+      <Unknown index="39" dependencies="3 4 23 24 27 28 29 30 31"/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

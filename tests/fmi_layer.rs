@@ -708,7 +708,9 @@ fn initial_dependencies_are_exact() {
         let now = read(&i);
         for (u, (a, b)) in unknowns.iter().zip(base.iter().zip(&now)) {
             let listed = u.initial_deps.contains(&k.name);
-            if u.ty == VarType::Real {
+            // The interface inertia J is constant in each state: like the Integer unknowns, it
+            // changes only where T_e crosses T_a, which 1 % does not.
+            if u.ty == VarType::Real && !u.name.starts_with("J_") {
                 assert_eq!(
                     a != b,
                     listed,

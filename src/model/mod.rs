@@ -11,5 +11,5 @@ pub mod state;
 pub use inputs::{Harmonic, HarmonicLoading, Inputs, Loading, Signal};
 pub use params::{Derived, MAX_OMEGA_N, ParamError, Params};
 pub use scenario::{SCENARIOS, Scenario, scenario};
-pub use solver::{IMPULSE_THRESHOLD, Memory, Outputs, SolveError, Tool};
+pub use solver::{IMPULSE_THRESHOLD, Memory, Outputs, SolveError, Tool, interface_inertia};
 pub use state::{Event, EventCounts, EventKind, ToolState};

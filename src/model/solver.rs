@@ -343,7 +343,47 @@ pub struct Outputs {
     /// Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6) [N],
     /// positive downwards. The lower part acts on the top with its opposite.
     pub F_top: f64,
+    /// The part of T_top that does not depend on the top's accelerations:
+    /// T_top = T_top0 + J_tt Phi_t'' + J_tu U_t'' in the state holding [N m].
+    pub T_top0: f64,
+    /// The part of F_top that does not depend on the top's accelerations:
+    /// F_top = F_top0 + J_ut Phi_t'' + J_uu U_t'' [N].
+    pub F_top0: f64,
+    /// The interface inertia: how T_top and F_top depend on the top's angular and axial
+    /// accelerations, [J_tt, J_tu, J_ut, J_uu] [kg m^2, kg m, kg m, kg] ([`interface_inertia`]).
+    pub J: [f64; 4],
+    /// dT_top/dt and dF_top/dt just after the current time, under the inputs in force [N m/s, N/s].
+    pub T_top_rate: f64,
+    pub F_top_rate: f64,
     pub state: ToolState,
+}
+
+/// The interface inertia [J_tt, J_tu, J_ut, J_uu] of the tool seen from its top: the loads it
+/// passes up grow by J times the top's accelerations (Phi_t'', U_t'').
+///
+/// At rest (Eq 15) the lower part moves with the top: T_top = I_b Phi_t'' + T_b and
+/// F_top = M_b U_t'' - M_b g + W_b, so J = diag(I_b, M_b). Activated, Eq (14) gives
+/// dPhi'' = (r_i M_b U_t'' + I_b Phi_t'' + ...) / M_eq, and with Phi_b'' = Phi_t'' - dPhi'' and
+/// U_b'' = U_t'' - alpha dPhi'' in Eqs (7) and (6):
+///
+/// ```text
+/// J_tt = I_b (1 - I_b / M_eq) = I_b M_b alpha r_i / M_eq     J_tu = -I_b r_i M_b / M_eq
+/// J_ut = -M_b alpha I_b / M_eq                              J_uu = M_b (1 - alpha r_i M_b / M_eq) = M_b I_b / M_eq
+/// ```
+///
+/// J_tu and J_ut differ (by r_i / alpha) because the spline's friction makes the constraint
+/// non-ideal: the matrix is not symmetric.
+pub fn interface_inertia(p: &Params, d: &Derived, active: bool) -> [f64; 4] {
+    if !active {
+        return [p.I_b, 0.0, 0.0, p.M_b];
+    }
+    let (i_b, m_b) = (p.I_b, p.M_b);
+    [
+        i_b * (m_b * d.alpha * d.r_i) / d.M_eq,
+        -i_b * d.r_i * m_b / d.M_eq,
+        -m_b * d.alpha * i_b / d.M_eq,
+        m_b * i_b / d.M_eq,
+    ]
 }
 
 /// The restorable memory of a [`Tool`]: plain values, enough to continue identically.
@@ -951,7 +991,14 @@ impl Tool {
         }
     }
 
+    /// The third time derivative of an input at tau (its harmonic term's; the polynomial part
+    /// is quadratic).
+    fn third_derivative(&self, s: &Signal, tau: f64) -> f64 {
+        s.harmonic.eval(tau)[3]
+    }
+
     /// All outputs at the current time.
+    #[allow(non_snake_case)]
     pub fn outputs(&self) -> Outputs {
         let tau = self.t - self.t_in;
         // Just after set_inputs the time is the anchor: the signals are their own coefficients.
@@ -965,15 +1012,27 @@ impl Tool {
         };
         let [phi_t, omega_t, alpha_t] = signal(&self.inputs.Phi_t);
         let [u_t, v_t, a_t] = signal(&self.inputs.U_t);
-        let w_b = signal(&self.inputs.W_b)[0];
-        let t_b = signal(&self.inputs.T_b)[0];
-        let f = self.forcing.eval_with(tau, &self.trig)[0];
+        let [w_b, w_b_rate, _] = signal(&self.inputs.W_b);
+        let [t_b, t_b_rate, _] = signal(&self.inputs.T_b);
+        let [f, f_rate, _] = self.forcing.eval_with(tau, &self.trig);
         let d = &self.d;
+        let p = &self.p;
         let (x, v) = (self.x, self.v);
-        let acc = if self.active {
-            (f - d.c * v - d.k * x) / d.M_eq
+        let (acc, jerk) = if self.active {
+            // Eq (14) and its derivative.
+            let acc = (f - d.c * v - d.k * x) / d.M_eq;
+            (acc, (f_rate - d.c * acc - d.k * v) / d.M_eq)
         } else {
-            0.0
+            (0.0, 0.0)
+        };
+        let J = interface_inertia(p, d, self.active);
+        // The loads passed up without the top's accelerations: Eqs (7) and (6) with Eq (14), the
+        // forcing taken without its acceleration terms r_i M_b U_t'' + I_b Phi_t'' (Eq 11).
+        let (T_top0, F_top0) = if self.active {
+            let rest = (d.r_i * w_b + t_b - d.T_a - d.c * v - d.k * x) / d.M_eq;
+            (t_b - p.I_b * rest, w_b - p.M_b * p.g - p.M_b * d.alpha * rest)
+        } else {
+            (t_b, w_b - p.M_b * p.g)
         };
         Outputs {
             t: self.t,
@@ -995,6 +1054,13 @@ impl Tool {
             T_a: d.T_a,
             T_top: self.p.I_b * (alpha_t - acc) + t_b,
             F_top: self.p.M_b * (a_t - d.alpha * acc) - self.p.M_b * self.p.g + w_b,
+            T_top0,
+            F_top0,
+            J,
+            // The inputs are at most quadratic plus harmonic terms; the top's third derivatives
+            // enter through the harmonic part only.
+            T_top_rate: p.I_b * (self.third_derivative(&self.inputs.Phi_t, tau) - jerk) + t_b_rate,
+            F_top_rate: p.M_b * (self.third_derivative(&self.inputs.U_t, tau) - d.alpha * jerk) + w_b_rate,
             state: self.state_with(acc),
         }
     }

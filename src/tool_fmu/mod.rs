@@ -1,16 +1,19 @@
 //! The ASST as an FMI 2.0 Co-Simulation model: the variable table ([`VARIABLES`], also the source
 //! of modelDescription.xml) and [`ToolFmu`], the [`FmuModel`] on top of [`Tool`].
 //!
-//! Input model over a communication step (DESIGN section 4, docs/fmu.md):
-//! * each input is a quadratic in the time since the step start, from its value at the step start
-//!   and the input derivatives of orders 1 and 2 that the master set for this step
-//!   (fmi2SetRealInputDerivatives; they are used over the next step only);
-//! * without derivatives, Phi_t and U_t move with the velocity estimated from their last two
-//!   samples (backward difference over the previous step), and before there are two samples with
-//!   the parameters omega_t_start and v_t_start; W_b and T_b are held;
-//! * a velocity jump of the top is an impulse (Eq 9 integrated over the jump) only when the master
-//!   states it through an order-1 derivative; a change of an estimated velocity is a correction of
-//!   the estimate and leaves the relative motion as it is.
+//! Input model over a communication step (DESIGN section 4, docs/fmu.md, docs/coupling.md):
+//! * W_b and T_b are quadratics in the time since the step start, from their values and the input
+//!   derivatives of orders 1 and 2 that the master set for this step (held without them);
+//! * the top (Phi_t, U_t) starts the step at the value the master set, with the velocity the
+//!   FMU's own top had at the end of the previous step (the top of a drill string has inertia: its
+//!   velocity is continuous), and with a constant acceleration that makes it reach the velocity
+//!   the master's model has at the end of the step: a' = a + (w - w_own) / h_prev, where w and a
+//!   are the velocity and acceleration the master stated (order-1 and order-2 input derivatives)
+//!   or, without them, those of the quadratic through the last three samples (second divided
+//!   differences on a variable step). A mismatch between the master's velocity and the FMU's is
+//!   thus a correction spread over the step (a C1 top motion), never an event or an impulse; over
+//!   the first step (no own velocity yet) the top starts with w, or with omega_t_start and
+//!   v_t_start before there is a second sample.
 
 use crate::fmi2::variables::{Causality, Initial, ModelInfo, SimpleType, Unit, VarType, Variability, Variable};
 use crate::fmi2::{FmuModel, StateReader, StateWriter};
@@ -29,8 +32,9 @@ const T_B: usize = 3;
 /// Inputs and parameters beyond this magnitude are refused as absurd (1e12 N, N.m, rad, kg, ...:
 /// far beyond any drilling load, and where products in the solution start to lose all digits).
 pub const MAX_MAGNITUDE: f64 = 1e12;
-/// Layout version of [`ToolFmu`]'s part of a serialized FMU state.
-const STATE_VERSION: u32 = 1;
+/// Layout version of [`ToolFmu`]'s part of a serialized FMU state (2: two previous samples and
+/// the means over the last step).
+const STATE_VERSION: u32 = 2;
 
 /// The ASST FMU model: parameters, the input samples and derivatives set by the master, and the
 /// [`Tool`] at the current communication point.
@@ -44,8 +48,12 @@ pub struct ToolFmu {
     u: [f64; 4],
     /// Input derivatives of orders 1 and 2 set for the next step.
     du: [[Option<f64>; 2]; 4],
-    /// The previous step's start: (t, Phi_t, U_t), for the velocity estimate.
-    prev: Option<(f64, f64, f64)>,
+    /// The starts of the last two steps, newest first: (t, Phi_t, U_t), for the estimates of the
+    /// top's velocity and acceleration from the sample history.
+    hist: [Option<(f64, f64, f64)>; 2],
+    /// T_top and F_top averaged over the last step, impulses included ([T_top_mean, F_top_mean]);
+    /// `None` until initialization ends (then the instantaneous values stand in).
+    means: Option<[f64; 2]>,
     /// The tool at the current communication point (with the inputs applied if `applied`).
     tool: Option<Tool>,
     /// The tool at this communication point before the inputs were applied (kept when an output
@@ -87,28 +95,48 @@ fn param_error(e: impl fmt::Display) -> String {
 }
 
 impl ToolFmu {
-    /// The inputs over the step starting at t, and whether the master stated the top's angular
-    /// and axial velocity (order-1 derivatives of Phi_t and U_t).
-    fn signals(&self, t: f64) -> (Inputs, bool, bool) {
-        let estimate = |i: usize, start: f64| match self.prev {
-            Some((tp, phi, u)) if t > tp => {
-                let prev = if i == PHI_T { phi } else { u };
-                (self.u[i] - prev) / (t - tp)
+    /// The top's motion over the step starting at t for input `i` (Phi_t or U_t); `own` is the
+    /// velocity of the FMU's top at t (the end of the previous step), `None` before the first step.
+    fn top_signal(&self, i: usize, t: f64, own: Option<f64>, start: f64) -> Signal {
+        let p = self.u[i];
+        let sample = |s: &Option<(f64, f64, f64)>| {
+            s.filter(|&(ts, ..)| ts < t)
+                .map(|(ts, phi, u)| (ts, if i == PHI_T { phi } else { u }))
+        };
+        // The quadratic through the last three samples (or the line through two): its slope and
+        // curvature at t, from divided differences on the (possibly variable) step.
+        let (w_est, a_est) = match (sample(&self.hist[0]), sample(&self.hist[1])) {
+            (Some((t1, p1)), Some((t2, p2))) if t2 < t1 => {
+                let d1 = (p - p1) / (t - t1);
+                let d2 = (d1 - (p1 - p2) / (t1 - t2)) / (t - t2);
+                (d1 + d2 * (t - t1), 2.0 * d2)
             }
-            _ => start,
+            (Some((t1, p1)), _) => ((p - p1) / (t - t1), 0.0),
+            _ => (start, 0.0),
         };
-        let top = |i: usize, start: f64| {
-            let d1 = self.du[i][0].unwrap_or_else(|| estimate(i, start));
-            Signal::quadratic(self.u[i], d1, self.du[i][1].unwrap_or(0.0))
-        };
+        let w = self.du[i][0].unwrap_or(w_est);
+        let a = self.du[i][1].unwrap_or(a_est);
+        match (own, self.hist[0]) {
+            // The master's velocity is reached at the end of a step as long as the last one.
+            (Some(w_own), Some((t1, ..))) if t1 < t => Signal::quadratic(p, w_own, a + (w - w_own) / (t - t1)),
+            _ => Signal::quadratic(p, w, a),
+        }
+    }
+
+    /// The inputs over the step starting at t (see the module documentation).
+    fn signals(&self, t: f64) -> Inputs {
+        let own = self
+            .tool
+            .as_ref()
+            .filter(|_| self.started)
+            .map(|tool| tool.inputs_now());
         let load = |i: usize| Signal::quadratic(self.u[i], self.du[i][0].unwrap_or(0.0), self.du[i][1].unwrap_or(0.0));
-        let inputs = Inputs {
-            Phi_t: top(PHI_T, self.omega_t_start),
-            U_t: top(U_T, self.v_t_start),
+        Inputs {
+            Phi_t: self.top_signal(PHI_T, t, own.map(|o| o.Phi_t.eval(0.0)[1]), self.omega_t_start),
+            U_t: self.top_signal(U_T, t, own.map(|o| o.U_t.eval(0.0)[1]), self.v_t_start),
             W_b: load(W_B),
             T_b: load(T_B),
-        };
-        (inputs, self.du[PHI_T][0].is_some(), self.du[U_T][0].is_some())
+        }
     }
 
     /// Applies the current inputs at the current communication point. `keep_base`: keep the tool
@@ -119,7 +147,7 @@ impl ToolFmu {
             // A restored FMU state may hold any finite parameters (it skips
             // fmi2ExitInitializationMode): check them before the first tool is made (issue 4).
             checked_derived(&self.params)?;
-            let (inputs, _, _) = self.signals(self.t0);
+            let inputs = self.signals(self.t0);
             self.tool = Some(Tool::new(self.params, self.t0, inputs).map_err(param_error)?);
             self.applied = true;
             self.stale = false;
@@ -136,31 +164,14 @@ impl ToolFmu {
             self.base = Some(tool.clone());
         }
         let t = tool.time();
-        let (inputs, stated_phi, stated_u) = {
-            let this = &*self;
-            this.signals(t)
-        };
+        let inputs = self.signals(t);
         let Some(tool) = self.tool.as_mut() else {
             return Err("no tool".into());
         };
-        let r = if !self.set_since_step && inputs == tool.inputs_now() {
-            // The inputs continue exactly as in force (e.g. held loads and a top at rest).
-            Ok(())
-        } else if stated_phi == stated_u {
-            tool.set_inputs(inputs, stated_phi)
-        } else {
-            // Only the stated velocity jumps as an impulse: first take the estimated one as a
-            // correction with the stated one unchanged, then the stated jump.
-            let old = tool.inputs_now();
-            let mut pre = inputs;
-            if stated_phi {
-                pre.Phi_t.c[1] = old.Phi_t.eval(0.0)[1];
-            } else {
-                pre.U_t.c[1] = old.U_t.eval(0.0)[1];
-            }
-            tool.set_inputs(pre, false).and_then(|_| tool.set_inputs(inputs, true))
-        };
-        r.map_err(|e| e.to_string())?;
+        if self.set_since_step || inputs != tool.inputs_now() {
+            // Never an impulse: the top's velocity is continuous (see the module documentation).
+            tool.set_inputs(inputs, false).map_err(|e| e.to_string())?;
+        }
         self.applied = true;
         self.stale = false;
         Ok(())
@@ -313,7 +324,8 @@ impl FmuModel for ToolFmu {
             t0: 0.0,
             u: [start("Phi_t"), start("U_t"), start("W_b"), start("T_b")],
             du: [[None; 2]; 4],
-            prev: None,
+            hist: [None; 2],
+            means: None,
             tool: None,
             base: None,
             started: false,
@@ -367,7 +379,10 @@ impl FmuModel for ToolFmu {
 
     fn exit_initialization(&mut self) -> Result<(), String> {
         checked_derived(&self.params)?;
-        self.current().map(|_| ())
+        // Before the first step the means are the loads at the start, fixed from now on.
+        let o = self.outputs()?;
+        self.means = Some([o.T_top, o.F_top]);
+        Ok(())
     }
 
     fn get_real(&mut self, var: &Variable) -> Result<f64, String> {
@@ -394,6 +409,7 @@ impl FmuModel for ToolFmu {
             }
             _ => {}
         }
+        let means = self.means;
         let o = self.outputs()?;
         Ok(match var.vr {
             vr::PHI_B => o.Phi_b,
@@ -406,6 +422,14 @@ impl FmuModel for ToolFmu {
             vr::T_I => o.T_i,
             vr::T_TOP => o.T_top,
             vr::F_TOP => o.F_top,
+            vr::T_TOP0 => o.T_top0,
+            vr::F_TOP0 => o.F_top0,
+            vr::J_TT => o.J[0],
+            vr::J_TU => o.J[1],
+            vr::J_UT => o.J[2],
+            vr::J_UU => o.J[3],
+            vr::T_TOP_MEAN => means.map_or(o.T_top, |m| m[0]),
+            vr::F_TOP_MEAN => means.map_or(o.F_top, |m| m[1]),
             _ => return Err(unknown(var)),
         })
     }
@@ -446,6 +470,8 @@ impl FmuModel for ToolFmu {
             // Eq (11) differentiated; the FMU's inputs are quadratic over a step, so U_t''' and
             // Phi_t''' vanish.
             vr::T_E => d.r_i * now.W_b.eval(0.0)[1] + now.T_b.eval(0.0)[1],
+            vr::T_TOP => o.T_top_rate,
+            vr::F_TOP => o.F_top_rate,
             _ => return Err(format!("the derivative of {} is not provided", var.name)),
         })
     }
@@ -461,13 +487,25 @@ impl FmuModel for ToolFmu {
         if !self.applied || self.stale {
             self.apply(false)?;
         }
-        self.prev = Some((t, self.u[PHI_T], self.u[U_T]));
         self.out = None;
         let tool = self.tool.as_mut().ok_or("no tool")?;
+        let start = tool.outputs();
+        let loads = tool.inputs_now();
         tool.advance_to(t_end).map_err(|e| e.to_string())?;
         // Should inputs or parameters ever overflow an output product (MAX_MAGNITUDE keeps them
         // far from it), refuse the step here rather than fail on a later fmi2GetReal (issue 4).
         let o = tool.outputs();
+        // The momentum the tool passed up over the step, stops included (Eqs 6 and 7 integrated):
+        // int T_top = I_b [omega_b] + int T_b, int F_top = M_b [v_b] - M_b g h + int W_b.
+        let h = t_end - t;
+        let p = tool.params();
+        let mean = |s: &Signal| s.c[0] + h * (s.c[1] / 2.0 + h * s.c[2] / 6.0);
+        let means = [
+            p.I_b * (o.omega_b - start.omega_b) / h + mean(&loads.T_b),
+            p.M_b * (o.v_b - start.v_b) / h - p.M_b * p.g + mean(&loads.W_b),
+        ];
+        // Should inputs or parameters ever overflow an output product (MAX_MAGNITUDE keeps them
+        // far from it), refuse the step here rather than fail on a later fmi2GetReal (issue 4).
         let outs = [
             ("Phi_b", o.Phi_b),
             ("U_b", o.U_b),
@@ -479,6 +517,12 @@ impl FmuModel for ToolFmu {
             ("T_i", o.T_i),
             ("T_top", o.T_top),
             ("F_top", o.F_top),
+            ("T_top_mean", means[0]),
+            ("F_top_mean", means[1]),
+            ("T_top0", o.T_top0),
+            ("F_top0", o.F_top0),
+            ("T_top'", o.T_top_rate),
+            ("F_top'", o.F_top_rate),
         ];
         if let Some((name, v)) = outs.iter().find(|(_, v)| !v.is_finite()) {
             let u = self.u;
@@ -488,6 +532,8 @@ impl FmuModel for ToolFmu {
                 u[PHI_T], u[U_T], u[W_B], u[T_B]
             ));
         }
+        self.means = Some(means);
+        self.hist = [Some((t, self.u[PHI_T], self.u[U_T])), self.hist[0]];
         self.started = true;
         self.applied = false;
         self.stale = false;
@@ -522,11 +568,17 @@ impl FmuModel for ToolFmu {
             w.bool(d.is_some());
             w.f64(d.unwrap_or(0.0));
         }
-        w.bool(self.prev.is_some());
-        let (a, b, c) = self.prev.unwrap_or_default();
-        w.f64(a);
-        w.f64(b);
-        w.f64(c);
+        for sample in self.hist {
+            w.bool(sample.is_some());
+            let (a, b, c) = sample.unwrap_or_default();
+            w.f64(a);
+            w.f64(b);
+            w.f64(c);
+        }
+        w.bool(self.means.is_some());
+        for v in self.means.unwrap_or_default() {
+            w.f64(v);
+        }
         w.bool(self.started);
         w.bool(self.applied);
         w.bool(self.stale);
@@ -558,9 +610,14 @@ impl FmuModel for ToolFmu {
             let v = r.finite()?;
             *d = set.then_some(v);
         }
-        let has_prev = r.bool()?;
-        let prev = (r.finite()?, r.finite()?, r.finite()?);
-        m.prev = has_prev.then_some(prev);
+        for sample in &mut m.hist {
+            let has = r.bool()?;
+            let s = (r.finite()?, r.finite()?, r.finite()?);
+            *sample = has.then_some(s);
+        }
+        let has_means = r.bool()?;
+        let means = [r.finite()?, r.finite()?];
+        m.means = has_means.then_some(means);
         m.started = r.bool()?;
         m.applied = r.bool()?;
         m.stale = r.bool()?;
@@ -596,8 +653,17 @@ impl FmuModel for ToolFmu {
                 m.t0
             ));
         }
-        if m.prev.is_some_and(|(tp, ..)| tp >= now) {
-            return Err(format!("FMU state: the previous sample is not before t = {now:?}"));
+        let times = [m.hist[0].map(|s| s.0), m.hist[1].map(|s| s.0)];
+        let ordered = match times {
+            [Some(t1), Some(t2)] => t2 < t1 && t1 < now,
+            [Some(t1), None] => t1 < now,
+            [None, None] => true,
+            [None, Some(_)] => false,
+        };
+        if !ordered {
+            return Err(format!(
+                "FMU state: the previous samples {times:?} are not in order before t = {now:?}"
+            ));
         }
         if m.tool.is_some() {
             checked_derived(&m.params)?;
