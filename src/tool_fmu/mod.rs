@@ -6,14 +6,22 @@
 //!   derivatives of orders 1 and 2 that the master set for this step (held without them);
 //! * the top (Phi_t, U_t) starts the step at the value the master set, with the velocity the
 //!   FMU's own top had at the end of the previous step (the top of a drill string has inertia: its
-//!   velocity is continuous), and with a constant acceleration that makes it reach the velocity
-//!   the master's model has at the end of the step: a' = a + (w - w_own) / h_prev, where w and a
-//!   are the velocity and acceleration the master stated (order-1 and order-2 input derivatives)
-//!   or, without them, those of the quadratic through the last three samples (second divided
-//!   differences on a variable step). A mismatch between the master's velocity and the FMU's is
-//!   thus a correction spread over the step (a C1 top motion), never an event or an impulse; over
-//!   the first step (no own velocity yet) the top starts with w, or with omega_t_start and
-//!   v_t_start before there is a second sample.
+//!   velocity is continuous), and with a constant acceleration a' = a + (w - w_own) / h_prev that
+//!   makes it reach, at the end of a step as long as the last, the velocity w + a h of the
+//!   master's model. w and a are the velocity and acceleration the master stated (order-1 and
+//!   order-2 input derivatives). Without a stated velocity, w is the mean velocity over the last
+//!   step (first divided difference of the samples); without a stated acceleration, a is the rate
+//!   of the stated velocities, or 0 when none are stated: then a' = (w_k - w_(k-1)) / h is the
+//!   second divided difference of the samples, the acceleration over the last step. A mismatch
+//!   between the master's velocity and the FMU's is thus a correction spread over the step (a C1
+//!   top motion), never an event or an impulse. Over the first step (no own velocity yet) the top
+//!   starts with w: the stated velocity, or omega_t_start and v_t_start.
+//!
+//! Why not the slope and curvature of the quadratic through three samples for values only: it is
+//! second-order for a smooth top, but it extrapolates. In closed loop the momentum a stop passes
+//! up makes the element above jump in velocity, the extrapolation counts the jump twice (slope
+//! and curvature), and the tool re-activates at once: 117 activations in 5 s at 1 ms instead of
+//! 11, growing as 1/h (docs/coupling.md). The mean velocity of the last step does not extrapolate.
 
 use crate::fmi2::variables::{Causality, Initial, ModelInfo, SimpleType, Unit, VarType, Variability, Variable};
 use crate::fmi2::{FmuModel, StateReader, StateWriter};
@@ -48,9 +56,8 @@ pub struct ToolFmu {
     u: [f64; 4],
     /// Input derivatives of orders 1 and 2 set for the next step.
     du: [[Option<f64>; 2]; 4],
-    /// The starts of the last two steps, newest first: (t, Phi_t, U_t), for the estimates of the
-    /// top's velocity and acceleration from the sample history.
-    hist: [Option<(f64, f64, f64)>; 2],
+    /// The start of the last step, for the estimate of the top's velocity from the sample history.
+    prev: Option<Sample>,
     /// T_top and F_top averaged over the last step, impulses included ([T_top_mean, F_top_mean]);
     /// `None` until initialization ends (then the instantaneous values stand in).
     means: Option<[f64; 2]>,
@@ -69,6 +76,21 @@ pub struct ToolFmu {
     set_since_step: bool,
     /// The outputs of `tool` as it is (cleared whenever `tool` changes).
     out: Option<Outputs>,
+}
+
+/// The top at the start of a step: the time, the values of Phi_t and U_t, and the velocities
+/// the master stated for them (order-1 input derivatives), if it did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Sample {
+    t: f64,
+    value: [f64; 2],
+    velocity: [Option<f64>; 2],
+}
+
+/// The rounding floor of a difference of values of size `scale` over a time `dt`: a smaller
+/// difference quotient is rounding in the samples, not motion (4 ulps of the values).
+fn rounding_floor(scale: f64, dt: f64) -> f64 {
+    4.0 * f64::EPSILON * scale / dt
 }
 
 /// One model event as a log line (category logEvents).
@@ -98,27 +120,43 @@ impl ToolFmu {
     /// The top's motion over the step starting at t for input `i` (Phi_t or U_t); `own` is the
     /// velocity of the FMU's top at t (the end of the previous step), `None` before the first step.
     fn top_signal(&self, i: usize, t: f64, own: Option<f64>, start: f64) -> Signal {
+        let j = if i == PHI_T { 0 } else { 1 };
         let p = self.u[i];
-        let sample = |s: &Option<(f64, f64, f64)>| {
-            s.filter(|&(ts, ..)| ts < t)
-                .map(|(ts, phi, u)| (ts, if i == PHI_T { phi } else { u }))
+        let s1 = self.prev.filter(|s| s.t < t);
+        let stated = self.du[i][0];
+        // Without a stated velocity: the mean velocity over the last step (first divided
+        // difference). Over the first step: the start parameter.
+        let w = stated.unwrap_or_else(|| s1.map_or(start, |s1| (p - s1.value[j]) / (t - s1.t)));
+        // Without a stated acceleration: the rate of the stated velocities where the master states
+        // them; else none beyond the correction below, which then carries the acceleration of the
+        // samples (see the module documentation: a second divided difference, one step late).
+        let a = match (
+            self.du[i][1],
+            stated,
+            s1.and_then(|s1| s1.velocity[j].map(|w1| (s1.t, w1))),
+        ) {
+            (Some(a), ..) => a,
+            (None, Some(w), Some((t1, w1))) => (w - w1) / (t - t1),
+            _ => 0.0,
         };
-        // The quadratic through the last three samples (or the line through two): its slope and
-        // curvature at t, from divided differences on the (possibly variable) step.
-        let (w_est, a_est) = match (sample(&self.hist[0]), sample(&self.hist[1])) {
-            (Some((t1, p1)), Some((t2, p2))) if t2 < t1 => {
-                let d1 = (p - p1) / (t - t1);
-                let d2 = (d1 - (p1 - p2) / (t1 - t2)) / (t - t2);
-                (d1 + d2 * (t - t1), 2.0 * d2)
+        match (own, s1) {
+            // The master's velocity is reached at the end of a step as long as the last one; a
+            // mismatch within the rounding of what it was computed from is none.
+            (Some(w_own), Some(s1)) => {
+                let dt = t - s1.t;
+                let scale = if stated.is_some() {
+                    w.abs() * dt
+                } else {
+                    p.abs().max(s1.value[j].abs())
+                };
+                let mismatch = w - w_own;
+                let correction = if mismatch.abs() <= rounding_floor(scale, dt) {
+                    0.0
+                } else {
+                    mismatch / dt
+                };
+                Signal::quadratic(p, w_own, a + correction)
             }
-            (Some((t1, p1)), _) => ((p - p1) / (t - t1), 0.0),
-            _ => (start, 0.0),
-        };
-        let w = self.du[i][0].unwrap_or(w_est);
-        let a = self.du[i][1].unwrap_or(a_est);
-        match (own, self.hist[0]) {
-            // The master's velocity is reached at the end of a step as long as the last one.
-            (Some(w_own), Some((t1, ..))) if t1 < t => Signal::quadratic(p, w_own, a + (w - w_own) / (t - t1)),
             _ => Signal::quadratic(p, w, a),
         }
     }
@@ -324,7 +362,7 @@ impl FmuModel for ToolFmu {
             t0: 0.0,
             u: [start("Phi_t"), start("U_t"), start("W_b"), start("T_b")],
             du: [[None; 2]; 4],
-            hist: [None; 2],
+            prev: None,
             means: None,
             tool: None,
             base: None,
@@ -533,7 +571,12 @@ impl FmuModel for ToolFmu {
             ));
         }
         self.means = Some(means);
-        self.hist = [Some((t, self.u[PHI_T], self.u[U_T])), self.hist[0]];
+        let sample = Sample {
+            t,
+            value: [self.u[PHI_T], self.u[U_T]],
+            velocity: [self.du[PHI_T][0], self.du[U_T][0]],
+        };
+        self.prev = Some(sample);
         self.started = true;
         self.applied = false;
         self.stale = false;
@@ -568,12 +611,22 @@ impl FmuModel for ToolFmu {
             w.bool(d.is_some());
             w.f64(d.unwrap_or(0.0));
         }
-        for sample in self.hist {
+        {
+            let sample = self.prev;
             w.bool(sample.is_some());
-            let (a, b, c) = sample.unwrap_or_default();
-            w.f64(a);
-            w.f64(b);
-            w.f64(c);
+            let s = sample.unwrap_or(Sample {
+                t: 0.0,
+                value: [0.0; 2],
+                velocity: [None; 2],
+            });
+            w.f64(s.t);
+            for v in s.value {
+                w.f64(v);
+            }
+            for v in s.velocity {
+                w.bool(v.is_some());
+                w.f64(v.unwrap_or(0.0));
+            }
         }
         w.bool(self.means.is_some());
         for v in self.means.unwrap_or_default() {
@@ -610,10 +663,17 @@ impl FmuModel for ToolFmu {
             let v = r.finite()?;
             *d = set.then_some(v);
         }
-        for sample in &mut m.hist {
+        {
             let has = r.bool()?;
-            let s = (r.finite()?, r.finite()?, r.finite()?);
-            *sample = has.then_some(s);
+            let t = r.finite()?;
+            let value = [r.finite()?, r.finite()?];
+            let mut velocity = [None; 2];
+            for v in &mut velocity {
+                let set = r.bool()?;
+                let x = r.finite()?;
+                *v = set.then_some(x);
+            }
+            m.prev = has.then_some(Sample { t, value, velocity });
         }
         let has_means = r.bool()?;
         let means = [r.finite()?, r.finite()?];
@@ -653,16 +713,12 @@ impl FmuModel for ToolFmu {
                 m.t0
             ));
         }
-        let times = [m.hist[0].map(|s| s.0), m.hist[1].map(|s| s.0)];
-        let ordered = match times {
-            [Some(t1), Some(t2)] => t2 < t1 && t1 < now,
-            [Some(t1), None] => t1 < now,
-            [None, None] => true,
-            [None, Some(_)] => false,
-        };
-        if !ordered {
+        if let Some(s) = m.prev
+            && s.t >= now
+        {
             return Err(format!(
-                "FMU state: the previous samples {times:?} are not in order before t = {now:?}"
+                "FMU state: the previous sample at t = {:?} is not before t = {now:?}",
+                s.t
             ));
         }
         if m.tool.is_some() {
