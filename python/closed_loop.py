@@ -160,21 +160,28 @@ def mean_distance(run_a: dict, run_b: dict) -> float:
     return float(np.mean(np.abs(run_a["omega_b"] - run_b["omega_b"][::per])))
 
 
-def table(model: Model, t_end: float = 0.95, steps=(1e-3, 1e-4, 1e-5)):
-    """The convergence table: each way of passing inputs against the finest run with derivatives."""
+MODES = (("derivatives, inertia", True, "inertia"), ("values only, inertia", False, "inertia"),
+         ("derivatives, textbook", True, "textbook"))
+
+
+def table(model: Model, t_end: float = 0.95, steps=(1e-3, 1e-4, 1e-5), t_events: float = 5.0):
+    """The convergence table of docs/coupling.md: each way of passing inputs and coupling against
+    the finest run (derivatives and the inertia outputs at a quarter of the finest step), and the
+    tool's event counts over `t_events` s."""
     drill = Drill()
     ref = run(model, drill, steps[-1] / 4, t_end, True, "inertia")
+    head = " | ".join(name for name, _, _ in MODES)
+    print(f"Mean |omega_b - reference| [rad/s] over 0..{t_end} s (reference: derivatives, inertia, "
+          f"h = {steps[-1] / 4:g} s); (activations, turns, returns) over {t_events} s")
+    print(f"| h [s] | {head} | events: {head} |")
+    print("|---" * (1 + 2 * len(MODES)) + "|")
     rows = []
     for h in steps:
-        row = [h]
-        for derivatives in (True, False):
-            row.append(mean_distance(run(model, drill, h, t_end, derivatives, "inertia"), ref))
-        rows.append(row)
-    print(f"| h [s] | derivatives | values only |  (mean |omega_b - reference| [rad/s] over 0..{t_end} s, "
-          f"reference: derivatives at {steps[-1] / 4:g} s)")
-    print("|---|---|---|")
-    for h, d, v in rows:
-        print(f"| {h:g} | {d:.2e} | {v:.2e} |")
+        dist = [mean_distance(run(model, drill, h, t_end, d, c), ref) for _, d, c in MODES]
+        events = [run(model, drill, h, t_events, d, c)["counts"] for _, d, c in MODES]
+        rows.append((h, dist, events))
+        print(f"| {h:g} | " + " | ".join(f"{x:.2e}" for x in dist) + " | "
+              + " | ".join(str(e) for e in events) + " |", flush=True)
     return rows
 
 

@@ -173,14 +173,29 @@ exact time and kind.</p>
 
 <h3>Inputs over a step</h3>
 <p>The FMU can interpolate inputs: derivatives of order 1 and 2 set with
-<code>fmi2SetRealInputDerivatives</code> are used over the next step (the inputs are then
-quadratic polynomials in time over the step). A jump of the top velocity stated this way is an
-impulse: the relative velocity jumps by (I_b dOmega_t + r_i M_b dV_t) / M_eq. Without input
-derivatives, the top velocities are estimated from the last two samples (before there are two
-samples: the parameters <code>omega_t_start</code> and <code>v_t_start</code>); a change of an
-estimated velocity corrects the estimate and is no impulse. The outputs after
-<code>fmi2DoStep(t, h)</code> are those at t + h under this input model; the output derivatives of
-order 1 are available through <code>fmi2GetRealOutputDerivatives</code>.</p>
+<code>fmi2SetRealInputDerivatives</code> are used over the next step. The loads W_b and T_b are then
+quadratics in time over the step (held without derivatives). The top's velocity is continuous, as
+that of a real drill string: each step starts with the velocity the FMU's own top had at the end of
+the last step, and a constant acceleration a + (w - w_own) / h takes it to the velocity w + a h that
+the master's model has at the end of the step (w, a: the stated velocity and acceleration). A
+mismatch between the master's velocity and the FMU's is a correction spread over the step, never an
+impact: it cannot activate the tool or count an event. Without input derivatives, w is the mean
+velocity of the last step (before the first step: the parameters <code>omega_t_start</code> and
+<code>v_t_start</code>), and the acceleration is the second divided difference of the samples. The
+outputs after <code>fmi2DoStep(t, h)</code> are those at t + h under this input model; the output
+derivatives of order 1 are available through <code>fmi2GetRealOutputDerivatives</code>.</p>
+
+<h3>Coupling outputs</h3>
+<ul>
+<li><code>T_top_mean</code>, <code>F_top_mean</code>: T_top and F_top averaged over the last step, the
+impulses of the tool's stops included: h T_top_mean is exactly the angular momentum the tool passed
+up over the step (and likewise axially). Advance a drill string with them and no momentum is lost.</li>
+<li><code>T_top0</code>, <code>F_top0</code> and the interface inertia <code>J_tt</code>,
+<code>J_tu</code>, <code>J_ut</code>, <code>J_uu</code>: T_top = T_top0 + J_tt Phi_t'' + J_tu U_t'' and
+F_top = F_top0 + J_ut Phi_t'' + J_uu U_t'' in the state holding. A master adds J to the inertia of
+its lowest element and couples explicitly, stably, whatever that element's mass
+(see docs/coupling.md of the project).</li>
+</ul>
 
 <h3>Capabilities</h3>
 <p>Variable communication step size, input interpolation, FMU state get/set and serialization,

@@ -324,11 +324,19 @@ fn values_only_switches_the_tool_as_the_run_with_derivatives() {
     for h in [1e-3, 2.5e-4] {
         let d = run(fmu(), &[], &drill, Pass::Derivatives, Couple::Inertia, h, 5.0).unwrap();
         let v = run(fmu(), &[], &drill, Pass::Values, Couple::Inertia, h, 5.0).unwrap();
-        eprintln!("h = {h}: (activations, turns, returns) derivatives {:?}, values only {:?}", d.counts, v.counts);
+        eprintln!(
+            "h = {h}: (activations, turns, returns) derivatives {:?}, values only {:?}",
+            d.counts, v.counts
+        );
         assert!(d.counts[2] >= 5, "stops happen: {:?}", d.counts);
         for i in 0..3 {
             let (a, b) = (d.counts[i] as f64, v.counts[i] as f64);
-            assert!((a - b).abs() <= 0.25 * a + 2.0, "h = {h}: {:?} against {:?}", d.counts, v.counts);
+            assert!(
+                (a - b).abs() <= 0.25 * a + 2.0,
+                "h = {h}: {:?} against {:?}",
+                d.counts,
+                v.counts
+            );
         }
     }
 }
