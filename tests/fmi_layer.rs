@@ -319,6 +319,50 @@ fn setting_loads_updates_the_outputs_that_depend_on_them_directly() {
     assert_eq!(i.get("dPhi").1, phi0, "dPhi has no direct feedthrough");
 }
 
+/// The order-1 derivatives of T_top and F_top (issue 7) against a central difference across the
+/// communication point. Under held loads with D_b = 0 the activated tool is the undamped
+/// oscillator of Eq (9) with constant forcing, so T_top and F_top are c + A cos(omega_n t + phi)
+/// (Eqs 6, 7, 14) and f''' = -omega_n^2 f': the central difference over +-eps errs by
+/// eps^2 omega_n^2 |f'| / 6, plus the rounding of the values, 4 ulp(|f|) / eps.
+#[test]
+fn output_derivatives_of_the_loads_passed_up_are_their_rates() {
+    let i = fresh();
+    i.init();
+    let (h, eps) = (1e-3, 1e-4);
+    let mut t = 0.0;
+    for _ in 0..299 {
+        assert_eq!(unsafe { fmi2DoStep(i.c, t, h, 1) }, fmi2Status::fmi2OK);
+        t += h;
+    }
+    // To t_c - eps, then t_c (variable steps: the trajectory does not depend on how time is cut).
+    assert_eq!(unsafe { fmi2DoStep(i.c, t, h - eps, 1) }, fmi2Status::fmi2OK);
+    let names = ["T_top", "F_top"];
+    let before: Vec<f64> = names.iter().map(|n| i.get(n).1).collect();
+    assert_eq!(unsafe { fmi2DoStep(i.c, t + h - eps, eps, 1) }, fmi2Status::fmi2OK);
+    let vrs = names.map(vr);
+    let mut d = [0.0; 2];
+    assert_eq!(
+        unsafe { fmi2GetRealOutputDerivatives(i.c, vrs.as_ptr(), 2, [1, 1].as_ptr(), d.as_mut_ptr()) },
+        fmi2Status::fmi2OK
+    );
+    let center: Vec<f64> = names.iter().map(|n| i.get(n).1).collect();
+    assert_eq!(unsafe { fmi2DoStep(i.c, t + h, eps, 1) }, fmi2Status::fmi2OK);
+    let after: Vec<f64> = names.iter().map(|n| i.get(n).1).collect();
+    let p = asst::model::Params::table2();
+    let omega_n = p.validate().unwrap().omega_n;
+    for k in 0..2 {
+        let fd = (after[k] - before[k]) / (2.0 * eps);
+        let tol = eps * eps * omega_n * omega_n * d[k].abs() / 6.0 * 1.01 + 4.0 * f64::EPSILON * center[k].abs() / eps;
+        assert!(d[k].abs() > 1.0, "{}: a rate worth checking ({})", names[k], d[k]);
+        assert!(
+            (fd - d[k]).abs() <= tol,
+            "{}: {fd} vs {} (tolerance {tol:e})",
+            names[k],
+            d[k]
+        );
+    }
+}
+
 #[test]
 fn output_derivatives_are_the_rates_of_the_outputs() {
     let i = fresh();

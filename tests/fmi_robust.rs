@@ -383,8 +383,9 @@ fn stop_time_far_past_the_default() {
     assert_eq!(w.steps, 10_000);
     // Single steps of 1e3..1e6 s with held inputs: the undamped tool keeps returning and
     // re-activating (a few events per second), so a long enough step exceeds the solver's cap on
-    // events per step and is refused with one line: defined, and the instance recovers by
-    // fmi2SetFMUstate or fmi2Reset (checked in fmi_state_machine.rs).
+    // events per step (1e4 s) or its bound on root-search cells (1e5 and 1e6 s, refused before any
+    // work) and is refused with one line: defined, within the timing guard of every call, and the
+    // instance recovers by fmi2SetFMUstate or fmi2Reset (checked in fmi_state_machine.rs).
     for h in [1e3, 1e4, 1e5, 1e6] {
         let w = drive_ext(&format!("one step of {h:e} s"), Some(1e6), h, 1, &paper_inputs, true);
         eprintln!("one step of {h:e} s: {} steps, {} refused", w.steps, w.refused);
