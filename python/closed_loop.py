@@ -94,9 +94,13 @@ def solve2(a11, a12, a21, a22, r1, r2):
     return (r1 * a22 - a12 * r2) / det, (a11 * r2 - a21 * r1) / det
 
 
-def run(model: Model, drill: Drill, h: float, t_end: float, derivatives: bool = True, coupling: str = "inertia",
+def run(model: Model, drill: Drill, h: float, t_end: float, derivatives: bool | int = True, coupling: str = "inertia",
         params: dict | None = None) -> dict:
-    """One closed-loop run; returns arrays over the communication points and the event counts."""
+    """One closed-loop run; returns arrays over the communication points and the event counts.
+
+    derivatives: True (or 2) passes the element's velocity and acceleration, 1 its velocity only,
+    False (or 0) values only."""
+    orders = 2 if derivatives is True else int(derivatives)
     inst = model.instance("closed-loop")
     vr = inst.vr
     out_vrs = [vr[n] for n in OUT]
@@ -124,8 +128,9 @@ def run(model: Model, drill: Drill, h: float, t_end: float, derivatives: bool = 
             q = dict(zip(OUT, fmu.getReal(out_vrs)))
             J = (q["J_tt"], q["J_tu"], q["J_ut"], q["J_uu"])
             a = solve2(drill.j + J[0], J[1], J[2], drill.m + J[3], s_t - q["T_top0"], s_a - q["F_top0"])
-        if derivatives:
+        if orders >= 1:
             fmu.setRealInputDerivatives(top, [1, 1], [x[1], x[3]])
+        if orders >= 2:
             fmu.setRealInputDerivatives(top, [2, 2], list(a))
         fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         o = dict(zip(OUT, fmu.getReal(out_vrs)))
@@ -194,6 +199,7 @@ def main(argv=None):
     ap.add_argument("--mass", type=float, default=3e4, help="mass of the BHA element above the tool [kg]")
     ap.add_argument("--omega", type=float, default=1.5, help="top-drive speed [rad/s]")
     ap.add_argument("--values-only", action="store_true", help="pass no input derivatives")
+    ap.add_argument("--velocities-only", action="store_true", help="pass the velocities (order 1) only")
     ap.add_argument("--coupling", choices=["inertia", "textbook"], default="inertia")
     ap.add_argument("--P", type=float, default=None, help="pre-load of the tool [N] (1e8: a rigid tool)")
     a = ap.parse_args(argv)
@@ -203,7 +209,8 @@ def main(argv=None):
         return 0
     drill = replace(Drill(), m=a.mass, omega_td=a.omega)
     params = {} if a.P is None else {"P": a.P}
-    r = run(model, drill, a.h, a.t_end, not a.values_only, a.coupling, params)
+    orders = 0 if a.values_only else 1 if a.velocities_only else 2
+    r = run(model, drill, a.h, a.t_end, orders, a.coupling, params)
     w = r["omega_b"]
     print(f"bit speed {w.min():.3f} .. {w.max():.3f} rad/s (drive {drill.omega_td}), "
           f"activations, turns, returns: {r['counts']}")

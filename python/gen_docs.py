@@ -181,7 +181,8 @@ the master's model has at the end of the step (w, a: the stated velocity and acc
 mismatch between the master's velocity and the FMU's is a correction spread over the step, never an
 impact: it cannot activate the tool or count an event. Without input derivatives, w is the mean
 velocity of the last step (before the first step: the parameters <code>omega_t_start</code> and
-<code>v_t_start</code>), and the acceleration is the second divided difference of the samples. The
+<code>v_t_start</code>); without a stated acceleration, the acceleration is the rate of the
+velocities over the last step (for values only: the second divided difference of the samples). The
 outputs after <code>fmi2DoStep(t, h)</code> are those at t + h under this input model; the output
 derivatives of order 1 are available through <code>fmi2GetRealOutputDerivatives</code>.</p>
 

@@ -314,29 +314,31 @@ fn values_only_converges_to_the_solution_with_derivatives() {
     assert!(v4 < v3 / 5.0, "values only converges: {v3:e} -> {v4:e}");
 }
 
-/// Over 5 s of stick-slip with stops, values only switches the tool as often as the run with
-/// derivatives, at every step: no chatter from the estimate (an extrapolating estimate, the slope
-/// of the quadratic through three samples, gave 117 activations at 1 ms and 1597 at 0.1 ms,
-/// against 11 and 19).
+/// Over 5 s of stick-slip with stops, values only and velocities only switch the tool as often as
+/// the run with derivatives, at every step: no chatter from the estimate (an extrapolating
+/// estimate, the slope of the quadratic through three samples, gave 117 activations at 1 ms and
+/// 1597 at 0.1 ms, against 11 and 19; the rate of the stated velocities, 16 against 11).
 #[test]
 fn values_only_switches_the_tool_as_the_run_with_derivatives() {
     let drill = Drill::new(3e4, 1.5);
     for h in [1e-3, 2.5e-4] {
         let d = run(fmu(), &[], &drill, Pass::Derivatives, Couple::Inertia, h, 5.0).unwrap();
-        let v = run(fmu(), &[], &drill, Pass::Values, Couple::Inertia, h, 5.0).unwrap();
-        eprintln!(
-            "h = {h}: (activations, turns, returns) derivatives {:?}, values only {:?}",
-            d.counts, v.counts
-        );
         assert!(d.counts[2] >= 5, "stops happen: {:?}", d.counts);
-        for i in 0..3 {
-            let (a, b) = (d.counts[i] as f64, v.counts[i] as f64);
-            assert!(
-                (a - b).abs() <= 0.25 * a + 2.0,
-                "h = {h}: {:?} against {:?}",
-                d.counts,
-                v.counts
+        for pass in [Pass::Values, Pass::Velocities] {
+            let v = run(fmu(), &[], &drill, pass, Couple::Inertia, h, 5.0).unwrap();
+            eprintln!(
+                "h = {h}: (activations, turns, returns) derivatives {:?}, {pass:?} {:?}",
+                d.counts, v.counts
             );
+            for i in 0..3 {
+                let (a, b) = (d.counts[i] as f64, v.counts[i] as f64);
+                assert!(
+                    (a - b).abs() <= 0.25 * a + 2.0,
+                    "h = {h}, {pass:?}: {:?} against {:?}",
+                    d.counts,
+                    v.counts
+                );
+            }
         }
     }
 }

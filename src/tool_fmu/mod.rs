@@ -10,18 +10,19 @@
 //!   makes it reach, at the end of a step as long as the last, the velocity w + a h of the
 //!   master's model. w and a are the velocity and acceleration the master stated (order-1 and
 //!   order-2 input derivatives). Without a stated velocity, w is the mean velocity over the last
-//!   step (first divided difference of the samples); without a stated acceleration, a is the rate
-//!   of the stated velocities, or 0 when none are stated: then a' = (w_k - w_(k-1)) / h is the
-//!   second divided difference of the samples, the acceleration over the last step. A mismatch
-//!   between the master's velocity and the FMU's is thus a correction spread over the step (a C1
-//!   top motion), never an event or an impulse. Over the first step (no own velocity yet) the top
-//!   starts with w: the stated velocity, or omega_t_start and v_t_start.
+//!   step (first divided difference of the samples); without a stated acceleration, a = 0, and
+//!   a' = (w_k - w_(k-1)) / h is the rate of the velocities over the last step (for values only,
+//!   the second divided difference of the samples). A mismatch between the master's velocity and
+//!   the FMU's is thus a correction spread over the step (a C1 top motion), never an event or an
+//!   impulse. Over the first step (no own velocity yet) the top starts with w: the stated
+//!   velocity, or omega_t_start and v_t_start.
 //!
-//! Why not the slope and curvature of the quadratic through three samples for values only: it is
-//! second-order for a smooth top, but it extrapolates. In closed loop the momentum a stop passes
-//! up makes the element above jump in velocity, the extrapolation counts the jump twice (slope
-//! and curvature), and the tool re-activates at once: 117 activations in 5 s at 1 ms instead of
-//! 11, growing as 1/h (docs/coupling.md). The mean velocity of the last step does not extrapolate.
+//! Why not the slope and curvature of the quadratic through three samples for values only, or the
+//! rate of the stated velocities when only those are stated: second order for a smooth top, but
+//! they extrapolate. In closed loop the momentum a stop passes up makes the element above jump in
+//! velocity, the extrapolation counts the jump twice, and the tool re-activates at once: 117
+//! activations in 5 s at 1 ms instead of 11 for values only, growing as 1/h, and 16 instead of 11
+//! with velocities only (docs/coupling.md). The rate over the last step does not extrapolate.
 
 use crate::fmi2::variables::{Causality, Initial, ModelInfo, SimpleType, Unit, VarType, Variability, Variable};
 use crate::fmi2::{FmuModel, StateReader, StateWriter};
@@ -78,13 +79,11 @@ pub struct ToolFmu {
     out: Option<Outputs>,
 }
 
-/// The top at the start of a step: the time, the values of Phi_t and U_t, and the velocities
-/// the master stated for them (order-1 input derivatives), if it did.
+/// The top at the start of a step: the time and the values of Phi_t and U_t.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Sample {
     t: f64,
     value: [f64; 2],
-    velocity: [Option<f64>; 2],
 }
 
 /// The rounding floor of a difference of values of size `scale` over a time `dt`: a smaller
@@ -127,18 +126,9 @@ impl ToolFmu {
         // Without a stated velocity: the mean velocity over the last step (first divided
         // difference). Over the first step: the start parameter.
         let w = stated.unwrap_or_else(|| s1.map_or(start, |s1| (p - s1.value[j]) / (t - s1.t)));
-        // Without a stated acceleration: the rate of the stated velocities where the master states
-        // them; else none beyond the correction below, which then carries the acceleration of the
-        // samples (see the module documentation: a second divided difference, one step late).
-        let a = match (
-            self.du[i][1],
-            stated,
-            s1.and_then(|s1| s1.velocity[j].map(|w1| (s1.t, w1))),
-        ) {
-            (Some(a), ..) => a,
-            (None, Some(w), Some((t1, w1))) => (w - w1) / (t - t1),
-            _ => 0.0,
-        };
+        // Without a stated acceleration: none beyond the correction below, which then carries the
+        // rate of the velocities, one step late (see the module documentation).
+        let a = self.du[i][1].unwrap_or(0.0);
         match (own, s1) {
             // The master's velocity is reached at the end of a step as long as the last one; a
             // mismatch within the rounding of what it was computed from is none.
@@ -574,7 +564,6 @@ impl FmuModel for ToolFmu {
         let sample = Sample {
             t,
             value: [self.u[PHI_T], self.u[U_T]],
-            velocity: [self.du[PHI_T][0], self.du[U_T][0]],
         };
         self.prev = Some(sample);
         self.started = true;
@@ -611,22 +600,13 @@ impl FmuModel for ToolFmu {
             w.bool(d.is_some());
             w.f64(d.unwrap_or(0.0));
         }
-        {
-            let sample = self.prev;
-            w.bool(sample.is_some());
-            let s = sample.unwrap_or(Sample {
-                t: 0.0,
-                value: [0.0; 2],
-                velocity: [None; 2],
-            });
-            w.f64(s.t);
-            for v in s.value {
-                w.f64(v);
-            }
-            for v in s.velocity {
-                w.bool(v.is_some());
-                w.f64(v.unwrap_or(0.0));
-            }
+        w.bool(self.prev.is_some());
+        let s = self.prev.unwrap_or(Sample {
+            t: 0.0,
+            value: [0.0; 2],
+        });
+        for v in [s.t, s.value[0], s.value[1]] {
+            w.f64(v);
         }
         w.bool(self.means.is_some());
         for v in self.means.unwrap_or_default() {
@@ -663,18 +643,12 @@ impl FmuModel for ToolFmu {
             let v = r.finite()?;
             *d = set.then_some(v);
         }
-        {
-            let has = r.bool()?;
-            let t = r.finite()?;
-            let value = [r.finite()?, r.finite()?];
-            let mut velocity = [None; 2];
-            for v in &mut velocity {
-                let set = r.bool()?;
-                let x = r.finite()?;
-                *v = set.then_some(x);
-            }
-            m.prev = has.then_some(Sample { t, value, velocity });
-        }
+        let has_prev = r.bool()?;
+        let prev = Sample {
+            t: r.finite()?,
+            value: [r.finite()?, r.finite()?],
+        };
+        m.prev = has_prev.then_some(prev);
         let has_means = r.bool()?;
         let means = [r.finite()?, r.finite()?];
         m.means = has_means.then_some(means);

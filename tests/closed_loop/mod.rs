@@ -101,6 +101,9 @@ impl Drill {
 pub enum Pass {
     /// Values only (FMPy's default): the FMU estimates velocity and acceleration.
     Values,
+    /// Values and the BHA's velocity (order-1 input derivatives), as FMPy's
+    /// `set_input_derivatives=True` does.
+    Velocities,
     /// Values, and the BHA's velocity and acceleration as input derivatives of orders 1 and 2.
     Derivatives,
 }
@@ -166,7 +169,7 @@ pub fn run(
     t_end: f64,
 ) -> Result<Trace, String> {
     let p = |name: &str, default: f64| params.iter().find(|(n, _)| *n == name).map_or(default, |x| x.1);
-    let (i_b, m_b, g) = (p("I_b", 60.8), p("M_b", M_B), p("g", 9.81));
+    let (i_b, m_b) = (p("I_b", 60.8), p("M_b", M_B));
     let host = Host::new(fmu, "closed-loop", false);
     // The BHA element and the lower part start together, at rest axially, turning with the drive,
     // the string wound up to the bit's torque.
@@ -232,9 +235,10 @@ pub fn run(
                 ((r1 * a22 - a12 * r2) / det, (a11 * r2 - a21 * r1) / det)
             }
         };
-        if pass == Pass::Derivatives {
+        if pass != Pass::Values {
             let top = [vr("Phi_t"), vr("U_t")];
-            for (order, d) in [(1, [x[1], x[3]]), (2, [a_phi, a_u])] {
+            let orders = if pass == Pass::Derivatives { 2 } else { 1 };
+            for (order, d) in [(1, [x[1], x[3]]), (2, [a_phi, a_u])].into_iter().take(orders) {
                 let st = unsafe {
                     host.b
                         .fmi2SetRealInputDerivatives(host.c, top.as_ptr(), 2, [order; 2].as_ptr(), d.as_ptr())
@@ -279,6 +283,5 @@ pub fn run(
     tr.bit1 = [o[0], o[3]];
     let c = host.get_integer(&[vr("n_activations"), vr("n_turns"), vr("n_returns")]);
     tr.counts = [c[0], c[1], c[2]];
-    let _ = g;
     Ok(tr)
 }
