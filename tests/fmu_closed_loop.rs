@@ -355,3 +355,71 @@ fn a_light_bha_couples_stably_with_the_interface_inertia() {
     let max = tr.omega_b.iter().cloned().fold(0.0f64, |a, b| a.max(b.abs()));
     assert!(max < 10.0 * drill.omega_td, "bounded bit speed: {max}");
 }
+
+/// The split T_top = T_top0 + J_tt Phi_t'' + J_tu U_t'' and F_top = F_top0 + J_ut Phi_t'' +
+/// J_uu U_t'' holds in every state: along Figure 7 (rest, compression, expansion), the outputs read
+/// with several stated top accelerations are the affine function of them that T_top0, F_top0 and
+/// J say (T_top0, F_top0 and J themselves do not move with the accelerations while the state holds).
+#[test]
+fn the_interface_inertia_is_the_sensitivity_of_the_loads_passed_up() {
+    let host = Host::new(fmu(), "split", false);
+    let loading = HarmonicLoading::paper();
+    let h = 1e-3;
+    let value = |s: &Signal| s.eval(0.0);
+    host.init(
+        0.0,
+        None,
+        &[("omega_t_start", std::f64::consts::PI)],
+        &[0.0, 0.0, 8e4, 8e3],
+    );
+    let names = ["T_top", "F_top", "T_top0", "F_top0", "J_tt", "J_tu", "J_ut", "J_uu"];
+    let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
+    let mut seen = std::collections::BTreeSet::new();
+    for k in 0..2000 {
+        let t = k as f64 * h;
+        let u = loading.inputs_at(t);
+        let v = [u.Phi_t, u.U_t, u.W_b, u.T_b].map(|s| value(&s));
+        assert_eq!(host.set_inputs(&v.map(|x| x[0])), OK);
+        assert_eq!(host.set_derivatives(1, &v.map(|x| x[1])), OK);
+        if k % 37 == 0 {
+            let state = host.get_integer(&[vr("state")])[0];
+            let s = host.get_state();
+            let mut reads = Vec::new();
+            for (a, b) in [(0.0, 0.0), (3.0, 0.0), (0.0, 0.4), (-2.0, -0.3)] {
+                assert_eq!(host.set_state(s), OK);
+                set_top_derivatives(&host, 2, [a, b]);
+                if host.get_integer(&[vr("state")])[0] != state {
+                    continue; // the acceleration changed the state: the split holds per state
+                }
+                reads.push(((a, b), host.get_real(&vrs)));
+            }
+            assert_eq!(host.set_state(s), OK);
+            host.free_state(s);
+            let base = &reads[0].1;
+            for ((a, b), o) in &reads {
+                let (t_top, f_top) = (base[2] + base[4] * a + base[5] * b, base[3] + base[6] * a + base[7] * b);
+                let scale = base[2].abs() + base[3].abs() + 1.0;
+                assert!(
+                    (o[0] - t_top).abs() <= 1e-12 * scale,
+                    "t = {t}, state {state}: T_top {} vs {t_top}",
+                    o[0]
+                );
+                assert!(
+                    (o[1] - f_top).abs() <= 1e-12 * scale,
+                    "t = {t}, state {state}: F_top {} vs {f_top}",
+                    o[1]
+                );
+                for i in 2..8 {
+                    assert_eq!(o[i], base[i], "t = {t}: {} moved with the acceleration", names[i]);
+                }
+            }
+            seen.insert(state);
+        }
+        assert_eq!(host.set_derivatives(2, &v.map(|x| x[2])), OK);
+        assert_eq!(host.do_step(t, h), OK);
+    }
+    assert!(
+        seen.contains(&0) && seen.contains(&1) && seen.contains(&3),
+        "states checked: {seen:?}"
+    );
+}
