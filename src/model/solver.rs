@@ -427,6 +427,18 @@ pub struct Tool {
     trig_free: SinCosMemo,
 }
 
+/// An input's value, rate and second derivative at tau. Just after set_inputs the time is the
+/// anchor: the signal is its own coefficients there.
+#[inline]
+fn signal_at(s: &Signal, tau: f64) -> [f64; 3] {
+    if tau == 0.0 {
+        let h = s.harmonic.eval(0.0);
+        [s.c[0] + h[0], s.c[1] + h[1], s.c[2] + h[2]]
+    } else {
+        s.eval(tau)
+    }
+}
+
 #[inline]
 fn sign_after(values: &[f64]) -> f64 {
     for &v in values {
@@ -991,25 +1003,20 @@ impl Tool {
         }
     }
 
-    /// The third time derivative of an input at tau (its harmonic term's; the polynomial part
-    /// is quadratic).
-    fn third_derivative(&self, s: &Signal, tau: f64) -> f64 {
-        s.harmonic.eval(tau)[3]
+    /// The lower part's angular and axial velocity at the current time, [omega_b, v_b]: the
+    /// values of [`Tool::outputs`], without building the rest.
+    pub fn bit_velocity(&self) -> [f64; 2] {
+        let tau = self.t - self.t_in;
+        let omega_t = signal_at(&self.inputs.Phi_t, tau)[1];
+        let v_t = signal_at(&self.inputs.U_t, tau)[1];
+        [omega_t - self.v, v_t - self.d.alpha * self.v]
     }
 
     /// All outputs at the current time.
     #[allow(non_snake_case)]
     pub fn outputs(&self) -> Outputs {
         let tau = self.t - self.t_in;
-        // Just after set_inputs the time is the anchor: the signals are their own coefficients.
-        let signal = |s: &Signal| {
-            if tau == 0.0 {
-                let h = s.harmonic.eval(0.0);
-                [s.c[0] + h[0], s.c[1] + h[1], s.c[2] + h[2]]
-            } else {
-                s.eval(tau)
-            }
-        };
+        let signal = |s: &Signal| signal_at(s, tau);
         let [phi_t, omega_t, alpha_t] = signal(&self.inputs.Phi_t);
         let [u_t, v_t, a_t] = signal(&self.inputs.U_t);
         let [w_b, w_b_rate, _] = signal(&self.inputs.W_b);
@@ -1059,8 +1066,8 @@ impl Tool {
             J,
             // The inputs are at most quadratic plus harmonic terms; the top's third derivatives
             // enter through the harmonic part only.
-            T_top_rate: p.I_b * (self.third_derivative(&self.inputs.Phi_t, tau) - jerk) + t_b_rate,
-            F_top_rate: p.M_b * (self.third_derivative(&self.inputs.U_t, tau) - d.alpha * jerk) + w_b_rate,
+            T_top_rate: p.I_b * (self.inputs.Phi_t.harmonic.eval(tau)[3] - jerk) + t_b_rate,
+            F_top_rate: p.M_b * (self.inputs.U_t.harmonic.eval(tau)[3] - d.alpha * jerk) + w_b_rate,
             state: self.state_with(acc),
         }
     }

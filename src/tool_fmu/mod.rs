@@ -41,8 +41,8 @@ const T_B: usize = 3;
 /// Inputs and parameters beyond this magnitude are refused as absurd (1e12 N, N.m, rad, kg, ...:
 /// far beyond any drilling load, and where products in the solution start to lose all digits).
 pub const MAX_MAGNITUDE: f64 = 1e12;
-/// Layout version of [`ToolFmu`]'s part of a serialized FMU state (2: two previous samples and
-/// the means over the last step).
+/// Layout version of [`ToolFmu`]'s part of a serialized FMU state (2: the previous sample without
+/// impulse flags, and the means over the last step).
 const STATE_VERSION: u32 = 2;
 
 /// The ASST FMU model: parameters, the input samples and derivatives set by the master, and the
@@ -86,10 +86,10 @@ struct Sample {
     value: [f64; 2],
 }
 
-/// The rounding floor of a difference of values of size `scale` over a time `dt`: a smaller
-/// difference quotient is rounding in the samples, not motion (4 ulps of the values).
-fn rounding_floor(scale: f64, dt: f64) -> f64 {
-    4.0 * f64::EPSILON * scale / dt
+/// The rounding floor of a difference of values of size `scale`: a smaller difference is rounding
+/// in them, not motion (4 ulps).
+fn rounding_floor(scale: f64) -> f64 {
+    4.0 * f64::EPSILON * scale
 }
 
 /// One model event as a log line (category logEvents).
@@ -134,17 +134,14 @@ impl ToolFmu {
             // mismatch within the rounding of what it was computed from is none.
             (Some(w_own), Some(s1)) => {
                 let dt = t - s1.t;
-                let scale = if stated.is_some() {
-                    w.abs() * dt
+                // A stated velocity rounds as a velocity, an estimated one as its samples over dt.
+                let floor = if stated.is_some() {
+                    rounding_floor(w.abs())
                 } else {
-                    p.abs().max(s1.value[j].abs())
+                    rounding_floor(p.abs().max(s1.value[j].abs())) / dt
                 };
                 let mismatch = w - w_own;
-                let correction = if mismatch.abs() <= rounding_floor(scale, dt) {
-                    0.0
-                } else {
-                    mismatch / dt
-                };
+                let correction = if mismatch.abs() <= floor { 0.0 } else { mismatch / dt };
                 Signal::quadratic(p, w_own, a + correction)
             }
             _ => Signal::quadratic(p, w, a),
@@ -517,11 +514,9 @@ impl FmuModel for ToolFmu {
         }
         self.out = None;
         let tool = self.tool.as_mut().ok_or("no tool")?;
-        let start = tool.outputs();
+        let start = tool.bit_velocity();
         let loads = tool.inputs_now();
         tool.advance_to(t_end).map_err(|e| e.to_string())?;
-        // Should inputs or parameters ever overflow an output product (MAX_MAGNITUDE keeps them
-        // far from it), refuse the step here rather than fail on a later fmi2GetReal (issue 4).
         let o = tool.outputs();
         // The momentum the tool passed up over the step, stops included (Eqs 6 and 7 integrated):
         // int T_top = I_b [omega_b] + int T_b, int F_top = M_b [v_b] - M_b g h + int W_b.
@@ -529,8 +524,8 @@ impl FmuModel for ToolFmu {
         let p = tool.params();
         let mean = |s: &Signal| s.c[0] + h * (s.c[1] / 2.0 + h * s.c[2] / 6.0);
         let means = [
-            p.I_b * (o.omega_b - start.omega_b) / h + mean(&loads.T_b),
-            p.M_b * (o.v_b - start.v_b) / h - p.M_b * p.g + mean(&loads.W_b),
+            p.I_b * (o.omega_b - start[0]) / h + mean(&loads.T_b),
+            p.M_b * (o.v_b - start[1]) / h - p.M_b * p.g + mean(&loads.W_b),
         ];
         // Should inputs or parameters ever overflow an output product (MAX_MAGNITUDE keeps them
         // far from it), refuse the step here rather than fail on a later fmi2GetReal (issue 4).
@@ -561,11 +556,10 @@ impl FmuModel for ToolFmu {
             ));
         }
         self.means = Some(means);
-        let sample = Sample {
+        self.prev = Some(Sample {
             t,
             value: [self.u[PHI_T], self.u[U_T]],
-        };
-        self.prev = Some(sample);
+        });
         self.started = true;
         self.applied = false;
         self.stale = false;
