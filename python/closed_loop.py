@@ -16,7 +16,8 @@ with a fixed communication step, explicitly:
 6. advance the element: (m + J) dv = h (S - F_mean + J a), x += h v.
 
 `coupling="textbook"` instead takes the accelerations from T_top and F_top as read after the last
-step and advances the element with them: the coupling that diverges above a light element.
+step and advances the element with them by the trapezoidal rule (Heun): the coupling that diverges
+above a light element.
 
 Run `python python/closed_loop.py --help`; `python python/closed_loop.py table` prints the
 convergence table of docs/coupling.md.
@@ -135,7 +136,10 @@ def run(model: Model, drill: Drill, h: float, t_end: float, derivatives: bool | 
         fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         o = dict(zip(OUT, fmu.getReal(out_vrs)))
         if coupling == "textbook":
-            dw, dv = h * a[0], h * a[1]
+            # Heun: the mean of the accelerations at both ends (from the predicted state).
+            s_t1, s_a1 = drill.string_loads(t + h, [x[0] + h * x[1], x[1] + h * a[0], x[2] + h * x[3], x[3] + h * a[1]])
+            a1 = ((s_t1 - o["T_top"]) / drill.j, (s_a1 - o["F_top"]) / drill.m)
+            dw, dv = h * (a[0] + a1[0]) / 2, h * (a[1] + a1[1]) / 2
         else:
             r1 = h * (s_t - o["T_top_mean"] + J[0] * a[0] + J[1] * a[1])
             r2 = h * (s_a - o["F_top_mean"] + J[2] * a[0] + J[3] * a[1])

@@ -111,7 +111,10 @@ pub enum Pass {
 /// How the master uses what the FMU passes up.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Couple {
-    /// The textbook explicit coupling: the BHA's acceleration from T_top and F_top as read.
+    /// The textbook explicit coupling: the BHA's acceleration from T_top and F_top as read, and
+    /// its velocity advanced by the trapezoidal rule (Heun: the mean of the accelerations at both
+    /// ends of the step), so that the velocity it states next differs from the FMU's own
+    /// extrapolation by O(h^2), as any master's own scheme does.
     Textbook,
     /// The interface inertia added to the BHA's own for its acceleration, (m + J) a = S - F0
     /// (S the string's loads, F0 = T_top0, F_top0), and its velocity advanced with the momentum
@@ -260,7 +263,13 @@ pub fn run(
         tr.sum_s_a += h * s_a;
         // Semi-implicit Euler for the BHA element.
         let (dw, dv) = match couple {
-            Couple::Textbook => (h * a_phi, h * a_u),
+            Couple::Textbook => {
+                // Heun: the accelerations at the end, from the predicted state and the loads read.
+                let x_end = [x[0] + h * x[1], x[1] + h * a_phi, x[2] + h * x[3], x[3] + h * a_u];
+                let (s_t1, s_a1) = drill.string_loads(t + h, x_end);
+                let (a_phi1, a_u1) = ((s_t1 - o[5]) / drill.j, (s_a1 - o[6]) / drill.m);
+                (h * (a_phi + a_phi1) / 2.0, h * (a_u + a_u1) / 2.0)
+            }
             Couple::Momentum => (h * (s_t - o[13]) / drill.j, h * (s_a - o[14]) / drill.m),
             Couple::Inertia => {
                 // (m + J) dv = h (S - F_mean + J a), the 2 x 2 system of torsion and axial.
