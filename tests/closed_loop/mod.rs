@@ -131,16 +131,8 @@ pub enum Couple {
 /// A closed-loop run, sampled at every communication point.
 #[derive(Clone, Debug, Default)]
 pub struct Trace {
-    pub t: Vec<f64>,
+    /// The bit's angular velocity at each communication point.
     pub omega_b: Vec<f64>,
-    pub phi_b: Vec<f64>,
-    pub u_b: Vec<f64>,
-    pub d_phi: Vec<f64>,
-    pub t_b: Vec<f64>,
-    pub w_b: Vec<f64>,
-    /// The BHA element's angular and axial velocity.
-    pub w: Vec<f64>,
-    pub v: Vec<f64>,
     /// n_activations, n_turns, n_returns at the end.
     pub counts: [i32; 3],
     /// Sum over the steps of h T_top_mean and h F_top_mean, of h T_top (as read at the step's
@@ -211,15 +203,7 @@ pub fn run(
     for k in 0..n {
         let t = k as f64 * h;
         let (w_b, t_b) = drill.bit_rock(t, o[2], o[3], o[0]);
-        tr.t.push(t);
         tr.omega_b.push(o[0]);
-        tr.phi_b.push(o[1]);
-        tr.u_b.push(o[2]);
-        tr.d_phi.push(o[4]);
-        tr.t_b.push(t_b);
-        tr.w_b.push(w_b);
-        tr.w.push(x[1]);
-        tr.v.push(x[3]);
         let (s_t, s_a) = drill.string_loads(t, x);
         let st = host.set_real(&[vr("Phi_t"), vr("U_t"), vr("W_b"), vr("T_b")], &[x[0], x[2], w_b, t_b]);
         if st != OK {
