@@ -28,12 +28,7 @@ fn counts(host: &Host) -> Vec<i32> {
 }
 
 fn set_top_derivatives(host: &Host, order: i32, d: [f64; 2]) {
-    let top = [vr("Phi_t"), vr("U_t")];
-    let st = unsafe {
-        host.b
-            .fmi2SetRealInputDerivatives(host.c, top.as_ptr(), 2, [order; 2].as_ptr(), d.as_ptr())
-    };
-    assert_eq!(st, OK);
+    assert_eq!(host.set_top_derivatives(order, d), OK);
 }
 
 /// Phi_t = 2 t + 0.5 sin t: its value, rate and acceleration.

@@ -223,14 +223,9 @@ pub fn run(
             }
         };
         if pass != Pass::Values {
-            let top = [vr("Phi_t"), vr("U_t")];
             let orders = if pass == Pass::Derivatives { 2 } else { 1 };
             for (order, d) in [(1, [x[1], x[3]]), (2, [a_phi, a_u])].into_iter().take(orders) {
-                let st = unsafe {
-                    host.b
-                        .fmi2SetRealInputDerivatives(host.c, top.as_ptr(), 2, [order; 2].as_ptr(), d.as_ptr())
-                };
-                assert_eq!(st, OK);
+                assert_eq!(host.set_top_derivatives(order, d), OK);
             }
         }
         if host.do_step(t, h) != OK {

@@ -223,6 +223,15 @@ impl<'a> Host<'a> {
         }
     }
 
+    /// The `order`-th derivatives of the top's motion alone (Phi_t, U_t).
+    pub fn set_top_derivatives(&self, order: i32, d: [f64; 2]) -> u32 {
+        let vrs = [vr("Phi_t"), vr("U_t")];
+        unsafe {
+            self.b
+                .fmi2SetRealInputDerivatives(self.c, vrs.as_ptr(), 2, [order; 2].as_ptr(), d.as_ptr())
+        }
+    }
+
     pub fn output_derivatives(&self, vrs: &[u32]) -> (u32, Vec<f64>) {
         let mut v = vec![f64::NAN; vrs.len()];
         let orders = vec![1; vrs.len()];
