@@ -494,13 +494,21 @@ impl Interp {
                     let (h, meta) = self.some_state(k, inp);
                     let rc = self.checked(k, "fmi2SetFMUstate", |c| fmi2SetFMUstate(c, h as *mut c_void));
                     if rc == OK {
-                        let s = &mut self.slots[k];
                         match meta {
                             Some((l, t)) => {
-                                s.life = Some(l);
-                                s.t = t;
+                                self.slots[k].life = Some(l);
+                                self.slots[k].t = t;
                             }
-                            None => s.life = None,
+                            None => {
+                                // Restored from mutated bytes: the shadow knows neither the state
+                                // nor the time. Ask the FMU for the time, as the deserializer
+                                // target does; where it cannot tell (before initialization), the
+                                // time stays unknown (NaN) until a setup, a reset or a step.
+                                self.slots[k].life = None;
+                                let mut now = f64::NAN;
+                                let rc = self.checked(k, "fmi2GetRealStatus", |c| fmi2GetRealStatus(c, 2, &mut now));
+                                self.slots[k].t = if rc == OK { now } else { f64::NAN };
+                            }
                         }
                     }
                 }
@@ -692,7 +700,12 @@ impl Interp {
             // SAFETY: a live instance.
             let rc2 = self.checked(k, "fmi2GetRealStatus", |c| unsafe { fmi2GetRealStatus(c, 2, &mut now) });
             assert_eq!(rc2, OK);
-            assert!(now.is_finite() && now > t0, "time after a step: {t0} -> {now}");
+            // The step was accepted, so t was the FMU's time within its tolerance, and the time
+            // moved on from it (and from the shadow's time, where the shadow knows it).
+            assert!(
+                now.is_finite() && now > t - 1e-9 * t.abs().max(1.0) && (t0.is_nan() || now > t0),
+                "time after a step from t = {t} (shadow {t0}): {now}"
+            );
             self.slots[k].t = now;
             // every output is read after every successful step: never a NaN
             for vr in self.real_outputs.clone() {
