@@ -34,7 +34,7 @@ type Logger6 = unsafe extern "C" fn(*mut c_void, *const c_char, Status, *const c
 type LoggerV = unsafe extern "C" fn(*mut c_void, *const c_char, Status, *const c_char, *const c_char, ...);
 
 fn vr(name: &str) -> c_uint {
-    asst::tool_fmu::VARIABLES.iter().find(|v| v.name == name).unwrap().vr
+    asst::VARIABLES.iter().find(|v| v.name == name).unwrap().vr
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -102,9 +102,9 @@ fn main() {
         step_finished: std::ptr::null(),
         env: std::ptr::null_mut(),
     };
-    let guid = CString::new(asst::tool_fmu::GUID).unwrap();
-    let sc = asst::model::scenario("figure7").unwrap();
-    let loading = asst::model::HarmonicLoading::paper();
+    let guid = CString::new(asst::GUID).unwrap();
+    let sc = asst_model::scenario("figure7").unwrap();
+    let loading = asst_model::HarmonicLoading::paper();
     let inputs = ["Phi_t", "U_t", "W_b", "T_b"].map(vr);
     let reals = [
         "Phi_b", "U_b", "omega_b", "v_b", "dPhi", "dU", "T_e", "T_i", "T_top", "F_top",
@@ -114,7 +114,7 @@ fn main() {
     let dt = 1e-3;
     let n = (sc.t_end / dt).round() as usize;
     let sample = |t: f64| {
-        use asst::model::Loading;
+        use asst_model::Loading;
         let i = loading.inputs_at(t);
         [
             i.Phi_t.eval(0.0)[0],
@@ -187,7 +187,7 @@ fn main() {
     // The model library alone, driven like the FMU drives it (velocity estimated from samples).
     let mut model_only = Vec::new();
     for _ in 0..4 {
-        use asst::model::{Inputs, Signal, Tool};
+        use asst_model::{Inputs, Signal, Tool};
         let q = |s: [f64; 4], v: f64| Inputs {
             Phi_t: Signal::quadratic(s[0], v, 0.0),
             U_t: Signal::quadratic(s[1], 0.0, 0.0),

@@ -15,7 +15,7 @@
 
 use std::hint::black_box;
 
-use asst::model::{EventKind, HarmonicLoading, Loading, Params, Tool, scenario};
+use asst_model::{EventKind, HarmonicLoading, Loading, Params, Tool, scenario};
 
 /// Output (communication) step of the benchmark [s].
 const DT_OUT: f64 = 1e-3;
@@ -473,7 +473,7 @@ fn n_out(t_end: f64) -> usize {
 
 /// CPU time of the whole scenario through the model API, median of many repetitions.
 fn section_tool(b: &Bench) {
-    println!("== Exact solver (asst::model::Tool), 5 s, output every 1 ms ==");
+    println!("== Exact solver (asst_model::Tool), 5 s, output every 1 ms ==");
     println!("   loop: advance_to(i*dt); set_inputs(loading.inputs_at(t), false); outputs()");
     println!(
         "{:<10} {:>6} {:>12} {:>12} {:>12} {:>7}   target",
@@ -668,7 +668,7 @@ fn section_table(b: &Bench) {
                 against.events.len()
             );
         };
-        row("exact (asst::model::Tool)", "1e-3*", tm, &exact, &reference);
+        row("exact (asst_model::Tool)", "1e-3*", tm, &exact, &reference);
         let steps: &[f64] = if b.full { &[1e-3, 1e-4, 1e-5] } else { &[1e-3] };
         for locate in [Locate::StepEnd, Locate::Linear, Locate::Root] {
             for &h in steps {

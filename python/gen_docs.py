@@ -70,7 +70,7 @@ def figure7_png() -> bytes:
     from asst_plot import plot_run
 
     # The model library's command line, built from these sources (debug: same IEEE results).
-    subprocess.run(["cargo", "build", "--locked", "--quiet", "--bin", "asst"], check=True, cwd=ROOT, timeout=1800)
+    subprocess.run(["cargo", "build", "--locked", "--quiet", "-p", "asst-cli", "--bin", "asst"], check=True, cwd=ROOT, timeout=1800)
     cmd = [str(ROOT / "target" / "debug" / "asst")]
     with tempfile.TemporaryDirectory() as tmp:
         subprocess.run(cmd + ["run", "figure7", "--out", tmp], check=True, cwd=ROOT, timeout=600)

@@ -10,7 +10,8 @@ target=x86_64-unknown-linux-gnu.2.17
 cargo zigbuild --release --locked --target "$target" --lib
 so=target/x86_64-unknown-linux-gnu/release/libasst.so
 # The command-line tools (asst for the Figure 7 plot, package-fmu) run on the host, debug build.
-cargo build --locked --quiet --bin asst --bin package-fmu
+cargo build --locked --quiet -p asst-cli --bin asst
+cargo build --locked --quiet -p asst --bin package-fmu
 python python/gen_docs.py
 target/debug/package-fmu --binary "$so"
 echo "built fmu/ASST.fmu from $so"

@@ -1,9 +1,9 @@
 //! The FMI layer through its C symbols, called in-process: lifecycle rules of the FMI 2.0 state
 //! table, bad arguments, logging, output derivatives and the FMU-state byte layout.
 
-use asst::fmi2::ffi::*;
 use asst::fmi2_exports::*;
-use asst::tool_fmu::{GUID, VARIABLES};
+use asst::{GUID, VARIABLES};
+use fmi2::ffi::*;
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::sync::Mutex;
 
@@ -348,7 +348,7 @@ fn output_derivatives_of_the_loads_passed_up_are_their_rates() {
     let center: Vec<f64> = names.iter().map(|n| i.get(n).1).collect();
     assert_eq!(unsafe { fmi2DoStep(i.c, t + h, eps, 1) }, fmi2Status::fmi2OK);
     let after: Vec<f64> = names.iter().map(|n| i.get(n).1).collect();
-    let p = asst::model::Params::table2();
+    let p = asst_model::Params::table2();
     let omega_n = p.validate().unwrap().omega_n;
     for k in 0..2 {
         let fd = (after[k] - before[k]) / (2.0 * eps);
@@ -472,7 +472,7 @@ fn restored_states_with_an_inconsistent_clock_are_refused() {
         let mut b = bytes.clone();
         b[at..at + 8].copy_from_slice(&v.to_le_bytes());
         let end = b.len() - 8;
-        let sum = asst::fmi2::xml::fnv1a64(&b[..end], 0);
+        let sum = fmi2::xml::fnv1a64(&b[..end], 0);
         b[end..].copy_from_slice(&sum.to_le_bytes());
         b
     };
@@ -501,7 +501,7 @@ fn restored_states_with_an_inconsistent_clock_are_refused() {
     let mut b = with(46, 4e-3);
     b[54..62].copy_from_slice(&1e-3f64.to_le_bytes());
     let end = b.len() - 8;
-    let sum = asst::fmi2::xml::fnv1a64(&b[..end], 0);
+    let sum = fmi2::xml::fnv1a64(&b[..end], 0);
     b[end..].copy_from_slice(&sum.to_le_bytes());
     let (st, lines) = try_bytes(&b);
     assert_eq!(st, fmi2Status::fmi2Error);
@@ -529,8 +529,8 @@ fn unknown_log_categories_are_refused() {
 #[derive(Clone)]
 struct Panicky;
 
-static NO_VARIABLES: [asst::fmi2::Variable; 0] = [];
-static PANICKY_INFO: asst::fmi2::ModelInfo = asst::fmi2::ModelInfo {
+static NO_VARIABLES: [fmi2::Variable; 0] = [];
+static PANICKY_INFO: fmi2::ModelInfo = fmi2::ModelInfo {
     model_name: "Panicky",
     model_identifier: "Panicky",
     description: "",
@@ -545,47 +545,47 @@ static PANICKY_INFO: asst::fmi2::ModelInfo = asst::fmi2::ModelInfo {
     variables: &NO_VARIABLES,
 };
 
-impl asst::fmi2::FmuModel for Panicky {
-    const INFO: &'static asst::fmi2::ModelInfo = &PANICKY_INFO;
+impl fmi2::FmuModel for Panicky {
+    const INFO: &'static fmi2::ModelInfo = &PANICKY_INFO;
     const GUID: &'static str = "{panicky}";
     fn new() -> Self {
         Panicky
     }
     fn setup(&mut self, _t0: f64) {}
-    fn set_real(&mut self, _: &asst::fmi2::Variable, _: f64) -> Result<(), String> {
+    fn set_real(&mut self, _: &fmi2::Variable, _: f64) -> Result<(), String> {
         Ok(())
     }
-    fn set_integer(&mut self, _: &asst::fmi2::Variable, _: i32) -> Result<(), String> {
+    fn set_integer(&mut self, _: &fmi2::Variable, _: i32) -> Result<(), String> {
         Ok(())
     }
-    fn set_input_derivative(&mut self, _: &asst::fmi2::Variable, _: i32, _: f64) -> Result<(), String> {
+    fn set_input_derivative(&mut self, _: &fmi2::Variable, _: i32, _: f64) -> Result<(), String> {
         Ok(())
     }
     fn exit_initialization(&mut self) -> Result<(), String> {
         Ok(())
     }
-    fn get_real(&mut self, _: &asst::fmi2::Variable) -> Result<f64, String> {
+    fn get_real(&mut self, _: &fmi2::Variable) -> Result<f64, String> {
         Ok(0.0)
     }
-    fn get_integer(&mut self, _: &asst::fmi2::Variable) -> Result<i32, String> {
+    fn get_integer(&mut self, _: &fmi2::Variable) -> Result<i32, String> {
         Ok(0)
     }
-    fn output_derivative(&mut self, _: &asst::fmi2::Variable, _: i32) -> Result<f64, String> {
+    fn output_derivative(&mut self, _: &fmi2::Variable, _: i32) -> Result<f64, String> {
         Ok(0.0)
     }
     fn do_step(&mut self, _t: f64, _t_end: f64) -> Result<(), String> {
         panic!("deliberate panic inside a step")
     }
     fn drain_events(&mut self, _: &mut dyn FnMut(&dyn std::fmt::Display)) {}
-    fn write_state(&self, _: &mut asst::fmi2::StateWriter) {}
-    fn read_state(_: &mut asst::fmi2::StateReader<'_>) -> Result<Self, String> {
+    fn write_state(&self, _: &mut fmi2::StateWriter) {}
+    fn read_state(_: &mut fmi2::StateReader<'_>) -> Result<Self, String> {
         Ok(Panicky)
     }
 }
 
 #[test]
 fn a_panic_inside_the_model_is_fmi2_fatal_and_never_unwinds_into_the_host() {
-    use asst::fmi2::exports as x;
+    use fmi2::exports as x;
     let log = Log::default();
     let cb = callbacks(&log);
     unsafe {
@@ -648,8 +648,8 @@ fn outputs_now(i: &Inst, outs: &[(&'static str, bool)]) -> Vec<f64> {
 fn output_dependencies_are_the_true_direct_feedthrough() {
     let outs: Vec<(&'static str, bool)> = VARIABLES
         .iter()
-        .filter(|v| v.causality == asst::fmi2::variables::Causality::Output)
-        .map(|v| (v.name, v.ty == asst::fmi2::variables::VarType::Integer))
+        .filter(|v| v.causality == fmi2::variables::Causality::Output)
+        .map(|v| (v.name, v.ty == fmi2::variables::VarType::Integer))
         .collect();
     let inputs = ["Phi_t", "U_t", "W_b", "T_b"];
     let delta = [1e-3, 1e-4, 2e4, 2e3];
@@ -660,12 +660,12 @@ fn output_dependencies_are_the_true_direct_feedthrough() {
     }
     i.set("omega_t_start", std::f64::consts::PI);
     unsafe { fmi2ExitInitializationMode(i.c) };
-    let loading = asst::model::HarmonicLoading::paper();
+    let loading = asst_model::HarmonicLoading::paper();
     let mut seen = vec![[false; 4]; outs.len()];
     let dt = 1e-3;
     for k in 0..5000 {
         let t = k as f64 * dt;
-        use asst::model::Loading;
+        use asst_model::Loading;
         let inp = loading.inputs_at(t);
         let v = [
             inp.Phi_t.eval(0.0)[0],
@@ -716,9 +716,9 @@ fn output_dependencies_are_the_true_direct_feedthrough() {
 /// (a threshold T_e > T_a, not crossed by 1 %) change only with a known they list.
 #[test]
 fn initial_dependencies_are_exact() {
-    use asst::fmi2::variables::VarType;
-    let unknowns: Vec<&asst::fmi2::Variable> = VARIABLES.iter().filter(|v| v.is_initial_unknown()).collect();
-    let knowns: Vec<&asst::fmi2::Variable> = VARIABLES.iter().filter(|v| v.is_initial_known()).collect();
+    use fmi2::variables::VarType;
+    let unknowns: Vec<&fmi2::Variable> = VARIABLES.iter().filter(|v| v.is_initial_unknown()).collect();
+    let knowns: Vec<&fmi2::Variable> = VARIABLES.iter().filter(|v| v.is_initial_known()).collect();
     let i = fresh();
     unsafe {
         fmi2SetupExperiment(i.c, 0, 0.0, 0.0, 0, 0.0);

@@ -10,7 +10,7 @@ mod closed_loop;
 mod common;
 mod fmu_host;
 
-use asst::model::{EventKind, Harmonic, HarmonicLoading, Inputs, Loading, Params, Signal};
+use asst_model::{EventKind, Harmonic, HarmonicLoading, Inputs, Loading, Params, Signal};
 use closed_loop::{Couple, Drill, Pass, run};
 use fmu_host::{Fmu, Host, OK, load, vr};
 

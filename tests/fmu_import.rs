@@ -3,7 +3,7 @@
 
 mod fmu_host;
 
-use asst::model::{Inputs, Loading, Signal, Tool, scenario};
+use asst_model::{Inputs, Loading, Signal, Tool, scenario};
 use fmu_host::*;
 
 const DT: f64 = 1e-3;
@@ -30,8 +30,8 @@ fn samples(i: &Inputs) -> [[f64; 4]; 3] {
     [0, 1, 2].map(|k| [e[0][k], e[1][k], e[2][k], e[3][k]])
 }
 
-fn param_list(p: &asst::model::Params) -> Vec<(&'static str, f64)> {
-    asst::model::Params::NAMES
+fn param_list(p: &asst_model::Params) -> Vec<(&'static str, f64)> {
+    asst_model::Params::NAMES
         .iter()
         .map(|&n| (n, p.get(n).unwrap()))
         .collect()

@@ -5,7 +5,7 @@
 
 mod common;
 
-use asst::model::*;
+use asst_model::*;
 use common::{constant_inputs, paper_params, table2_by_hand};
 
 #[test]

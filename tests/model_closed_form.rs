@@ -12,7 +12,7 @@
 
 mod common;
 
-use asst::model::*;
+use asst_model::*;
 use common::{Hand, bisect, constant_inputs, hand, table2_by_hand};
 use std::f64::consts::PI;
 

@@ -1,8 +1,8 @@
 //! The committed modelDescription/modelDescription.xml is the one build.rs generates from the
 //! variable table. Regenerate it with `UPDATE_MODEL_DESCRIPTION=1 cargo test --test model_description`.
 
-use asst::fmi2::variables::{Causality, check_table};
-use asst::tool_fmu::{GUID, VARIABLES};
+use asst::{GUID, VARIABLES};
+use fmi2::variables::{Causality, check_table};
 
 const COMMITTED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml");
 
@@ -69,8 +69,8 @@ fn table_keeps_the_fmi_rules_and_the_agreed_names() {
     );
     assert_eq!(names(Causality::CalculatedParameter), ["alpha", "r_i", "M_eq", "T_a"]);
     // The parameters start at Table 2 of the paper.
-    let p = asst::model::Params::table2();
-    for name in asst::model::Params::NAMES {
+    let p = asst_model::Params::table2();
+    for name in asst_model::Params::NAMES {
         let v = VARIABLES.iter().find(|v| v.name == name).unwrap();
         assert_eq!(v.start, p.get(name), "{name}");
     }
@@ -80,11 +80,11 @@ fn table_keeps_the_fmi_rules_and_the_agreed_names() {
 fn guid_is_in_the_xml_and_follows_the_table() {
     assert!(asst::MODEL_DESCRIPTION.contains(&format!("guid=\"{GUID}\"")));
     // The GUID is a hash of the description: changing one description changes it.
-    let mut info = asst::tool_fmu::MODEL_INFO;
+    let mut info = asst::MODEL_INFO;
     let mut vars = VARIABLES;
     vars[0].description = "changed";
     let leaked: &'static [_] = Box::leak(Box::new(vars));
     info.variables = leaked;
-    assert_ne!(asst::fmi2::xml::guid(&info), GUID);
-    assert_eq!(asst::fmi2::xml::guid(&asst::tool_fmu::MODEL_INFO), GUID);
+    assert_ne!(fmi2::xml::guid(&info), GUID);
+    assert_eq!(fmi2::xml::guid(&asst::MODEL_INFO), GUID);
 }

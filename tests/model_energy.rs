@@ -23,7 +23,7 @@
 
 mod common;
 
-use asst::model::*;
+use asst_model::*;
 use common::{Hand, gauss_legendre, hand, integrate, paper_params, tool_at};
 
 const T_END: f64 = 5.0;

@@ -10,7 +10,7 @@
 
 mod common;
 
-use asst::model::*;
+use asst_model::*;
 use common::tool_at;
 
 const DELTA: f64 = 1e-12;

@@ -4,7 +4,7 @@
 //! z(t + h) = exp(A h) z(t), computed here with nalgebra's Pade matrix exponential -- a method that
 //! shares nothing with the solver's closed form, Taylor start or root search.
 
-use asst::model::{EventKind, HarmonicLoading, Loading, Params, Tool, scenario};
+use asst_model::{EventKind, HarmonicLoading, Loading, Params, Tool, scenario};
 use nalgebra::{SMatrix, SVector};
 
 type M5 = SMatrix<f64, 5, 5>;

@@ -4,7 +4,7 @@
 
 mod common;
 
-use asst::model::*;
+use asst_model::*;
 use common::{bisect, hand, table2_by_hand};
 use std::f64::consts::PI;
 

@@ -3,7 +3,7 @@
 
 mod common;
 
-use asst::model::*;
+use asst_model::*;
 use common::{PAPER_SCENARIOS, Run, hand, paper_params, run_stepped};
 use std::f64::consts::PI;
 

@@ -3,7 +3,7 @@
 
 mod common;
 
-use asst::model::*;
+use asst_model::*;
 use common::{hand, table2_by_hand};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
@@ -207,7 +207,7 @@ fn extreme_magnitudes_never_give_nan() {
 /// solver brackets events on cells of 1/16 of the free period): such a set is refused by name.
 #[test]
 fn a_natural_frequency_beyond_the_bound_is_refused() {
-    let mut p = asst::model::Params::table2();
+    let mut p = asst_model::Params::table2();
     p.M_b = 1e-6;
     p.I_b = 1e-6;
     p.K_b = 1e12;
@@ -216,9 +216,9 @@ fn a_natural_frequency_beyond_the_bound_is_refused() {
     assert_eq!(e.value, 1e12);
     assert!(e.to_string().contains("natural frequency"), "{e}");
     // Figure 9's stiff spring stays far inside the bound.
-    let mut p = asst::model::Params::table2();
+    let mut p = asst_model::Params::table2();
     p.K_b = 9.5e6;
-    assert!(p.validate().unwrap().omega_n < asst::model::MAX_OMEGA_N);
+    assert!(p.validate().unwrap().omega_n < asst_model::MAX_OMEGA_N);
 }
 
 /// A finite but absurd value whose derived constant overflows is refused under its own name, not
@@ -226,7 +226,7 @@ fn a_natural_frequency_beyond_the_bound_is_refused() {
 #[test]
 fn an_overflowing_derived_constant_names_its_cause() {
     for (name, value) in [("M_b", 1e308), ("r_s", 1e200), ("K_b", 1e308)] {
-        let mut p = asst::model::Params::table2();
+        let mut p = asst_model::Params::table2();
         p.set(name, value).unwrap();
         let e = p
             .validate()

@@ -4,7 +4,7 @@
 
 mod common;
 
-use asst::model::*;
+use asst_model::*;
 use common::reference::{Kind, RefLoading, Reference};
 use common::{hand, paper_params, run_stepped};
 use std::f64::consts::PI;

@@ -3,7 +3,7 @@
 
 mod common;
 
-use asst::model::*;
+use asst_model::*;
 use common::{paper_params, run_stepped};
 
 fn all_finite(o: &Outputs) -> bool {

@@ -5,7 +5,7 @@
 
 mod common;
 
-use asst::model::*;
+use asst_model::*;
 use common::{Run, run_stepped, tool_at};
 
 const T_END: f64 = 5.0;

@@ -11,9 +11,7 @@
 //! cdylib for `cargo run --bin`). The binary must be built from the same sources: it has to
 //! contain the GUID of the XML.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
-use zip::write::SimpleFileOptions;
 
 const USAGE: &str = "usage: package-fmu [--binary PATH] [--out PATH] [--doc DIR]
   --binary PATH  the cdylib to ship as binaries/linux64/ASST.so (default: build
@@ -53,44 +51,6 @@ fn parse() -> Result<Args, String> {
     Ok(args)
 }
 
-fn minimal_index() -> String {
-    let mut rows = String::new();
-    for v in asst::tool_fmu::VARIABLES.iter() {
-        rows.push_str(&format!(
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            v.name,
-            v.causality.xml(),
-            v.unit,
-            v.description.replace('&', "&amp;").replace('<', "&lt;")
-        ));
-    }
-    format!(
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>ASST FMU</title></head><body>\n\
-         <h1>ASST: Anti Stick-Slip Tool, FMI 2.0 Co-Simulation</h1>\n\
-         <p>State codes: 0 non-activated, 1 compression, 2 transient equilibrium, 3 expansion.</p>\n\
-         <table border=\"1\"><tr><th>name</th><th>causality</th><th>unit</th><th>description</th></tr>\n{rows}</table>\n\
-         </body></html>\n"
-    )
-}
-
-fn files_under(dir: &Path, prefix: &str, out: &mut Vec<(String, PathBuf)>) -> std::io::Result<()> {
-    let mut entries: Vec<_> = std::fs::read_dir(dir)?.collect::<Result<_, _>>()?;
-    entries.sort_by_key(|e| e.file_name());
-    for e in entries {
-        let name = format!("{prefix}{}", e.file_name().to_string_lossy());
-        if e.file_type()?.is_dir() {
-            files_under(&e.path(), &format!("{name}/"), out)?;
-        } else {
-            out.push((name, e.path()));
-        }
-    }
-    Ok(())
-}
-
-fn contains(haystack: &[u8], needle: &[u8]) -> bool {
-    haystack.windows(needle.len()).any(|w| w == needle)
-}
-
 /// `cargo build --release --lib` in this crate, so that the default binary is current.
 fn build_release() -> Result<(), String> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
@@ -112,44 +72,15 @@ fn run(args: &Args) -> Result<(), String> {
         build_release()?;
     }
     let so = std::fs::read(&args.binary).map_err(|e| format!("cannot read {}: {e}", args.binary.display()))?;
-    let guid = asst::tool_fmu::GUID;
-    if !contains(&so, guid.as_bytes()) {
-        return Err(format!(
-            "{} does not contain the GUID {guid} of this modelDescription.xml: built from other sources?",
-            args.binary.display()
-        ));
-    }
-    if let Some(parent) = args.out.parent() {
-        std::fs::create_dir_all(parent).map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
-    }
-    let file = std::fs::File::create(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let opts = SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .last_modified_time(zip::DateTime::default())
-        .unix_permissions(0o644);
-    let err = |e: zip::result::ZipError| e.to_string();
-    let io = |e: std::io::Error| e.to_string();
-    zip.start_file("modelDescription.xml", opts).map_err(err)?;
-    zip.write_all(asst::MODEL_DESCRIPTION.as_bytes()).map_err(io)?;
-    zip.start_file("binaries/linux64/ASST.so", opts.unix_permissions(0o755))
-        .map_err(err)?;
-    zip.write_all(&so).map_err(io)?;
-    let mut docs = Vec::new();
-    if let Some(dir) = &args.doc {
-        files_under(dir, "documentation/", &mut docs).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
-    }
-    if docs.iter().any(|(n, _)| n == "documentation/index.html") {
-        for (name, path) in &docs {
-            let bytes = std::fs::read(path).map_err(io)?;
-            zip.start_file(name.as_str(), opts).map_err(err)?;
-            zip.write_all(&bytes).map_err(io)?;
-        }
-    } else {
-        zip.start_file("documentation/index.html", opts).map_err(err)?;
-        zip.write_all(minimal_index().as_bytes()).map_err(io)?;
-    }
-    zip.finish().map_err(err)?;
+    let guid = asst::GUID;
+    let fmu = fmi2::package::Fmu {
+        info: &asst::MODEL_INFO,
+        model_description: asst::MODEL_DESCRIPTION,
+        guid,
+        binary: &so,
+        documentation: args.doc.as_deref(),
+    };
+    fmi2::package::write(&fmu, &args.out).map_err(|e| format!("{}: {e}", args.binary.display()))?;
     println!(
         "wrote {} (GUID {guid}, binary {})",
         args.out.display(),

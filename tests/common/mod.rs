@@ -1,12 +1,12 @@
 //! Shared helpers of the model's integration tests: the paper's data written out by hand, the
-//! constants of Sections 2-3 computed from their formulas (not from `asst::model::Derived`), and
+//! constants of Sections 2-3 computed from their formulas (not from `asst_model::Derived`), and
 //! drivers that run the tool through its public API the way an importer does.
 
 #![allow(dead_code, non_snake_case)]
 
 pub mod reference;
 
-use asst::model::*;
+use asst_model::*;
 use std::f64::consts::PI;
 
 /// Constants of Sections 2-3 computed here from the paper's formulas (Eqs 1, 4, 8, 9, 12, 13).

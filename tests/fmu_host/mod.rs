@@ -79,7 +79,7 @@ pub fn load() -> Fmu {
 
 /// The value reference of a variable of the table.
 pub fn vr(name: &str) -> u32 {
-    asst::tool_fmu::VARIABLES
+    asst::VARIABLES
         .iter()
         .find(|v| v.name == name)
         .unwrap_or_else(|| panic!("no variable {name}"))

@@ -22,7 +22,7 @@ def asst_cli() -> list[str]:
     """The `asst` command line of the model library: $ASST_BIN, else built from these sources."""
     if os.environ.get("ASST_BIN"):
         return [os.environ["ASST_BIN"]]
-    subprocess.run(["cargo", "build", "--locked", "--quiet", "--bin", "asst"], check=True, cwd=ROOT, timeout=1800)
+    subprocess.run(["cargo", "build", "--locked", "--quiet", "-p", "asst-cli", "--bin", "asst"], check=True, cwd=ROOT, timeout=1800)
     return [str(ROOT / "target" / "debug" / "asst")]
 
 

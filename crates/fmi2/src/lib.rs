@@ -12,6 +12,8 @@
 pub mod exports;
 pub mod ffi;
 pub mod instance;
+#[cfg(feature = "package")]
+pub mod package;
 pub mod variables;
 pub mod xml;
 

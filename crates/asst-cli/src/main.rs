@@ -9,17 +9,17 @@
 //! stderr and exit code 2, and the output directory is left untouched. Files are written under
 //! temporary names and renamed into place only when all of them are complete.
 
-#[path = "asst/plot.rs"]
 mod plot;
+mod run;
 
 use std::fs;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use asst::model::{Params, SCENARIOS};
-use asst::run::{self, LOADING_NAMES, RunResult, RunSpec};
+use asst_model::{Params, SCENARIOS};
 use clap::{Parser, Subcommand};
+use run::{LOADING_NAMES, RunResult, RunSpec};
 
 #[derive(Parser, Debug)]
 #[command(

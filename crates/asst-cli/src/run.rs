@@ -12,7 +12,7 @@
 use std::fmt::{self, Write as _};
 use std::io::{self, Write};
 
-use crate::model::{
+use asst_model::{
     Event, HarmonicLoading, Loading, Outputs, ParamError, Params, SCENARIOS, Scenario, SolveError, Tool, scenario,
 };
 

@@ -1218,8 +1218,8 @@ mod tests {
     #[test]
     fn taylor_start_and_closed_form_agree_where_they_meet() {
         let p = Params::table2();
-        let loading = crate::model::HarmonicLoading::paper();
-        use crate::model::Loading;
+        let loading = crate::HarmonicLoading::paper();
+        use crate::Loading;
         let mut tool = Tool::new(p, 0.0, loading.inputs_at(0.0)).unwrap();
         tool.advance_to(0.3).unwrap();
         let tau = tool.t - tool.t_in;

@@ -370,7 +370,7 @@ fn bad_arguments_give_one_line_and_no_files() {
 
 #[test]
 fn readme_figure_stays_small() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/figure7.png");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/figure7.png");
     let len = std::fs::metadata(&path)
         .map(|m| m.len())
         .expect("docs/figure7.png is committed");

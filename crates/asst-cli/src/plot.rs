@@ -10,8 +10,8 @@
 use std::ops::Range;
 use std::sync::OnceLock;
 
-use asst::model::{EventKind, Loading, Outputs, ToolState};
-use asst::run::RunResult;
+use crate::run::RunResult;
+use asst_model::{EventKind, Loading, Outputs, ToolState};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -352,7 +352,7 @@ fn draw(rgb: &mut [u8], result: &RunResult) -> Res<()> {
     let big = (FAMILY, 26).into_text_style(&head);
     let small = (FAMILY, 15).into_text_style(&head);
     let changed =
-        asst::model::scenario(s.name).is_none_or(|named| named.params != s.params || named.loading != s.loading);
+        asst_model::scenario(s.name).is_none_or(|named| named.params != s.params || named.loading != s.loading);
     let title = format!(
         "ASST, scenario {}: {}{}",
         s.name,

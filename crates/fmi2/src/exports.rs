@@ -490,15 +490,15 @@ pub unsafe fn get_string_status<M: FmuModel>(
 }
 
 /// Defines the 34 `fmi2*` C symbols of the FMI 2.0 common and Co-Simulation API for model `$m`
-/// (a type implementing [`FmuModel`](crate::fmi2::FmuModel)). Invoke once per cdylib.
+/// (a type implementing [`FmuModel`](crate::FmuModel)). Invoke once per cdylib.
 #[macro_export]
 macro_rules! export_fmi2 {
     ($m:ty) => {
         #[allow(non_snake_case)]
         pub mod fmi2_exports {
             use super::*;
-            use $crate::fmi2::exports as x;
-            use $crate::fmi2::ffi::*;
+            use $crate::exports as x;
+            use $crate::ffi::*;
             type M = $m;
 
             #[unsafe(no_mangle)]
