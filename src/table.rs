@@ -5,7 +5,7 @@
 //! Value references are unique over all types: inputs 0-3, Real outputs 10-27, parameters
 //! 100-110, calculated parameters 200-203, Integer outputs 300-303.
 
-use fmi2::variables::{Causality, Initial, ModelInfo, SimpleType, Unit, VarType, Variability, Variable};
+use fmi2::variables::{Capabilities, Causality, Initial, ModelInfo, SimpleType, Unit, VarType, Variability, Variable};
 
 /// Value references, by variable (the table below uses these; the FMU dispatches on them).
 pub mod vr {
@@ -768,6 +768,15 @@ pub const MODEL_INFO: ModelInfo = ModelInfo {
     default_start: 0.0,
     default_stop: 5.0,
     default_step: 1e-3,
+    // Inputs are quadratics over a step from derivatives of orders 1 and 2; T_top, F_top and the
+    // motion of the lower part give their first derivative.
+    capabilities: Capabilities {
+        variable_step: true,
+        max_input_derivative_order: 2,
+        max_output_derivative_order: 1,
+        get_and_set_state: true,
+        serialize_state: true,
+    },
     units: &UNITS,
     types: &TYPES,
     variables: &VARIABLES,

@@ -540,6 +540,13 @@ static PANICKY_INFO: fmi2::ModelInfo = fmi2::ModelInfo {
     default_start: 0.0,
     default_stop: 1.0,
     default_step: 0.1,
+    capabilities: fmi2::variables::Capabilities {
+        variable_step: true,
+        max_input_derivative_order: 0,
+        max_output_derivative_order: 0,
+        get_and_set_state: false,
+        serialize_state: false,
+    },
     units: &[],
     types: &[],
     variables: &NO_VARIABLES,
@@ -585,26 +592,29 @@ impl fmi2::FmuModel for Panicky {
 
 #[test]
 fn a_panic_inside_the_model_is_fmi2_fatal_and_never_unwinds_into_the_host() {
-    use fmi2::exports as x;
+    // The export macro's functions run every call through `with`; a second model in this test
+    // binary cannot have C symbols of its own, so the test calls `with` as they do.
+    use fmi2::exports::with;
     let log = Log::default();
     let cb = callbacks(&log);
+    let inst = fmi2::Instance::<Panicky>::instantiate(Some("p"), fmi2CoSimulation, Some("{panicky}"), Some(&cb), false)
+        .expect("instantiate");
+    let c = Box::into_raw(inst) as fmi2Component;
     unsafe {
-        let c = x::instantiate::<Panicky>(
-            c"p".as_ptr(),
-            fmi2CoSimulation,
-            c"{panicky}".as_ptr(),
-            std::ptr::null(),
-            &cb,
-            0,
-            0,
+        let call =
+            |f: &str, body: fn(&mut fmi2::Instance<Panicky>) -> Result<(), fmi2Status>| with::<Panicky>(c, f, body);
+        assert_eq!(
+            call("fmi2EnterInitializationMode", |i| i.enter_initialization_mode()),
+            fmi2Status::fmi2OK
         );
-        assert!(!c.is_null());
-        assert_eq!(x::enter_initialization_mode::<Panicky>(c), fmi2Status::fmi2OK);
-        assert_eq!(x::exit_initialization_mode::<Panicky>(c), fmi2Status::fmi2OK);
-        assert_eq!(x::do_step::<Panicky>(c, 0.0, 0.1, 1), fmi2Status::fmi2Fatal);
+        assert_eq!(
+            call("fmi2ExitInitializationMode", |i| i.exit_initialization_mode()),
+            fmi2Status::fmi2OK
+        );
+        assert_eq!(call("fmi2DoStep", |i| i.do_step(0.0, 0.1)), fmi2Status::fmi2Fatal);
         // Fatal: nothing but fmi2FreeInstance.
-        assert_eq!(x::reset::<Panicky>(c), fmi2Status::fmi2Error);
-        x::free_instance::<Panicky>(c);
+        assert_eq!(call("fmi2Reset", |i| i.reset()), fmi2Status::fmi2Error);
+        drop(Box::from_raw(c as *mut fmi2::Instance<Panicky>));
     }
     let lines = log.0.lock().unwrap();
     assert_eq!(lines[0].0, fmi2Status::fmi2Fatal);

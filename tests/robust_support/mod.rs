@@ -629,7 +629,7 @@ pub fn snapshot(i: &Inst) -> *mut c_void {
 
 /// The debug-build-only panic trigger of the FMI layer: SetDebugLogging with this category panics
 /// inside the export (see src/fmi2, `TEST_PANIC_CATEGORY`). Only compiled into debug builds.
-pub const PANIC_CATEGORY: &str = "asst-test-panic";
+pub const PANIC_CATEGORY: &str = "fmi2-test-panic";
 
 pub fn trigger_panic(i: &Inst) -> Status {
     let cat = std::ffi::CString::new(PANIC_CATEGORY).unwrap();

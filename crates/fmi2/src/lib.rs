@@ -2,22 +2,31 @@
 //!
 //! * [`ffi`]: the C types of the standard's headers, written by hand, and the logger call.
 //! * [`exports`]: the 34 `extern "C"` functions as thin shims ([`export_fmi2!`](crate::export_fmi2)).
-//! * [`instance`]: the lifecycle state machine, time bookkeeping, logging and FMU-state snapshots.
+//! * [`instance`]: one instance: variable access, the step, the status functions, the checks every
+//!   call makes; [`lifecycle`]: the state machine and which call is legal where; [`clock`]: the
+//!   time; [`logging`]: categories and the importer's logger; [`fmu_state`]: FMU-state snapshots
+//!   and their byte format.
 //! * [`variables`]: the variable table type; [`xml`]: modelDescription.xml from it.
 //!
 //! Nothing here knows what the model is: a model provides its table and implements [`FmuModel`].
 
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
 
+pub mod clock;
 pub mod exports;
 pub mod ffi;
+pub mod fmu_state;
 pub mod instance;
+pub mod lifecycle;
+pub mod logging;
 #[cfg(feature = "package")]
 pub mod package;
 pub mod variables;
 pub mod xml;
 
-pub use instance::{Instance, LifeState, StateReader, StateWriter};
+pub use fmu_state::{StateReader, StateWriter};
+pub use instance::Instance;
+pub use lifecycle::LifeState;
 pub use variables::{ModelInfo, Variable};
 
 /// What the FMI layer needs from a model.

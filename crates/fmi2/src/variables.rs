@@ -148,6 +148,24 @@ pub struct SimpleType {
     pub max: Option<f64>,
 }
 
+/// The capabilities of a Co-Simulation FMU (the attributes of the CoSimulation element that the
+/// model decides; the layer's own are fixed: no asynchronous steps, no directional derivatives,
+/// no memory-management callbacks, any number of instances per process).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Capabilities {
+    /// canHandleVariableCommunicationStepSize.
+    pub variable_step: bool,
+    /// The highest order of input derivatives the model uses (fmi2SetRealInputDerivatives);
+    /// canInterpolateInputs when > 0.
+    pub max_input_derivative_order: u32,
+    /// maxOutputDerivativeOrder (fmi2GetRealOutputDerivatives).
+    pub max_output_derivative_order: u32,
+    /// canGetAndSetFMUstate.
+    pub get_and_set_state: bool,
+    /// canSerializeFMUstate.
+    pub serialize_state: bool,
+}
+
 /// Everything the XML says about a model besides its variables.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ModelInfo {
@@ -160,6 +178,8 @@ pub struct ModelInfo {
     pub default_start: f64,
     pub default_stop: f64,
     pub default_step: f64,
+    /// What the FMU can do, as the CoSimulation element states it.
+    pub capabilities: Capabilities,
     pub units: &'static [Unit],
     pub types: &'static [SimpleType],
     pub variables: &'static [Variable],

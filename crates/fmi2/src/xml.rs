@@ -74,6 +74,7 @@ pub fn guid(info: &ModelInfo) -> String {
 
 /// The complete modelDescription.xml.
 pub fn model_description(info: &ModelInfo, guid: &str) -> String {
+    let caps = &info.capabilities;
     let mut x = String::new();
     let w = &mut x;
     let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
@@ -89,8 +90,13 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
     );
     let _ = writeln!(
         w,
-        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
-        esc(info.model_identifier)
+        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="{}" canInterpolateInputs="{}" maxOutputDerivativeOrder="{}" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="{}" canSerializeFMUstate="{}" providesDirectionalDerivative="false"/>"#,
+        esc(info.model_identifier),
+        caps.variable_step,
+        caps.max_input_derivative_order > 0,
+        caps.max_output_derivative_order,
+        caps.get_and_set_state,
+        caps.serialize_state,
     );
     let _ = writeln!(w, "  <UnitDefinitions>");
     for u in info.units {

@@ -1,0 +1,88 @@
+//! The lifecycle of an instance: the states of the FMI 2.0 Co-Simulation state machine and, from
+//! the standard's state table (section 4.2.4), the states in which each function may be called.
+
+/// The states of the FMI 2.0 Co-Simulation state machine (section 4.2.4 of the standard).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum LifeState {
+    Instantiated = 0,
+    InitializationMode = 1,
+    StepComplete = 2,
+    /// Only with asynchronous steps, which this layer never runs.
+    StepInProgress = 3,
+    /// Only after fmi2Discard from fmi2DoStep, which this layer never returns.
+    StepFailed = 4,
+    /// Only after fmi2CancelStep, which is never legal here (no step is ever in progress).
+    StepCanceled = 5,
+    Terminated = 6,
+    Error = 7,
+    Fatal = 8,
+}
+
+impl LifeState {
+    pub const fn bit(self) -> u16 {
+        1 << self as u16
+    }
+
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Instantiated => "instantiated",
+            Self::InitializationMode => "initializationMode",
+            Self::StepComplete => "stepComplete",
+            Self::StepInProgress => "stepInProgress",
+            Self::StepFailed => "stepFailed",
+            Self::StepCanceled => "stepCanceled",
+            Self::Terminated => "terminated",
+            Self::Error => "error",
+            Self::Fatal => "fatal",
+        }
+    }
+
+    pub(crate) fn from_u8(v: u8) -> Option<Self> {
+        Some(match v {
+            0 => Self::Instantiated,
+            1 => Self::InitializationMode,
+            2 => Self::StepComplete,
+            3 => Self::StepInProgress,
+            4 => Self::StepFailed,
+            5 => Self::StepCanceled,
+            6 => Self::Terminated,
+            7 => Self::Error,
+            8 => Self::Fatal,
+            _ => return None,
+        })
+    }
+}
+
+/// The states in which each function may be called, from the state table of the FMI 2.0
+/// standard (Co-Simulation, section 4.2.4). fmi2GetTypesPlatform, fmi2GetVersion and
+/// fmi2Instantiate take no instance.
+pub mod allowed {
+    use super::LifeState::*;
+
+    const I: u16 = Instantiated.bit();
+    const IM: u16 = InitializationMode.bit();
+    const SC: u16 = StepComplete.bit();
+    const SIP: u16 = StepInProgress.bit();
+    const SF: u16 = StepFailed.bit();
+    const SCA: u16 = StepCanceled.bit();
+    const T: u16 = Terminated.bit();
+    const E: u16 = Error.bit();
+
+    pub const SET_DEBUG_LOGGING: u16 = I | IM | SC | SIP | SF | SCA | T | E;
+    pub const FREE_INSTANCE: u16 = I | IM | SC | SF | SCA | T | E;
+    pub const SETUP_EXPERIMENT: u16 = I;
+    pub const ENTER_INITIALIZATION_MODE: u16 = I;
+    pub const EXIT_INITIALIZATION_MODE: u16 = IM;
+    pub const TERMINATE: u16 = SC | SF;
+    pub const RESET: u16 = I | IM | SC | SF | SCA | T | E;
+    pub const GET: u16 = IM | SC | SF | SCA | T | E;
+    pub const SET: u16 = I | IM | SC;
+    pub const FMU_STATE: u16 = I | IM | SC | SF | SCA | T | E;
+    pub const GET_DIRECTIONAL_DERIVATIVE: u16 = IM | SC | SF | SCA | T | E;
+    pub const SET_REAL_INPUT_DERIVATIVES: u16 = I | IM | SC;
+    pub const GET_REAL_OUTPUT_DERIVATIVES: u16 = SC | SF | SCA | T | E;
+    pub const DO_STEP: u16 = SC;
+    pub const CANCEL_STEP: u16 = SIP;
+    pub const GET_STATUS: u16 = SC | SIP | SF | T;
+}
