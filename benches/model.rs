@@ -15,7 +15,7 @@
 
 use std::hint::black_box;
 
-use asst_model::{EventKind, HarmonicLoading, Loading, Params, Tool, scenario};
+use asst_model::{EventKind, HarmonicLoading, Loading, Params, Tool, drive, scenario};
 
 /// Output (communication) step of the benchmark [s].
 const DT_OUT: f64 = 1e-3;
@@ -147,13 +147,11 @@ fn phi_b_error(a: &[f64], b: &[f64]) -> f64 {
 fn run_tool(params: Params, loading: &HarmonicLoading, n: usize, dt: f64, trace: &mut Trace) {
     trace.clear();
     let mut tool = Tool::new(params, 0.0, loading.inputs_at(0.0)).expect("valid parameters");
-    for i in 1..=n {
-        let t = i as f64 * dt;
-        tool.advance_to(t).expect("advance");
-        tool.set_inputs(loading.inputs_at(t), false).expect("finite inputs");
+    drive(&mut tool, loading, dt, n as u64, |tool| {
         let o = black_box(tool.outputs());
         trace.phi_b.push(o.Phi_b);
-    }
+    })
+    .expect("advance");
     trace
         .events
         .extend(tool.events().iter().map(|e| (e.t, Class::of(e.kind))));
@@ -518,12 +516,10 @@ fn section_parts(b: &Bench) {
     let per = |t: Timing| t.median / n as f64 * 1e9;
     let full = time_runs(reps, || {
         let mut tool = Tool::new(s.params, 0.0, loading.inputs_at(0.0)).unwrap();
-        for i in 1..=n {
-            let t = i as f64 * DT_OUT;
-            tool.advance_to(t).unwrap();
-            tool.set_inputs(loading.inputs_at(t), false).unwrap();
+        drive(&mut tool, &loading, DT_OUT, n as u64, |tool| {
             black_box(tool.outputs());
-        }
+        })
+        .unwrap();
     });
     let adv_out = time_runs(reps, || {
         let mut tool = Tool::new(s.params, 0.0, loading.inputs_at(0.0)).unwrap();

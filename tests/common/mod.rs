@@ -119,12 +119,7 @@ pub fn run_stepped(params: Params, loading: &impl Loading, t_end: f64, dt: f64) 
     let n = (t_end / dt).round() as usize;
     let mut samples = Vec::with_capacity(n + 1);
     samples.push(tool.outputs());
-    for i in 1..=n {
-        let t = i as f64 * dt;
-        tool.advance_to(t).expect("advance");
-        tool.set_inputs(loading.inputs_at(t), false).expect("inputs");
-        samples.push(tool.outputs());
-    }
+    drive(&mut tool, loading, dt, n as u64, |tool| samples.push(tool.outputs())).expect("advance");
     Run {
         samples,
         events: tool.events().to_vec(),

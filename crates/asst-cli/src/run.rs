@@ -1,13 +1,8 @@
 //! Runs a named scenario of Section 4 with parameter and loading overrides, and writes its results.
 //!
-//! This is the library half of the `asst` command line: scenario + overrides -> rows + events,
-//! and the exact text formats of the CSV and the events JSON. Tests, benches and the FMU's tests
-//! reuse it; it knows nothing of plotting or of the command-line parser.
-//!
-//! The driving loop is the one of the model's documentation: output every `dt`, time kept as
-//! `i * dt` (never accumulated), `tool.advance_to(t)` and then `tool.set_inputs(loading.inputs_at(t))`
-//! without impulse. For the paper's loading (constant plus harmonic, exact at any anchor) the
-//! re-anchoring changes nothing but rounding.
+//! The half of the `asst` command line without plots or argument parsing: scenario + overrides ->
+//! rows + events, and the exact text formats of the CSV and the events JSON. The rows come from
+//! the model's one driving loop, [`asst_model::drive`].
 
 use std::fmt::{self, Write as _};
 use std::io::{self, Write};
@@ -229,13 +224,10 @@ pub fn drive(params: Params, loading: &dyn Loading, dt: f64, n: u64) -> Result<(
     let mut rows = Vec::with_capacity(n as usize + 1);
     let mut events: Vec<Event> = tool.drain_events().collect();
     rows.push(tool.outputs());
-    for i in 1..=n {
-        let t = i as f64 * dt;
-        tool.advance_to(t)?;
-        tool.set_inputs(loading.inputs_at(t), false)?;
+    asst_model::drive(&mut tool, loading, dt, n, |tool| {
         events.extend(tool.drain_events());
         rows.push(tool.outputs());
-    }
+    })?;
     Ok((rows, events))
 }
 

@@ -132,6 +132,16 @@ impl Forcing {
     }
 }
 
+/// The relative acceleration of Eq (14), dPhi'' = (F - c dPhi' - k dPhi) / M_eq with
+/// F = T_e - T_a, c = D_b alpha r_i and k = K_b alpha r_i: Eq (9) solved for the acceleration.
+/// Differentiated n times, Eq (9) keeps this form in the next derivatives, so the same function
+/// gives the jerk from (F', dPhi', dPhi'') and every term of the Taylor series of a stretch.
+#[allow(non_snake_case)]
+#[inline(always)]
+pub fn dPhi_ddot(d: &Derived, F: f64, dPhi: f64, dPhi_dot: f64) -> f64 {
+    (F - d.c * dPhi_dot - d.k * dPhi) / d.M_eq
+}
+
 /// Internal torque of Eq (12): T_i = T_a + D_b alpha r_i dPhi_dot + K_b alpha r_i dPhi.
 #[allow(non_snake_case)]
 #[inline]

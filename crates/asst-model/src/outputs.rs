@@ -1,0 +1,159 @@
+//! What the tool shows at one instant: [`Outputs`] (Eqs 1, 6, 7, 11-14), the loads it passes up
+//! split into their part without the top's accelerations and the interface inertia
+//! ([`interface_inertia`]).
+
+use crate::dynamics;
+use crate::inputs::Signal;
+use crate::params::{Derived, Params};
+use crate::state::ToolState;
+use crate::tool::{Tool, signal_at};
+
+/// Everything about the tool's motion that the outputs need at one instant.
+#[allow(non_snake_case)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Outputs {
+    pub t: f64,
+    pub Phi_t: f64,
+    pub U_t: f64,
+    pub W_b: f64,
+    pub T_b: f64,
+    /// Rotation of the lower part Phi_b = Phi_t - dPhi [rad].
+    pub Phi_b: f64,
+    /// Axial displacement of the lower part U_b = U_t - dU [m], positive downwards.
+    pub U_b: f64,
+    /// Angular velocity of the lower part [rad/s].
+    pub omega_b: f64,
+    /// Axial velocity of the lower part [m/s], positive downwards.
+    pub v_b: f64,
+    pub dPhi: f64,
+    pub dU: f64,
+    pub dPhi_dot: f64,
+    pub dU_dot: f64,
+    /// Relative acceleration dPhi'' of Eq (14) [rad/s^2].
+    pub dPhi_ddot: f64,
+    /// External torque of Eq (11) [N m].
+    pub T_e: f64,
+    /// Internal torque of Eq (12) [N m].
+    pub T_i: f64,
+    /// Activation torque of Eq (13) [N m].
+    pub T_a: f64,
+    /// Torque the top section passes to the lower part through the spline, I_b Phi_b'' + T_b
+    /// (Eq 7) [N m], positive in the sense of rotation. The lower part acts on the top with its
+    /// opposite.
+    pub T_top: f64,
+    /// Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6) [N],
+    /// positive downwards. The lower part acts on the top with its opposite.
+    pub F_top: f64,
+    /// The part of T_top that does not depend on the top's accelerations:
+    /// T_top = T_top0 + J_tt Phi_t'' + J_tu U_t'' in the state holding [N m].
+    pub T_top0: f64,
+    /// The part of F_top that does not depend on the top's accelerations:
+    /// F_top = F_top0 + J_ut Phi_t'' + J_uu U_t'' [N].
+    pub F_top0: f64,
+    /// The interface inertia: how T_top and F_top depend on the top's angular and axial
+    /// accelerations, [J_tt, J_tu, J_ut, J_uu] [kg m^2, kg m, kg m, kg] ([`interface_inertia`]).
+    pub J: [f64; 4],
+    /// dT_top/dt and dF_top/dt just after the current time, under the inputs in force [N m/s, N/s].
+    pub T_top_rate: f64,
+    pub F_top_rate: f64,
+    pub state: ToolState,
+}
+
+/// The interface inertia [J_tt, J_tu, J_ut, J_uu] of the tool seen from its top: the loads it
+/// passes up grow by J times the top's accelerations (Phi_t'', U_t'').
+///
+/// At rest (Eq 15) the lower part moves with the top: T_top = I_b Phi_t'' + T_b and
+/// F_top = M_b U_t'' - M_b g + W_b, so J = diag(I_b, M_b). Activated, Eq (14) gives
+/// dPhi'' = (r_i M_b U_t'' + I_b Phi_t'' + ...) / M_eq, and with Phi_b'' = Phi_t'' - dPhi'' and
+/// U_b'' = U_t'' - alpha dPhi'' in Eqs (7) and (6):
+///
+/// ```text
+/// J_tt = I_b (1 - I_b / M_eq) = I_b M_b alpha r_i / M_eq     J_tu = -I_b r_i M_b / M_eq
+/// J_ut = -M_b alpha I_b / M_eq                              J_uu = M_b (1 - alpha r_i M_b / M_eq) = M_b I_b / M_eq
+/// ```
+///
+/// J_tu and J_ut differ (by r_i / alpha) because the spline's friction makes the constraint
+/// non-ideal: the matrix is not symmetric.
+pub fn interface_inertia(p: &Params, d: &Derived, active: bool) -> [f64; 4] {
+    if !active {
+        return [p.I_b, 0.0, 0.0, p.M_b];
+    }
+    let (i_b, m_b) = (p.I_b, p.M_b);
+    [
+        i_b * (m_b * d.alpha * d.r_i) / d.M_eq,
+        -i_b * d.r_i * m_b / d.M_eq,
+        -m_b * d.alpha * i_b / d.M_eq,
+        m_b * i_b / d.M_eq,
+    ]
+}
+
+impl Tool {
+    /// The lower part's angular and axial velocity at the current time, [omega_b, v_b]: the
+    /// values of [`Tool::outputs`], without building the rest.
+    pub fn bit_velocity(&self) -> [f64; 2] {
+        let tau = self.t - self.t_in;
+        let omega_t = signal_at(&self.inputs.Phi_t, tau)[1];
+        let v_t = signal_at(&self.inputs.U_t, tau)[1];
+        [omega_t - self.v, v_t - self.d.alpha * self.v]
+    }
+
+    /// All outputs at the current time.
+    #[allow(non_snake_case)]
+    pub fn outputs(&self) -> Outputs {
+        let tau = self.t - self.t_in;
+        let signal = |s: &Signal| signal_at(s, tau);
+        let [phi_t, omega_t, alpha_t] = signal(&self.inputs.Phi_t);
+        let [u_t, v_t, a_t] = signal(&self.inputs.U_t);
+        let [w_b, w_b_rate, _] = signal(&self.inputs.W_b);
+        let [t_b, t_b_rate, _] = signal(&self.inputs.T_b);
+        let [f, f_rate, _] = self.forcing.eval_with(tau, &self.trig);
+        let d = &self.d;
+        let p = &self.p;
+        let (x, v) = (self.x, self.v);
+        let (acc, jerk) = if self.active {
+            // Eq (14) and its derivative.
+            let acc = dynamics::dPhi_ddot(d, f, x, v);
+            (acc, dynamics::dPhi_ddot(d, f_rate, v, acc))
+        } else {
+            (0.0, 0.0)
+        };
+        let J = interface_inertia(p, d, self.active);
+        // The loads passed up without the top's accelerations: Eqs (7) and (6) with Eq (14), the
+        // forcing taken without its acceleration terms r_i M_b U_t'' + I_b Phi_t'' (Eq 11).
+        let (T_top0, F_top0) = if self.active {
+            let rest = dynamics::dPhi_ddot(d, d.r_i * w_b + t_b - d.T_a, x, v);
+            (t_b - p.I_b * rest, w_b - p.M_b * p.g - p.M_b * d.alpha * rest)
+        } else {
+            (t_b, w_b - p.M_b * p.g)
+        };
+        Outputs {
+            t: self.t,
+            Phi_t: phi_t,
+            U_t: u_t,
+            W_b: w_b,
+            T_b: t_b,
+            Phi_b: phi_t - x,
+            U_b: u_t - d.alpha * x,
+            omega_b: omega_t - v,
+            v_b: v_t - d.alpha * v,
+            dPhi: x,
+            dU: d.alpha * x,
+            dPhi_dot: v,
+            dU_dot: d.alpha * v,
+            dPhi_ddot: acc,
+            T_e: f + d.T_a,
+            T_i: dynamics::T_i(d, x, v),
+            T_a: d.T_a,
+            T_top: self.p.I_b * (alpha_t - acc) + t_b,
+            F_top: self.p.M_b * (a_t - d.alpha * acc) - self.p.M_b * self.p.g + w_b,
+            T_top0,
+            F_top0,
+            J,
+            // The inputs are at most quadratic plus harmonic terms; the top's third derivatives
+            // enter through the harmonic part only.
+            T_top_rate: p.I_b * (self.inputs.Phi_t.harmonic.eval(tau)[3] - jerk) + t_b_rate,
+            F_top_rate: p.M_b * (self.inputs.U_t.harmonic.eval(tau)[3] - d.alpha * jerk) + w_b_rate,
+            state: self.state_with(acc),
+        }
+    }
+}

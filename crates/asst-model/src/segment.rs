@@ -1,0 +1,141 @@
+//! One activated stretch of the motion between two events: the closed form of
+//! [`crate::oscillator`] restarted at the stretch's start, and near that start its Taylor series.
+
+use crate::dynamics;
+use crate::tool::Tool;
+use std::cell::OnceCell;
+
+/// Derivatives of x kept at the start of a segment for its Taylor series.
+const TAYLOR_TERMS: usize = 8;
+/// The Taylor series serves while (tau - tau_s) * omega_max stays below this; its truncation error
+/// there is below 1e-36 relative.
+const TAYLOR_REACH: f64 = 1e-4;
+
+/// An activated stretch: x(tau) = x_p(tau) + free response started at tau_s.
+///
+/// Near its start the closed form loses digits to cancellation (x_p and the free response are
+/// each much larger than the motion since tau_s), which could fake a sign change of dPhi_dot just
+/// after an event. There the segment uses its Taylor series instead, built from the exact
+/// derivatives at tau_s by Eq (9) differentiated: x^(n+2) = (F^(n) - c x^(n+1) - k x^(n)) / M_eq.
+#[derive(Clone, Debug)]
+pub(crate) struct Segment {
+    pub(crate) tau_s: f64,
+    pub(crate) y0: f64,
+    pub(crate) w: f64,
+    pub(crate) x0: f64,
+    pub(crate) v0: f64,
+    /// The size of the terms the closed form adds up: the scale of the deflection.
+    pub(crate) scale: f64,
+    /// x^(n)(tau_s) / n!, computed the first time an evaluation falls within reach.
+    pub(crate) taylor: OnceCell<[f64; TAYLOR_TERMS]>,
+    pub(crate) reach: f64,
+}
+
+/// An expansion that turns back within this fraction of the segment's deflection scale from
+/// dPhi = 0 touches the stop: a grazing return. The fraction is far above the closed form's
+/// rounding and above the drift of restarting it every step (1e-17 of the scale per step), and
+/// far below any motion of meaning (1e-9 of 0.4 rad is 3e-11 m of axial travel), so the events do
+/// not depend on how time is cut.
+const GRAZING: f64 = 1e-9;
+
+impl Segment {
+    /// How close to dPhi = 0 a turn from expansion counts as touching the stop [rad].
+    pub(crate) fn grazing(&self) -> f64 {
+        GRAZING * self.scale
+    }
+}
+
+impl Tool {
+    /// x, x', x'', x''' of a segment at tau.
+    #[inline(always)]
+    pub(crate) fn eval_segment(&self, seg: &Segment, tau: f64) -> [f64; 4] {
+        let s = tau - seg.tau_s;
+        if s < seg.reach {
+            // Horner for x and its first three derivatives from the scaled Taylor coefficients.
+            let c = seg.taylor.get_or_init(|| self.taylor(seg));
+            let mut out = [0.0; 4];
+            for (order, o) in out.iter_mut().enumerate() {
+                let mut acc = 0.0;
+                for n in (order..TAYLOR_TERMS).rev() {
+                    let mut coef = c[n];
+                    for j in 0..order {
+                        coef *= (n - j) as f64;
+                    }
+                    acc = acc * s + coef;
+                }
+                *o = acc;
+            }
+            return out;
+        }
+        let (ec, es) = self.free.basis_with(s, &self.trig_free);
+        let y = seg.y0 * ec + seg.w * es;
+        let dy = seg.w * ec - self.free.lambda * seg.y0 * es - self.free.sigma * y;
+        let m = self.d.M_eq;
+        let ddy = -(self.d.c * dy + self.d.k * y) / m;
+        let dddy = -(self.d.c * ddy + self.d.k * dy) / m;
+        let p = self.part.eval_with(tau, &self.trig);
+        [p[0] + y, p[1] + dy, p[2] + ddy, p[3] + dddy]
+    }
+
+    pub(crate) fn segment(&self, tau: f64) -> Segment {
+        let p = self.part.eval_with(tau, &self.trig);
+        let y0 = self.x - p[0];
+        let w0 = self.v - p[1];
+        Segment {
+            tau_s: tau,
+            x0: self.x,
+            v0: self.v,
+            y0,
+            w: w0 + self.free.sigma * y0,
+            scale: p[0].abs() + y0.abs() + (w0 + self.free.sigma * y0).abs() / self.d.omega_n,
+            taylor: OnceCell::new(),
+            reach: TAYLOR_REACH / self.omega_max,
+        }
+    }
+
+    /// x^(n)(tau_s) / n! for a segment: x^(n+2) = (F^(n) - c x^(n+1) - k x^(n)) / M_eq.
+    fn taylor(&self, seg: &Segment) -> [f64; TAYLOR_TERMS] {
+        let f = self.forcing.derivatives::<TAYLOR_TERMS>(seg.tau_s);
+        let mut d = [0.0; TAYLOR_TERMS];
+        d[0] = seg.x0;
+        d[1] = seg.v0;
+        for n in 0..TAYLOR_TERMS - 2 {
+            d[n + 2] = dynamics::dPhi_ddot(&self.d, f[n], d[n], d[n + 1]);
+        }
+        let mut fact = 1.0;
+        for (n, dn) in d.iter_mut().enumerate() {
+            if n > 1 {
+                fact *= n as f64;
+            }
+            *dn /= fact;
+        }
+        d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+    use crate::{HarmonicLoading, Loading};
+
+    #[test]
+    fn taylor_start_and_closed_form_agree_where_they_meet() {
+        let p = Params::table2();
+        let loading = HarmonicLoading::paper();
+        let mut tool = Tool::new(p, 0.0, loading.inputs_at(0.0)).unwrap();
+        tool.advance_to(0.3).unwrap();
+        let tau = tool.t - tool.t_in;
+        let seg = tool.segment(tau);
+        let s = seg.reach;
+        let taylor = tool.eval_segment(&seg, tau + s * (1.0 - 1e-9));
+        let closed = tool.eval_segment(&seg, tau + s * (1.0 + 1e-9));
+        for i in 0..3 {
+            let scale = taylor[i].abs().max(1e-3);
+            assert!(
+                (taylor[i] - closed[i]).abs() < 1e-8 * scale,
+                "derivative {i}: {taylor:?} vs {closed:?}"
+            );
+        }
+    }
+}
