@@ -1,13 +1,19 @@
-//! The ASST variable table: the single source of modelDescription.xml (build.rs), the GUID, and
-//! the get/set dispatch of the FMU (src/adapter). build.rs compiles this very file as a module
-//! (with the layer and the model as build-dependencies), so it uses nothing of this crate.
+//! The ASST variable table: the single source of modelDescription.xml (build.rs), the GUID and
+//! the get/set dispatch of the FMU (src/adapter). Each variable is declared once: an input,
+//! output or calculated parameter by one line below, whose getter is part of the line; a
+//! physical parameter by its declaration in the model (`asst_model::PARAMETERS`: name, unit,
+//! Table 2 value, range, description), which takes the value reference 100 + its index. build.rs
+//! compiles this very file as a module (with the layer and the model as build-dependencies), so
+//! it uses nothing of this crate.
 //!
 //! Value references are unique over all types: inputs 0-3, Real outputs 10-27, parameters
 //! 100-110, calculated parameters 200-203, Integer outputs 300-303.
 
+use asst_model::{Derived, EventCounts, Outputs, PARAMETERS, Parameter, ToolState};
 use fmi2::variables::{Capabilities, Causality, Initial, ModelInfo, SimpleType, Unit, VarType, Variability, Variable};
 
-/// Value references, by variable (the table below uses these; the FMU dispatches on them).
+/// Value references, by variable (the table below uses these; the FMU dispatches on them). The
+/// parameters of [`PARAMETERS`] take 100, 101, ... in their order.
 pub mod vr {
     pub const PHI_T: u32 = 0;
     pub const U_T: u32 = 1;
@@ -31,15 +37,15 @@ pub mod vr {
     pub const J_TU: u32 = 25;
     pub const J_UT: u32 = 26;
     pub const J_UU: u32 = 27;
-    pub const M_B: u32 = 100;
-    pub const I_B: u32 = 101;
-    pub const K_B: u32 = 102;
-    pub const D_B: u32 = 103;
-    pub const THETA: u32 = 104;
-    pub const P: u32 = 105;
-    pub const R_S: u32 = 106;
-    pub const MU: u32 = 107;
-    pub const G: u32 = 108;
+    pub const M_B: u32 = super::parameter_vr("M_b");
+    pub const I_B: u32 = super::parameter_vr("I_b");
+    pub const K_B: u32 = super::parameter_vr("K_b");
+    pub const D_B: u32 = super::parameter_vr("D_b");
+    pub const THETA: u32 = super::parameter_vr("theta");
+    pub const P: u32 = super::parameter_vr("P");
+    pub const R_S: u32 = super::parameter_vr("r_s");
+    pub const MU: u32 = super::parameter_vr("mu");
+    pub const G: u32 = super::parameter_vr("g");
     pub const OMEGA_T_START: u32 = 109;
     pub const V_T_START: u32 = 110;
     pub const ALPHA: u32 = 200;
@@ -50,6 +56,28 @@ pub mod vr {
     pub const N_ACTIVATIONS: u32 = 301;
     pub const N_TURNS: u32 = 302;
     pub const N_RETURNS: u32 = 303;
+}
+
+/// A Real output and how it is read: from the tool's outputs at the communication point and
+/// [T_top_mean, F_top_mean], the means over the last step.
+#[derive(Clone, Copy)]
+pub struct RealOutput {
+    pub var: Variable,
+    pub get: fn(&Outputs, &[f64; 2]) -> f64,
+}
+
+/// A calculated parameter and how it follows from the parameters.
+#[derive(Clone, Copy)]
+pub struct Calculated {
+    pub var: Variable,
+    pub get: fn(&Derived) -> f64,
+}
+
+/// An Integer output and how it is read from the state and the event counts (clamped to i32).
+#[derive(Clone, Copy)]
+pub struct IntOutput {
+    pub var: Variable,
+    pub get: fn(ToolState, &EventCounts) -> u64,
 }
 
 /// Units of the UnitDefinitions.
@@ -252,22 +280,26 @@ const fn output(
     description: &'static str,
     output_deps: &'static [&'static str],
     initial_deps: &'static [&'static str],
-) -> Variable {
-    Variable {
-        name,
-        vr,
-        ty: VarType::Real,
-        causality: Causality::Output,
-        variability: Variability::Continuous,
-        initial: Some(Initial::Calculated),
-        unit,
-        declared_type: ty,
-        description,
-        start: None,
-        min: None,
-        max: None,
-        output_deps,
-        initial_deps,
+    get: fn(&Outputs, &[f64; 2]) -> f64,
+) -> RealOutput {
+    RealOutput {
+        get,
+        var: Variable {
+            name,
+            vr,
+            ty: VarType::Real,
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            unit,
+            declared_type: ty,
+            description,
+            start: None,
+            min: None,
+            max: None,
+            output_deps,
+            initial_deps,
+        },
     }
 }
 
@@ -279,52 +311,109 @@ const fn int_output(
     max: Option<f64>,
     output_deps: &'static [&'static str],
     initial_deps: &'static [&'static str],
-) -> Variable {
-    Variable {
-        name,
-        vr,
-        ty: VarType::Integer,
-        causality: Causality::Output,
-        variability: Variability::Discrete,
-        initial: Some(Initial::Calculated),
-        unit: "",
-        declared_type: ty,
-        description,
-        start: None,
-        min: Some(0.0),
-        max,
-        output_deps,
-        initial_deps,
+    get: fn(ToolState, &EventCounts) -> u64,
+) -> IntOutput {
+    IntOutput {
+        get,
+        var: Variable {
+            name,
+            vr,
+            ty: VarType::Integer,
+            causality: Causality::Output,
+            variability: Variability::Discrete,
+            initial: Some(Initial::Calculated),
+            unit: "",
+            declared_type: ty,
+            description,
+            start: None,
+            min: Some(0.0),
+            max,
+            output_deps,
+            initial_deps,
+        },
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-const fn parameter(
-    vr: u32,
-    name: &'static str,
-    ty: &'static str,
-    unit: &'static str,
-    start: f64,
-    min: Option<f64>,
-    max: Option<f64>,
-    description: &'static str,
-) -> Variable {
+/// The FMU variable of a parameter of the model: its declared type is the first of [`TYPES`]
+/// with its unit.
+const fn parameter(vr: u32, p: &Parameter) -> Variable {
     Variable {
-        name,
+        name: p.name,
         vr,
         ty: VarType::Real,
         causality: Causality::Parameter,
         variability: Variability::Fixed,
         initial: Some(Initial::Exact),
-        unit,
-        declared_type: ty,
-        description,
-        start: Some(start),
-        min,
-        max,
+        unit: p.unit,
+        declared_type: type_of_unit(p.unit),
+        description: p.description,
+        start: Some(p.start),
+        min: p.min,
+        max: p.max,
         output_deps: NO_DEPS,
         initial_deps: NO_DEPS,
     }
+}
+
+/// A parameter of the FMU's own (not of the model's physics).
+const fn own_parameter(
+    vr: u32,
+    name: &'static str,
+    ty: &'static str,
+    unit: &'static str,
+    description: &'static str,
+) -> Variable {
+    let mut v = parameter(
+        vr,
+        &Parameter {
+            name,
+            unit,
+            start: 0.0,
+            min: None,
+            max: None,
+            description,
+        },
+    );
+    v.declared_type = ty;
+    v
+}
+
+const fn same(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+const fn type_of_unit(unit: &str) -> &'static str {
+    let mut i = 0;
+    while i < TYPES.len() {
+        if same(TYPES[i].unit, unit) {
+            return TYPES[i].name;
+        }
+        i += 1;
+    }
+    panic!("a parameter's unit has no declared type in TYPES")
+}
+
+/// The value reference of the model parameter called `name`: 100 + its index in [`PARAMETERS`].
+pub const fn parameter_vr(name: &str) -> u32 {
+    let mut i = 0;
+    while i < PARAMETERS.len() {
+        if same(PARAMETERS[i].name, name) {
+            return 100 + i as u32;
+        }
+        i += 1;
+    }
+    panic!("no such parameter")
 }
 
 const fn calculated(
@@ -334,22 +423,26 @@ const fn calculated(
     unit: &'static str,
     description: &'static str,
     initial_deps: &'static [&'static str],
-) -> Variable {
-    Variable {
-        name,
-        vr,
-        ty: VarType::Real,
-        causality: Causality::CalculatedParameter,
-        variability: Variability::Fixed,
-        initial: Some(Initial::Calculated),
-        unit,
-        declared_type: ty,
-        description,
-        start: None,
-        min: None,
-        max: None,
-        output_deps: NO_DEPS,
-        initial_deps,
+    get: fn(&Derived) -> f64,
+) -> Calculated {
+    Calculated {
+        get,
+        var: Variable {
+            name,
+            vr,
+            ty: VarType::Real,
+            causality: Causality::CalculatedParameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Calculated),
+            unit,
+            declared_type: ty,
+            description,
+            start: None,
+            min: None,
+            max: None,
+            output_deps: NO_DEPS,
+            initial_deps,
+        },
     }
 }
 
@@ -381,381 +474,106 @@ const I_ACT: &[&str] = &["W_b", "T_b", "M_b", "I_b", "theta", "P", "r_s", "mu", 
 // decides (a threshold, as for the Integer unknowns).
 const I_J: &[&str] = I_ACT;
 
-/// The ASST variables, sorted by value reference.
-pub const VARIABLES: [Variable; 41] = [
-    input(
-        vr::PHI_T,
-        "Phi_t",
-        "Angle",
-        "rad",
-        0.0,
-        "Rotation of the top section Phi_t, positive in the sense of drilling rotation",
-    ),
-    input(
-        vr::U_T,
-        "U_t",
-        "Length",
-        "m",
-        0.0,
-        "Axial displacement of the top section U_t, positive downwards",
-    ),
-    input(
-        vr::W_B,
-        "W_b",
-        "Force",
-        "N",
-        8e4,
-        "Weight on bit W_b: axial load of the rock on the bit, positive when it pushes the bit upwards (start: 8e4 N, the mean load of Section 4.1)",
-    ),
-    input(
-        vr::T_B,
-        "T_b",
-        "Torque",
-        "N.m",
-        8e3,
-        "Torque on bit T_b: the rock's resisting torque, positive against the rotation (start: 8e3 N.m, the mean load of Section 4.1)",
-    ),
-    output(
-        vr::PHI_B,
-        "Phi_b",
-        "Angle",
-        "rad",
-        "Rotation of the lower part (BHA below the tool) Phi_b = Phi_t - dPhi",
-        D_PHI_T,
-        D_PHI_T,
-    ),
-    output(
-        vr::U_B,
-        "U_b",
-        "Length",
-        "m",
-        "Axial displacement of the lower part U_b = U_t - dU, positive downwards",
-        D_U_T,
-        D_U_T,
-    ),
-    output(
-        vr::OMEGA_B,
-        "omega_b",
-        "AngularVelocity",
-        "rad/s",
-        "Angular velocity of the lower part, dPhi_b/dt",
-        NO_DEPS,
-        &["omega_t_start"],
-    ),
-    output(
-        vr::V_B,
-        "v_b",
-        "Velocity",
-        "m/s",
-        "Axial velocity of the lower part dU_b/dt, positive downwards",
-        NO_DEPS,
-        &["v_t_start"],
-    ),
-    output(
-        vr::D_PHI,
-        "dPhi",
-        "Angle",
-        "rad",
-        "Relative rotation dPhi = Phi_t - Phi_b >= 0: the lag of the bit behind the top (Eq 1)",
-        NO_DEPS,
-        NO_DEPS,
-    ),
-    output(
-        vr::D_U,
-        "dU",
-        "Length",
-        "m",
-        "Axial contraction of the tool dU = U_t - U_b = alpha dPhi >= 0 (Eq 1): the bit retracts by dU",
-        NO_DEPS,
-        NO_DEPS,
-    ),
-    output(
-        vr::T_E,
-        "T_e",
-        "Torque",
-        "N.m",
-        "External torque compressing the tool, T_e = r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b (Eq 11)",
-        D_ALL,
-        I_T_E,
-    ),
-    output(
-        vr::T_I,
-        "T_i",
-        "Torque",
-        "N.m",
-        "Internal torque that expands the tool, T_i = T_a + D_b alpha r_i dPhi' + K_b alpha r_i dPhi (Eq 12)",
-        NO_DEPS,
-        I_T_A,
-    ),
-    output(
-        vr::T_TOP,
-        "T_top",
-        "Torque",
-        "N.m",
-        "Torque the top section passes to the lower part, I_b Phi_b'' + T_b (Eq 7), positive in the sense of rotation; the lower part acts on the top with its opposite",
-        D_ALL,
-        I_ACT,
-    ),
-    output(
-        vr::F_TOP,
-        "F_top",
-        "Force",
-        "N",
-        "Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6), positive downwards; the lower part acts on the top with its opposite",
-        D_ALL,
-        I_ACT,
-    ),
-    output(
-        vr::T_TOP_MEAN,
-        "T_top_mean",
-        "Torque",
-        "N.m",
-        "T_top averaged over the last communication step, the impulses of the stops included: h T_top_mean is the angular momentum the tool passed up over the step, I_b (omega_b(t + h) - omega_b(t)) + int T_b (Eq 7 integrated); before the first step the value at the start",
-        NO_DEPS,
-        I_ACT,
-    ),
-    output(
-        vr::F_TOP_MEAN,
-        "F_top_mean",
-        "Force",
-        "N",
-        "F_top averaged over the last communication step, the impulses of the stops included: M_b (v_b(t + h) - v_b(t)) / h - M_b g + mean W_b (Eq 6 integrated); before the first step the value at the start",
-        NO_DEPS,
-        I_ACT,
-    ),
-    output(
-        vr::T_TOP0,
-        "T_top0",
-        "Torque",
-        "N.m",
-        "The part of T_top that does not depend on the top's accelerations: T_top = T_top0 + J_tt Phi_t'' + J_tu U_t'' in the state holding",
-        D_ALL,
-        I_ACT,
-    ),
-    output(
-        vr::F_TOP0,
-        "F_top0",
-        "Force",
-        "N",
-        "The part of F_top that does not depend on the top's accelerations: F_top = F_top0 + J_ut Phi_t'' + J_uu U_t'' in the state holding",
-        D_ALL,
-        I_ACT,
-    ),
-    output(
-        vr::J_TT,
-        "J_tt",
-        "Inertia",
-        "kg.m2",
-        "Interface inertia dT_top/dPhi_t'': I_b at rest, I_b M_b alpha r_i / M_eq activated",
-        D_ALL,
-        I_J,
-    ),
-    output(
-        vr::J_TU,
-        "J_tu",
-        "InertiaCoupling",
-        "kg.m",
-        "Interface inertia dT_top/dU_t'': 0 at rest, -I_b r_i M_b / M_eq activated",
-        D_ALL,
-        I_J,
-    ),
-    output(
-        vr::J_UT,
-        "J_ut",
-        "InertiaCoupling",
-        "kg.m",
-        "Interface inertia dF_top/dPhi_t'': 0 at rest, -M_b alpha I_b / M_eq activated",
-        D_ALL,
-        I_J,
-    ),
-    output(
-        vr::J_UU,
-        "J_uu",
-        "Mass",
-        "kg",
-        "Interface inertia dF_top/dU_t'': M_b at rest, M_b I_b / M_eq activated",
-        D_ALL,
-        I_J,
-    ),
-    parameter(
-        vr::M_B,
-        "M_b",
-        "Mass",
-        "kg",
-        1.11e4,
-        Some(0.0),
-        None,
-        "Mass of the BHA below the tool M_b (Table 2), > 0",
-    ),
-    parameter(
-        vr::I_B,
-        "I_b",
-        "Inertia",
-        "kg.m2",
-        60.8,
-        Some(0.0),
-        None,
-        "Inertia of the BHA below the tool I_b (Table 2), > 0",
-    ),
-    parameter(
-        vr::K_B,
-        "K_b",
-        "TranslationalSpringConstant",
-        "N/m",
-        9.5e5,
-        Some(0.0),
-        None,
-        "Axial spring stiffness K_b (Table 2), > 0",
-    ),
-    parameter(
-        vr::D_B,
-        "D_b",
-        "TranslationalDampingConstant",
-        "N.s/m",
-        0.0,
-        Some(0.0),
-        None,
-        "Axial damping D_b (Table 2), >= 0",
-    ),
-    parameter(
-        vr::THETA,
-        "theta",
-        "Angle",
-        "rad",
-        std::f64::consts::FRAC_PI_4,
-        Some(0.0),
-        Some(std::f64::consts::FRAC_PI_2),
-        "Lead angle of the helical spline theta (Table 2); atan(mu) < theta < pi/2 so that r_i > 0",
-    ),
-    parameter(
-        vr::P,
-        "P",
-        "Force",
-        "N",
-        1e5,
-        Some(0.0),
-        None,
-        "Static pre-load of the spring P (Eq 2, Table 2), >= 0",
-    ),
-    parameter(
-        vr::R_S,
-        "r_s",
-        "Length",
-        "m",
-        0.081,
-        Some(0.0),
-        None,
-        "Mean radius of the spline thread r_s (Table 2), > 0",
-    ),
-    parameter(
-        vr::MU,
-        "mu",
-        "Coefficient",
-        "",
-        0.19,
-        Some(0.0),
-        None,
-        "Friction coefficient of the thread mu (Table 2), >= 0",
-    ),
-    parameter(
-        vr::G,
-        "g",
-        "Acceleration",
-        "m/s2",
-        9.81,
-        Some(0.0),
-        None,
-        "Gravitational acceleration g, >= 0",
-    ),
-    parameter(
-        vr::OMEGA_T_START,
-        "omega_t_start",
-        "AngularVelocity",
-        "rad/s",
-        0.0,
-        None,
-        None,
-        "Angular velocity of the top (and of the tool at rest with it) at the start when the master gives no input derivative (0: the top starts from rest)",
-    ),
-    parameter(
-        vr::V_T_START,
-        "v_t_start",
-        "Velocity",
-        "m/s",
-        0.0,
-        None,
-        None,
-        "Axial velocity of the top (and of the tool at rest with it) at the start when the master gives no input derivative, positive downwards",
-    ),
-    calculated(
-        vr::ALPHA,
-        "alpha",
-        "LeadPerAngle",
-        "m/rad",
-        "Constraint constant alpha = r_s tan(theta): dU = alpha dPhi (Eq 1)",
-        I_ALPHA,
-    ),
-    calculated(
-        vr::R_I,
-        "r_i",
-        "Length",
-        "m",
-        "Effective radius of the internal constraint r_i = r_s tan(theta - atan(mu)) (Eq 8)",
-        I_R_I,
-    ),
-    calculated(
-        vr::M_EQ,
-        "M_eq",
-        "Inertia",
-        "kg.m2",
-        "Equivalent inertia M_eq = M_b alpha r_i + I_b (Eq 9)",
-        I_M_EQ,
-    ),
-    calculated(
-        vr::T_A,
-        "T_a",
-        "Torque",
-        "N.m",
-        "Activation torque T_a = r_i (P + M_b g) (Eq 13)",
-        I_T_A,
-    ),
-    int_output(
-        vr::STATE,
-        "state",
-        "ToolStateCode",
-        "State of Table 1 holding just after the current time: 0 non-activated, 1 compression, 2 transient equilibrium (lasting), 3 expansion",
-        Some(3.0),
-        D_ALL,
-        I_ACT,
-    ),
-    int_output(
-        vr::N_ACTIVATIONS,
-        "n_activations",
-        "",
-        "Number of activations since the start, re-activations at a return included",
-        None,
-        D_ALL,
-        I_ACT,
-    ),
-    int_output(
-        vr::N_TURNS,
-        "n_turns",
-        "",
-        "Number of turns (dPhi' = 0 with dPhi > 0) since the start",
-        None,
-        NO_DEPS,
-        NO_DEPS,
-    ),
-    int_output(
-        vr::N_RETURNS,
-        "n_returns",
-        "",
-        "Number of returns (plastic stops at dPhi = 0) since the start",
-        None,
-        NO_DEPS,
-        NO_DEPS,
-    ),
+/// The inputs: Phi_t and U_t, the top's motion; W_b and T_b, the rock's loads on the bit.
+#[rustfmt::skip]
+pub const INPUTS: [Variable; 4] = [
+    input(vr::PHI_T, "Phi_t", "Angle", "rad", 0.0, "Rotation of the top section Phi_t, positive in the sense of drilling rotation"),
+    input(vr::U_T, "U_t", "Length", "m", 0.0, "Axial displacement of the top section U_t, positive downwards"),
+    input(vr::W_B, "W_b", "Force", "N", 8e4, "Weight on bit W_b: axial load of the rock on the bit, positive when it pushes the bit upwards (start: 8e4 N, the mean load of Section 4.1)"),
+    input(vr::T_B, "T_b", "Torque", "N.m", 8e3, "Torque on bit T_b: the rock's resisting torque, positive against the rotation (start: 8e3 N.m, the mean load of Section 4.1)"),
 ];
+
+/// The Real outputs, sorted by value reference.
+#[rustfmt::skip]
+pub const REAL_OUTPUTS: [RealOutput; 18] = [
+    output(vr::PHI_B, "Phi_b", "Angle", "rad", "Rotation of the lower part (BHA below the tool) Phi_b = Phi_t - dPhi", D_PHI_T, D_PHI_T, |o, _| o.Phi_b),
+    output(vr::U_B, "U_b", "Length", "m", "Axial displacement of the lower part U_b = U_t - dU, positive downwards", D_U_T, D_U_T, |o, _| o.U_b),
+    output(vr::OMEGA_B, "omega_b", "AngularVelocity", "rad/s", "Angular velocity of the lower part, dPhi_b/dt", NO_DEPS, &["omega_t_start"], |o, _| o.omega_b),
+    output(vr::V_B, "v_b", "Velocity", "m/s", "Axial velocity of the lower part dU_b/dt, positive downwards", NO_DEPS, &["v_t_start"], |o, _| o.v_b),
+    output(vr::D_PHI, "dPhi", "Angle", "rad", "Relative rotation dPhi = Phi_t - Phi_b >= 0: the lag of the bit behind the top (Eq 1)", NO_DEPS, NO_DEPS, |o, _| o.dPhi),
+    output(vr::D_U, "dU", "Length", "m", "Axial contraction of the tool dU = U_t - U_b = alpha dPhi >= 0 (Eq 1): the bit retracts by dU", NO_DEPS, NO_DEPS, |o, _| o.dU),
+    output(vr::T_E, "T_e", "Torque", "N.m", "External torque compressing the tool, T_e = r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b (Eq 11)", D_ALL, I_T_E, |o, _| o.T_e),
+    output(vr::T_I, "T_i", "Torque", "N.m", "Internal torque that expands the tool, T_i = T_a + D_b alpha r_i dPhi' + K_b alpha r_i dPhi (Eq 12)", NO_DEPS, I_T_A, |o, _| o.T_i),
+    output(vr::T_TOP, "T_top", "Torque", "N.m", "Torque the top section passes to the lower part, I_b Phi_b'' + T_b (Eq 7), positive in the sense of rotation; the lower part acts on the top with its opposite", D_ALL, I_ACT, |o, _| o.T_top),
+    output(vr::F_TOP, "F_top", "Force", "N", "Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6), positive downwards; the lower part acts on the top with its opposite", D_ALL, I_ACT, |o, _| o.F_top),
+    output(vr::T_TOP_MEAN, "T_top_mean", "Torque", "N.m", "T_top averaged over the last communication step, the impulses of the stops included: h T_top_mean is the angular momentum the tool passed up over the step, I_b (omega_b(t + h) - omega_b(t)) + int T_b (Eq 7 integrated); before the first step the value at the start", NO_DEPS, I_ACT, |_, m| m[0]),
+    output(vr::F_TOP_MEAN, "F_top_mean", "Force", "N", "F_top averaged over the last communication step, the impulses of the stops included: M_b (v_b(t + h) - v_b(t)) / h - M_b g + mean W_b (Eq 6 integrated); before the first step the value at the start", NO_DEPS, I_ACT, |_, m| m[1]),
+    output(vr::T_TOP0, "T_top0", "Torque", "N.m", "The part of T_top that does not depend on the top's accelerations: T_top = T_top0 + J_tt Phi_t'' + J_tu U_t'' in the state holding", D_ALL, I_ACT, |o, _| o.T_top0),
+    output(vr::F_TOP0, "F_top0", "Force", "N", "The part of F_top that does not depend on the top's accelerations: F_top = F_top0 + J_ut Phi_t'' + J_uu U_t'' in the state holding", D_ALL, I_ACT, |o, _| o.F_top0),
+    output(vr::J_TT, "J_tt", "Inertia", "kg.m2", "Interface inertia dT_top/dPhi_t'': I_b at rest, I_b M_b alpha r_i / M_eq activated", D_ALL, I_J, |o, _| o.J[0]),
+    output(vr::J_TU, "J_tu", "InertiaCoupling", "kg.m", "Interface inertia dT_top/dU_t'': 0 at rest, -I_b r_i M_b / M_eq activated", D_ALL, I_J, |o, _| o.J[1]),
+    output(vr::J_UT, "J_ut", "InertiaCoupling", "kg.m", "Interface inertia dF_top/dPhi_t'': 0 at rest, -M_b alpha I_b / M_eq activated", D_ALL, I_J, |o, _| o.J[2]),
+    output(vr::J_UU, "J_uu", "Mass", "kg", "Interface inertia dF_top/dU_t'': M_b at rest, M_b I_b / M_eq activated", D_ALL, I_J, |o, _| o.J[3]),
+];
+
+/// The FMU's own parameters: the top's velocity at the start, when no input derivative gives it.
+#[rustfmt::skip]
+const OWN_PARAMETERS: [Variable; 2] = [
+    own_parameter(vr::OMEGA_T_START, "omega_t_start", "AngularVelocity", "rad/s", "Angular velocity of the top (and of the tool at rest with it) at the start when the master gives no input derivative (0: the top starts from rest)"),
+    own_parameter(vr::V_T_START, "v_t_start", "Velocity", "m/s", "Axial velocity of the top (and of the tool at rest with it) at the start when the master gives no input derivative, positive downwards"),
+];
+
+/// The calculated parameters (Eqs 1, 8, 9, 13).
+#[rustfmt::skip]
+pub const CALCULATED: [Calculated; 4] = [
+    calculated(vr::ALPHA, "alpha", "LeadPerAngle", "m/rad", "Constraint constant alpha = r_s tan(theta): dU = alpha dPhi (Eq 1)", I_ALPHA, |d| d.alpha),
+    calculated(vr::R_I, "r_i", "Length", "m", "Effective radius of the internal constraint r_i = r_s tan(theta - atan(mu)) (Eq 8)", I_R_I, |d| d.r_i),
+    calculated(vr::M_EQ, "M_eq", "Inertia", "kg.m2", "Equivalent inertia M_eq = M_b alpha r_i + I_b (Eq 9)", I_M_EQ, |d| d.M_eq),
+    calculated(vr::T_A, "T_a", "Torque", "N.m", "Activation torque T_a = r_i (P + M_b g) (Eq 13)", I_T_A, |d| d.T_a),
+];
+
+/// The Integer outputs.
+#[rustfmt::skip]
+pub const INT_OUTPUTS: [IntOutput; 4] = [
+    int_output(vr::STATE, "state", "ToolStateCode", "State of Table 1 holding just after the current time: 0 non-activated, 1 compression, 2 transient equilibrium (lasting), 3 expansion", Some(3.0), D_ALL, I_ACT, |s, _| s.code() as u64),
+    int_output(vr::N_ACTIVATIONS, "n_activations", "", "Number of activations since the start, re-activations at a return included", None, D_ALL, I_ACT, |_, c| c.activations.saturating_add(c.reactivations)),
+    int_output(vr::N_TURNS, "n_turns", "", "Number of turns (dPhi' = 0 with dPhi > 0) since the start", None, NO_DEPS, NO_DEPS, |_, c| c.turns),
+    int_output(vr::N_RETURNS, "n_returns", "", "Number of returns (plastic stops at dPhi = 0) since the start", None, NO_DEPS, NO_DEPS, |_, c| c.returns),
+];
+
+/// The ASST variables, sorted by value reference: the lists above and the model's parameters.
+pub const VARIABLES: [Variable; 41] = {
+    let mut out = [INPUTS[0]; 41];
+    let mut n = 0;
+    let mut i = 0;
+    while i < INPUTS.len() {
+        out[n] = INPUTS[i];
+        n += 1;
+        i += 1;
+    }
+    i = 0;
+    while i < REAL_OUTPUTS.len() {
+        out[n] = REAL_OUTPUTS[i].var;
+        n += 1;
+        i += 1;
+    }
+    i = 0;
+    while i < PARAMETERS.len() {
+        out[n] = parameter(100 + i as u32, &PARAMETERS[i]);
+        n += 1;
+        i += 1;
+    }
+    i = 0;
+    while i < OWN_PARAMETERS.len() {
+        out[n] = OWN_PARAMETERS[i];
+        n += 1;
+        i += 1;
+    }
+    i = 0;
+    while i < CALCULATED.len() {
+        out[n] = CALCULATED[i].var;
+        n += 1;
+        i += 1;
+    }
+    i = 0;
+    while i < INT_OUTPUTS.len() {
+        out[n] = INT_OUTPUTS[i].var;
+        n += 1;
+        i += 1;
+    }
+    assert!(n == out.len(), "VARIABLES has room for exactly the variables above");
+    out
+};
 
 /// Everything modelDescription.xml says.
 pub const MODEL_INFO: ModelInfo = ModelInfo {

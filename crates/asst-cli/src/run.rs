@@ -11,8 +11,12 @@ use asst_model::{
     Event, HarmonicLoading, Loading, Outputs, ParamError, Params, SCENARIOS, Scenario, SolveError, Tool, scenario,
 };
 
-/// The CSV header, in the column order of [`write_csv`].
-pub const CSV_HEADER: &str = "time,Phi_t,U_t,W_b,T_b,Phi_b,U_b,omega_b,v_b,dPhi,dU,T_e,T_i,T_a,state";
+/// The CSV header: the names of [`Outputs::COLUMNS`], then `state`.
+pub fn csv_header() -> String {
+    let mut names: Vec<&str> = Outputs::COLUMNS.iter().map(|(name, _)| *name).collect();
+    names.push("state");
+    names.join(",")
+}
 
 /// The parameters of [`HarmonicLoading`] that `--set` accepts, beside [`Params::NAMES`].
 pub const LOADING_NAMES: [&str; 7] = ["Omega_t", "V_t", "W_0", "W_1", "T_0", "T_1", "omega"];
@@ -236,24 +240,19 @@ fn num(out: &mut String, v: f64) {
     let _ = write!(out, "{v:.16e}");
 }
 
-/// Writes the CSV: [`CSV_HEADER`], then one row per output step, floats with 17 significant
-/// digits and the state as its integer code (0 non-activated, 1 compression, 2 transient
-/// equilibrium, 3 expansion).
+/// Writes the CSV: [`csv_header`], then one row per output step, the columns of
+/// [`Outputs::COLUMNS`] as floats with 17 significant digits and the state as its integer code
+/// (0 non-activated, 1 compression, 2 transient equilibrium, 3 expansion).
 pub fn write_csv<W: Write>(mut w: W, rows: &[Outputs]) -> io::Result<()> {
     let mut line = String::with_capacity(400);
-    writeln!(w, "{CSV_HEADER}")?;
+    writeln!(w, "{}", csv_header())?;
     for o in rows {
         line.clear();
-        for (k, v) in [
-            o.t, o.Phi_t, o.U_t, o.W_b, o.T_b, o.Phi_b, o.U_b, o.omega_b, o.v_b, o.dPhi, o.dU, o.T_e, o.T_i, o.T_a,
-        ]
-        .into_iter()
-        .enumerate()
-        {
+        for (k, (_, column)) in Outputs::COLUMNS.iter().enumerate() {
             if k > 0 {
                 line.push(',');
             }
-            num(&mut line, v);
+            num(&mut line, column(o));
         }
         let _ = writeln!(line, ",{}", o.state.code());
         w.write_all(line.as_bytes())?;

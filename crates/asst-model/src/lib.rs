@@ -16,7 +16,7 @@ pub mod tool;
 pub use drive::drive;
 pub use inputs::{Harmonic, HarmonicLoading, Inputs, Loading, Signal};
 pub use outputs::{Outputs, interface_inertia};
-pub use params::{Derived, MAX_OMEGA_N, ParamError, Params};
+pub use params::{Derived, MAX_OMEGA_N, PARAMETERS, ParamError, Parameter, Params};
 pub use scenario::{SCENARIOS, Scenario, scenario};
 pub use state::{Event, EventCounts, EventKind, ToolState};
 pub use tool::{IMPULSE_THRESHOLD, Memory, SolveError, Tool};

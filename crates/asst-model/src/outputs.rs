@@ -59,6 +59,28 @@ pub struct Outputs {
     pub state: ToolState,
 }
 
+impl Outputs {
+    /// The columns of a time history, named as in the paper: the time, the inputs, the motion of
+    /// the lower part and the relative motion, the torques of Eqs (11)-(13) (the command line's
+    /// CSV, whose last column is the state code).
+    pub const COLUMNS: [(&'static str, fn(&Outputs) -> f64); 14] = [
+        ("time", |o| o.t),
+        ("Phi_t", |o| o.Phi_t),
+        ("U_t", |o| o.U_t),
+        ("W_b", |o| o.W_b),
+        ("T_b", |o| o.T_b),
+        ("Phi_b", |o| o.Phi_b),
+        ("U_b", |o| o.U_b),
+        ("omega_b", |o| o.omega_b),
+        ("v_b", |o| o.v_b),
+        ("dPhi", |o| o.dPhi),
+        ("dU", |o| o.dU),
+        ("T_e", |o| o.T_e),
+        ("T_i", |o| o.T_i),
+        ("T_a", |o| o.T_a),
+    ];
+}
+
 /// The interface inertia [J_tt, J_tu, J_ut, J_uu] of the tool seen from its top: the loads it
 /// passes up grow by J times the top's accelerations (Phi_t'', U_t'').
 ///

@@ -1,4 +1,9 @@
 //! Table 2 of the paper, its validation and the derived constants of Section 3.
+//!
+//! Each parameter is declared once, in [`parameters!`]'s invocation below: name (as in the paper),
+//! unit, Table 2 value, range and description. The struct [`Params`], its name list, its getter
+//! and setter by name, [`Params::table2`] and the declarations [`PARAMETERS`] (from which the
+//! FMU's variable table takes its parameters) all come from it.
 
 use std::fmt;
 
@@ -7,30 +12,84 @@ use std::fmt;
 /// period, so this bounds its work per simulated second (some 2.5e5 cells) for any parameters.
 pub const MAX_OMEGA_N: f64 = 1e5;
 
-/// The physical parameters of the tool (Table 2) and gravity.
-///
-/// Names follow the paper so that code and paper can be read side by side.
-#[allow(non_snake_case)]
+/// The declaration of one physical parameter.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Params {
-    /// Mass of the BHA below the ASST, M_b [kg].
-    pub M_b: f64,
-    /// Inertia of the BHA below the ASST, I_b [kg m^2].
-    pub I_b: f64,
-    /// Axial spring stiffness, K_b [N/m].
-    pub K_b: f64,
-    /// Axial damping, D_b [N s/m].
-    pub D_b: f64,
-    /// Lead angle of the helical spline, theta [rad].
-    pub theta: f64,
-    /// Static pre-load of the spring, P [N] (Eq 2).
-    pub P: f64,
-    /// Mean radius of the spline thread, r_s [m].
-    pub r_s: f64,
-    /// Friction coefficient of the thread, mu [-].
-    pub mu: f64,
-    /// Gravity, g [m/s^2].
-    pub g: f64,
+pub struct Parameter {
+    /// The name in the paper (`M_b`, `theta`, ...), also the struct field of [`Params`].
+    pub name: &'static str,
+    /// The unit, in the notation of FMI 2.0 (`kg`, `N.s/m`, `""` for none).
+    pub unit: &'static str,
+    /// The value of Table 2 (gravity: 9.81 m/s^2).
+    pub start: f64,
+    /// The range a value must lie in, as far as a range can say it ([`Params::validate`] says
+    /// the rest: strict bounds, theta > atan(mu), the natural frequency).
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub description: &'static str,
+}
+
+/// Declares the parameters: `name [unit] = Table 2 value, (min, max), "description";`.
+macro_rules! parameters {
+    ($($name:ident [$unit:literal] = $start:expr, ($min:expr, $max:expr), $description:literal;)*) => {
+        /// The physical parameters of the tool (Table 2) and gravity, named as in the paper.
+        #[allow(non_snake_case)]
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Params {
+            $(#[doc = $description] pub $name: f64,)*
+        }
+
+        /// The declarations of the fields of [`Params`], in their order.
+        pub const PARAMETERS: [Parameter; Params::NAMES.len()] = [$(Parameter {
+            name: stringify!($name),
+            unit: $unit,
+            start: $start,
+            min: $min,
+            max: $max,
+            description: $description,
+        },)*];
+
+        impl Params {
+            /// Parameter names in the order of Table 2, then gravity.
+            pub const NAMES: [&'static str; [$(stringify!($name)),*].len()] = [$(stringify!($name)),*];
+
+            /// Table 2 of the paper, with g = 9.81 m/s^2.
+            pub const fn table2() -> Self {
+                Self { $($name: $start,)* }
+            }
+
+            /// The value of the parameter named as in the paper.
+            pub fn get(&self, name: &str) -> Option<f64> {
+                match name {
+                    $(stringify!($name) => Some(self.$name),)*
+                    _ => None,
+                }
+            }
+
+            /// Sets the parameter named as in the paper; `None` for an unknown name.
+            /// The value is checked by [`Params::validate`], not here, so that sets may pass through
+            /// meaningless intermediate combinations.
+            pub fn set(&mut self, name: &str, value: f64) -> Option<()> {
+                match name {
+                    $(stringify!($name) => self.$name = value,)*
+                    _ => return None,
+                }
+                Some(())
+            }
+        }
+    };
+}
+
+parameters! {
+    M_b ["kg"] = 1.11e4, (Some(0.0), None), "Mass of the BHA below the tool M_b (Table 2), > 0";
+    I_b ["kg.m2"] = 60.8, (Some(0.0), None), "Inertia of the BHA below the tool I_b (Table 2), > 0";
+    K_b ["N/m"] = 9.5e5, (Some(0.0), None), "Axial spring stiffness K_b (Table 2), > 0";
+    D_b ["N.s/m"] = 0.0, (Some(0.0), None), "Axial damping D_b (Table 2), >= 0";
+    theta ["rad"] = std::f64::consts::FRAC_PI_4, (Some(0.0), Some(std::f64::consts::FRAC_PI_2)),
+        "Lead angle of the helical spline theta (Table 2); atan(mu) < theta < pi/2 so that r_i > 0";
+    P ["N"] = 1e5, (Some(0.0), None), "Static pre-load of the spring P (Eq 2, Table 2), >= 0";
+    r_s ["m"] = 0.081, (Some(0.0), None), "Mean radius of the spline thread r_s (Table 2), > 0";
+    mu [""] = 0.19, (Some(0.0), None), "Friction coefficient of the thread mu (Table 2), >= 0";
+    g ["m/s2"] = 9.81, (Some(0.0), None), "Gravitational acceleration g, >= 0";
 }
 
 impl Default for Params {
@@ -84,60 +143,6 @@ pub struct Derived {
 }
 
 impl Params {
-    /// Parameter names in the order of Table 2, then gravity.
-    pub const NAMES: [&'static str; 9] = ["M_b", "I_b", "K_b", "D_b", "theta", "P", "r_s", "mu", "g"];
-
-    /// Table 2 of the paper, with g = 9.81 m/s^2.
-    pub const fn table2() -> Self {
-        Self {
-            M_b: 1.11e4,
-            I_b: 60.8,
-            K_b: 9.5e5,
-            D_b: 0.0,
-            theta: std::f64::consts::FRAC_PI_4,
-            P: 1e5,
-            r_s: 0.081,
-            mu: 0.19,
-            g: 9.81,
-        }
-    }
-
-    /// The value of the parameter named as in the paper.
-    pub fn get(&self, name: &str) -> Option<f64> {
-        Some(match name {
-            "M_b" => self.M_b,
-            "I_b" => self.I_b,
-            "K_b" => self.K_b,
-            "D_b" => self.D_b,
-            "theta" => self.theta,
-            "P" => self.P,
-            "r_s" => self.r_s,
-            "mu" => self.mu,
-            "g" => self.g,
-            _ => return None,
-        })
-    }
-
-    /// Sets the parameter named as in the paper; `None` for an unknown name.
-    /// The value is checked by [`Params::validate`], not here, so that sets may pass through
-    /// meaningless intermediate combinations.
-    pub fn set(&mut self, name: &str, value: f64) -> Option<()> {
-        let slot = match name {
-            "M_b" => &mut self.M_b,
-            "I_b" => &mut self.I_b,
-            "K_b" => &mut self.K_b,
-            "D_b" => &mut self.D_b,
-            "theta" => &mut self.theta,
-            "P" => &mut self.P,
-            "r_s" => &mut self.r_s,
-            "mu" => &mut self.mu,
-            "g" => &mut self.g,
-            _ => return None,
-        };
-        *slot = value;
-        Some(())
-    }
-
     /// Checks that the set has physical meaning and returns the derived constants.
     ///
     /// Rejected: any non-finite value; non-positive M_b, I_b, K_b, r_s; negative D_b, P, mu, g;
