@@ -59,11 +59,14 @@ pub struct Outputs {
     pub state: ToolState,
 }
 
+/// A column of a time history: its name and its value in a row of outputs.
+pub type Column = (&'static str, fn(&Outputs) -> f64);
+
 impl Outputs {
     /// The columns of a time history, named as in the paper: the time, the inputs, the motion of
     /// the lower part and the relative motion, the torques of Eqs (11)-(13) (the command line's
     /// CSV, whose last column is the state code).
-    pub const COLUMNS: [(&'static str, fn(&Outputs) -> f64); 14] = [
+    pub const COLUMNS: [Column; 14] = [
         ("time", |o| o.t),
         ("Phi_t", |o| o.Phi_t),
         ("U_t", |o| o.U_t),
