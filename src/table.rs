@@ -272,6 +272,7 @@ const fn input(
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 const fn output(
     vr: u32,
     name: &'static str,
@@ -303,6 +304,7 @@ const fn output(
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 const fn int_output(
     vr: u32,
     name: &'static str,
