@@ -533,47 +533,42 @@ pub const INT_OUTPUTS: [IntOutput; 4] = [
     int_output(vr::N_RETURNS, "n_returns", "", "Number of returns (plastic stops at dPhi = 0) since the start", None, NO_DEPS, NO_DEPS, |_, c| c.returns),
 ];
 
-/// The ASST variables, sorted by value reference: the lists above and the model's parameters.
-pub const VARIABLES: [Variable; 41] = {
-    let mut out = [INPUTS[0]; 41];
-    let mut n = 0;
-    let mut i = 0;
-    while i < INPUTS.len() {
-        out[n] = INPUTS[i];
-        n += 1;
-        i += 1;
+const N_VARIABLES: usize =
+    INPUTS.len() + REAL_OUTPUTS.len() + PARAMETERS.len() + OWN_PARAMETERS.len() + CALCULATED.len() + INT_OUTPUTS.len();
+
+/// The k-th variable in the order of value references: the lists above, the model's parameters
+/// after the Real outputs.
+const fn nth(mut k: usize) -> Variable {
+    if k < INPUTS.len() {
+        return INPUTS[k];
     }
-    i = 0;
-    while i < REAL_OUTPUTS.len() {
-        out[n] = REAL_OUTPUTS[i].var;
-        n += 1;
-        i += 1;
+    k -= INPUTS.len();
+    if k < REAL_OUTPUTS.len() {
+        return REAL_OUTPUTS[k].var;
     }
-    i = 0;
-    while i < PARAMETERS.len() {
-        out[n] = parameter(100 + i as u32, &PARAMETERS[i]);
-        n += 1;
-        i += 1;
+    k -= REAL_OUTPUTS.len();
+    if k < PARAMETERS.len() {
+        return parameter(100 + k as u32, &PARAMETERS[k]);
     }
-    i = 0;
-    while i < OWN_PARAMETERS.len() {
-        out[n] = OWN_PARAMETERS[i];
-        n += 1;
-        i += 1;
+    k -= PARAMETERS.len();
+    if k < OWN_PARAMETERS.len() {
+        return OWN_PARAMETERS[k];
     }
-    i = 0;
-    while i < CALCULATED.len() {
-        out[n] = CALCULATED[i].var;
-        n += 1;
-        i += 1;
+    k -= OWN_PARAMETERS.len();
+    if k < CALCULATED.len() {
+        return CALCULATED[k].var;
     }
-    i = 0;
-    while i < INT_OUTPUTS.len() {
-        out[n] = INT_OUTPUTS[i].var;
-        n += 1;
-        i += 1;
+    INT_OUTPUTS[k - CALCULATED.len()].var
+}
+
+/// The ASST variables, sorted by value reference.
+pub const VARIABLES: [Variable; N_VARIABLES] = {
+    let mut out = [INPUTS[0]; N_VARIABLES];
+    let mut k = 0;
+    while k < N_VARIABLES {
+        out[k] = nth(k);
+        k += 1;
     }
-    assert!(n == out.len(), "VARIABLES has room for exactly the variables above");
     out
 };
 
