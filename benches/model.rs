@@ -742,7 +742,7 @@ fn dump(args: &[String]) {
         );
     }
     for e in tool.events() {
-        text += &format!("event {:e} {} {:e} {:e}\n", e.t, e.kind.name(), e.dPhi, e.dPhi_dot);
+        text += &format!("event {e}\n");
     }
     std::fs::write(path, text).expect("write dump");
     println!(

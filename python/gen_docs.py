@@ -2,7 +2,8 @@
 
 The variable tables are generated from the XML that the FMU ships (itself generated from the
 crate's one variable table), so the page cannot drift from the binary. The Figure 7 plot is the
-model library's exact solution (`asst run figure7`), embedded as a PNG.
+model library's exact solution as `asst run figure7` plots it (the README's docs/figure7.png),
+embedded as a PNG. The page is generated at packaging time (scripts/build-fmu.sh), not committed.
 
 usage: python python/gen_docs.py [--xml modelDescription/modelDescription.xml] [--out fmu/documentation]
 """
@@ -12,7 +13,6 @@ from __future__ import annotations
 import argparse
 import base64
 import html
-import io
 import pathlib
 import subprocess
 import sys
@@ -66,19 +66,15 @@ def variables(xml_path) -> tuple[dict, list[dict]]:
 
 
 def figure7_png() -> bytes:
-    from asst_fmu import SCENARIOS, Derived, read_csv
-    from asst_plot import plot_run
-
+    """The Figure 7 plot as `asst run figure7` draws it: the same file as docs/figure7.png."""
     # The model library's command line, built from these sources (debug: same IEEE results).
-    subprocess.run(["cargo", "build", "--locked", "--quiet", "-p", "asst-cli", "--bin", "asst"], check=True, cwd=ROOT, timeout=1800)
+    subprocess.run(
+        ["cargo", "build", "--locked", "--quiet", "-p", "asst-cli", "--bin", "asst"], check=True, cwd=ROOT, timeout=1800
+    )
     cmd = [str(ROOT / "target" / "debug" / "asst")]
     with tempfile.TemporaryDirectory() as tmp:
         subprocess.run(cmd + ["run", "figure7", "--out", tmp], check=True, cwd=ROOT, timeout=600)
-        res = read_csv(pathlib.Path(tmp) / "figure7.csv")
-    sc = SCENARIOS["figure7"]
-    buf = io.BytesIO()
-    plot_run(res, buf, "Figure 7: Table 2, 1 ms output (exact solution of the model library)", Derived.of(sc.params).T_a)
-    return buf.getvalue()
+        return (pathlib.Path(tmp) / "figure7.png").read_bytes()
 
 
 def table(vars_: list[dict]) -> str:

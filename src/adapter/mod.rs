@@ -13,7 +13,7 @@ mod input;
 mod layout;
 
 use crate::table::{CALCULATED, INPUTS, INT_OUTPUTS, MODEL_INFO, REAL_OUTPUTS, vr};
-use asst_model::{Event, Outputs, Params, Signal, Tool};
+use asst_model::{Outputs, Params, Signal, Tool};
 use fmi2::variables::{Causality, ModelInfo, Variable};
 use fmi2::{FmuModel, StateReader, StateWriter};
 use input::{PHI_T, Sample, T_B, U_T, W_B};
@@ -79,25 +79,6 @@ pub struct ToolFmu {
     /// `None` until initialization ends (then the instantaneous values stand in).
     means: Option<[f64; 2]>,
     held: Held,
-}
-
-/// One model event as a log line (category logEvents).
-struct EventLine(Event);
-
-impl fmt::Display for EventLine {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let e = &self.0;
-        write!(
-            f,
-            "t = {:?} s: {} ({} -> {}), dPhi = {:?} rad, dPhi_dot = {:?} rad/s",
-            e.t,
-            e.kind.name(),
-            e.from.name(),
-            e.to.name(),
-            e.dPhi,
-            e.dPhi_dot
-        )
-    }
 }
 
 fn param_error(e: impl fmt::Display) -> String {
@@ -412,8 +393,9 @@ impl FmuModel for ToolFmu {
 
     fn drain_events(&mut self, sink: &mut dyn FnMut(&dyn fmt::Display)) {
         if let Held::Made { tool, .. } | Held::Stepped { tool, .. } | Held::Applied { tool, .. } = &mut self.held {
+            // One line per event, category logEvents (the model's own format).
             for e in tool.drain_events() {
-                sink(&EventLine(e));
+                sink(&e);
             }
         }
     }

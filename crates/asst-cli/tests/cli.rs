@@ -368,11 +368,24 @@ fn bad_arguments_give_one_line_and_no_files() {
     assert!(err.contains("--out"), "{err}");
 }
 
+/// docs/figure7.png (the README's figure, and the one the FMU's documentation page embeds at
+/// packaging) is the plot `asst run figure7` draws today, byte for byte, and small.
 #[test]
-fn readme_figure_stays_small() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/figure7.png");
-    let len = std::fs::metadata(&path)
-        .map(|m| m.len())
-        .expect("docs/figure7.png is committed");
-    assert!(len < 300_000, "docs/figure7.png is {len} bytes");
+fn readme_figure_is_the_plot_of_asst_run() {
+    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/figure7.png");
+    let committed = std::fs::read(&committed).expect("docs/figure7.png is committed");
+    assert!(
+        committed.len() < 300_000,
+        "docs/figure7.png is {} bytes",
+        committed.len()
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let o = asst(&["run", "figure7", "--out", out]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let drawn = std::fs::read(dir.path().join("figure7.png")).unwrap();
+    assert!(
+        drawn == committed,
+        "docs/figure7.png differs from `asst run figure7`: copy the new plot over it"
+    );
 }

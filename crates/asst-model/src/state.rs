@@ -72,6 +72,24 @@ pub struct Event {
     pub dPhi_dot: f64,
 }
 
+/// One line: `t = 0.123 s: turn (compression -> expansion), dPhi = 0.4 rad, dPhi_dot = 0 rad/s`,
+/// every number in the shortest form that reads back the same f64 (the FMU's logEvents lines, the
+/// benches' dumps).
+impl std::fmt::Display for Event {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "t = {:?} s: {} ({} -> {}), dPhi = {:?} rad, dPhi_dot = {:?} rad/s",
+            self.t,
+            self.kind.name(),
+            self.from.name(),
+            self.to.name(),
+            self.dPhi,
+            self.dPhi_dot
+        )
+    }
+}
+
 /// Counters of events since the start; a master at any step size sees every event through them.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct EventCounts {
