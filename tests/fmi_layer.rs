@@ -287,7 +287,10 @@ fn time_bookkeeping_tolerates_rounding_noise_and_refuses_steps_past_the_stop_tim
         t += 1e-3; // accumulates rounding noise; the FMU keeps 0 + n h
     }
     let mut now = 0.0;
-    unsafe { fmi2GetRealStatus(i.c, fmi2LastSuccessfulTime, &mut now) };
+    assert_eq!(
+        unsafe { fmi2GetRealStatus(i.c, fmi2LastSuccessfulTime, &mut now) },
+        fmi2Status::fmi2OK
+    );
     assert_eq!(now, 1.0, "ends exactly at the stop time");
     assert_eq!(unsafe { fmi2DoStep(i.c, 1.0, 1e-3, 1) }, fmi2Status::fmi2Error);
     assert!(i.lines().last().unwrap().2.contains("past the stop time"));
@@ -363,48 +366,61 @@ fn output_derivatives_of_the_loads_passed_up_are_their_rates() {
     }
 }
 
+/// The order-1 derivatives of the motion of the lower part and of the relative motion against a
+/// central difference across the communication point, as for T_top and F_top above: under the
+/// start values (top at rest, loads held, D_b = 0) the activated tool is the undamped oscillator
+/// of Eq (9) with constant forcing, so Phi_b = Phi_t - dPhi, U_b = U_t - alpha dPhi, dPhi and
+/// dU = alpha dPhi are each c + A cos(omega_n t + phi), f''' = -omega_n^2 f', and the central
+/// difference over +-eps errs by eps^2 omega_n^2 |f'| / 6 (1 % for the change of f' over the
+/// interval), plus the rounding of the values, 4 ulp(|f|) / eps. The point after is reached by a
+/// second instance, so that the derivatives are asked at the communication point itself.
 #[test]
 fn output_derivatives_are_the_rates_of_the_outputs() {
-    let i = fresh();
-    i.init();
-    let mut t = 0.0;
-    let h = 1e-3;
-    for _ in 0..300 {
-        unsafe { fmi2DoStep(i.c, t, h, 1) };
-        t += h;
-    }
+    let (h, eps) = (1e-3, 1e-4);
     let names = ["Phi_b", "dPhi", "U_b", "dU"];
+    // 0.299 s in steps of h, then to t_c - eps.
+    let near_t_c = || {
+        let i = fresh();
+        i.init();
+        let mut t = 0.0;
+        for _ in 0..299 {
+            assert_eq!(unsafe { fmi2DoStep(i.c, t, h, 1) }, fmi2Status::fmi2OK);
+            t += h;
+        }
+        assert_eq!(unsafe { fmi2DoStep(i.c, t, h - eps, 1) }, fmi2Status::fmi2OK);
+        (i, t + h - eps)
+    };
+    let (i, t) = near_t_c();
+    let before = names.map(|n| i.get(n).1);
+    assert_eq!(unsafe { fmi2DoStep(i.c, t, eps, 1) }, fmi2Status::fmi2OK);
     let vrs = names.map(vr);
     let mut d = [0.0; 4];
-    let orders = [1; 4];
     assert_eq!(
-        unsafe { fmi2GetRealOutputDerivatives(i.c, vrs.as_ptr(), 4, orders.as_ptr(), d.as_mut_ptr()) },
+        unsafe { fmi2GetRealOutputDerivatives(i.c, vrs.as_ptr(), 4, [1; 4].as_ptr(), d.as_mut_ptr()) },
         fmi2Status::fmi2OK
     );
-    // Against a central difference through two short steps from a saved state.
-    let mut s: fmi2FMUstate = std::ptr::null_mut();
-    unsafe { fmi2GetFMUstate(i.c, &mut s) };
-    let before: Vec<f64> = names.iter().map(|n| i.get(n).1).collect();
-    let eps = 1e-6;
-    unsafe { fmi2DoStep(i.c, t, eps, 1) };
-    let after: Vec<f64> = names.iter().map(|n| i.get(n).1).collect();
+    let center = names.map(|n| i.get(n).1);
+    // The second derivative is not provided (maxOutputDerivativeOrder = 1).
+    let mut x = 0.0;
+    assert_eq!(
+        unsafe { fmi2GetRealOutputDerivatives(i.c, vrs.as_ptr(), 1, [2].as_ptr(), &mut x) },
+        fmi2Status::fmi2Error
+    );
+    let (j, t) = near_t_c();
+    assert_eq!(unsafe { fmi2DoStep(j.c, t, 2.0 * eps, 1) }, fmi2Status::fmi2OK);
+    let after = names.map(|n| j.get(n).1);
+    let omega_n = asst_model::Params::table2().validate().unwrap().omega_n;
     for k in 0..4 {
-        let fd = (after[k] - before[k]) / eps;
+        let fd = (after[k] - before[k]) / (2.0 * eps);
+        let tol = eps * eps * omega_n * omega_n * d[k].abs() / 6.0 * 1.01 + 4.0 * f64::EPSILON * center[k].abs() / eps;
+        assert!(d[k].abs() > 1e-3, "{}: a rate worth checking ({})", names[k], d[k]);
         assert!(
-            (fd - d[k]).abs() <= 1e-4 * d[k].abs().max(1e-3),
-            "{}: {fd} vs {}",
+            (fd - d[k]).abs() <= tol,
+            "{}: {fd} vs {} (tolerance {tol:e})",
             names[k],
             d[k]
         );
     }
-    unsafe { fmi2SetFMUstate(i.c, s) };
-    let order2 = [2];
-    let one = [vr("Phi_b")];
-    let mut x = 0.0;
-    assert_eq!(
-        unsafe { fmi2GetRealOutputDerivatives(i.c, one.as_ptr(), 1, order2.as_ptr(), &mut x) },
-        fmi2Status::fmi2Error
-    );
 }
 
 #[test]

@@ -14,6 +14,8 @@ from asst_fmu import SCENARIOS, Derived, drive, paper_start_values
 
 H = 1e-3
 NAMES = ["figure7", "figure8a", "figure8c", "figure9"]
+# The (scenario, input model) runs the error bound covers only in part (see `compare`).
+PARTIAL = {("figure9", "hold")}
 OUT_REAL = ["Phi_b", "U_b", "omega_b", "v_b", "dPhi", "dU", "T_e", "T_i"]
 OUT_INT = ["state", "n_activations", "n_turns", "n_returns"]
 
@@ -77,10 +79,22 @@ def compare(res, ref, events, sc, mode, counts=True):
     except BoundInapplicable as e:
         pytest.fail(f"the derivation does not apply: {e}")
     d = Derived.of(sc.params)
-    # Sample and hold: the derivation may stop at an event it cannot bound (a rest with T_e within
-    # dF of T_a); compare up to there, which must be a good part of the run.
+    # Every run is bounded to its end but one: under sample and hold (strict=False) the derivation
+    # stops at the first rest during which the exact T_e comes within dF of T_a, where the held
+    # loads may or may not activate the tool, so that no bound holds beyond (docs/accuracy.md).
+    # Of the paper's scenarios only Figure 9 has such a rest (from 0.617 s, dF = 9.7 N m): it is
+    # compared up to there, the first 12 % of the run, and the reason is checked here.
     covered = t <= b.valid_until
-    assert covered.mean() > 0.1, b.reason
+    if (sc.name, mode) in PARTIAL:
+        assert "F comes within dF of T_a" in b.reason, b.reason
+        # The first rest after valid_until: the samples at rest up to the first gap.
+        idx = np.flatnonzero((t > b.valid_until) & (ref["state"].astype(int) == 0))
+        gaps = np.flatnonzero(np.diff(idx) > 1)
+        rest = idx[: gaps[0] + 1] if len(gaps) else idx
+        F_rest = sc.loading.forcing(t[rest], d, sc.params)
+        assert len(rest) and (F_rest > -b.dF).any(), "the rest the derivation stops at stays clear of T_a"
+    else:
+        assert math.isinf(b.valid_until), f"{sc.name} {mode} bounded only up to {b.valid_until} s: {b.reason}"
 
     def rounding(name):
         return 1e-9 * (np.ptp(ref[name]) + 1.0)
