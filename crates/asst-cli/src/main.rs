@@ -17,9 +17,9 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use crate::run::{LOADING_NAMES, RunResult, RunSpec};
 use asst_model::{Params, SCENARIOS};
 use clap::{Parser, Subcommand};
-use run::{LOADING_NAMES, RunResult, RunSpec};
 
 #[derive(Parser, Debug)]
 #[command(

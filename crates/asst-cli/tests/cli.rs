@@ -368,8 +368,20 @@ fn bad_arguments_give_one_line_and_no_files() {
     assert!(err.contains("--out"), "{err}");
 }
 
+/// The pixels of a PNG: width, height and the decoded image (the compressed bytes depend on the
+/// deflate backend a build links, not on the picture).
+fn pixels(png_bytes: &[u8]) -> (u32, u32, Vec<u8>) {
+    let mut reader = png::Decoder::new(std::io::Cursor::new(png_bytes))
+        .read_info()
+        .expect("a PNG");
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).expect("one frame");
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
+
 /// docs/figure7.png (the README's figure, and the one the FMU's documentation page embeds at
-/// packaging) is the plot `asst run figure7` draws today, byte for byte, and small.
+/// packaging) is the picture `asst run figure7` draws today, pixel for pixel, and small.
 #[test]
 fn readme_figure_is_the_plot_of_asst_run() {
     let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/figure7.png");
@@ -385,7 +397,7 @@ fn readme_figure_is_the_plot_of_asst_run() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let drawn = std::fs::read(dir.path().join("figure7.png")).unwrap();
     assert!(
-        drawn == committed,
-        "docs/figure7.png differs from `asst run figure7`: copy the new plot over it"
+        pixels(&drawn) == pixels(&committed),
+        "docs/figure7.png is not the picture of `asst run figure7`: copy the new plot over it"
     );
 }

@@ -1,7 +1,7 @@
 //! Eqs (9)-(14): the torques on the tool and the forcing of the activated oscillator.
 
-use super::inputs::{Harmonic, Inputs, SinCosMemo};
-use super::params::{Derived, Params};
+use crate::inputs::{Harmonic, Inputs, SinCosMemo};
+use crate::params::{Derived, Params};
 
 /// The most harmonic terms a forcing can hold: one per input.
 pub const MAX_HARMONICS: usize = 4;

@@ -1,8 +1,8 @@
 //! The scenarios of Section 4: the paper's loading (Section 4.1) with Table 2 and one parameter
 //! changed at a time (Sections 4.2 and 4.3).
 
-use super::inputs::HarmonicLoading;
-use super::params::Params;
+use crate::inputs::HarmonicLoading;
+use crate::params::Params;
 
 /// A named scenario of Section 4.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -116,8 +116,8 @@ impl Tool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::inputs::{HarmonicLoading, Loading};
     use crate::params::Params;
-    use crate::{HarmonicLoading, Loading};
 
     #[test]
     fn taylor_start_and_closed_form_agree_where_they_meet() {

@@ -1,12 +1,14 @@
 //! The FMI 2.0 Co-Simulation layer, generic over a small model trait ([`FmuModel`]).
 //!
 //! * [`ffi`]: the C types of the standard's headers, written by hand, and the logger call.
-//! * [`exports`]: the 34 `extern "C"` functions as thin shims ([`export_fmi2!`](crate::export_fmi2)).
+//! * [`exports`]: the 34 `extern "C"` functions, written once in [`export_fmi2!`](crate::export_fmi2).
 //! * [`instance`]: one instance: variable access, the step, the status functions, the checks every
 //!   call makes; [`lifecycle`]: the state machine and which call is legal where; [`clock`]: the
 //!   time; [`logging`]: categories and the importer's logger; [`fmu_state`]: FMU-state snapshots
 //!   and their byte format.
-//! * [`variables`]: the variable table type; [`xml`]: modelDescription.xml from it.
+//! * [`variables`]: the variable table type and the model's capabilities; [`xml`]:
+//!   modelDescription.xml and the GUID from them; [`package`] (feature `package`): the `.fmu`
+//!   archive.
 //!
 //! Nothing here knows what the model is: a model provides its table and implements [`FmuModel`].
 

@@ -2,7 +2,7 @@
 //!
 //! Compiled by `build.rs` as well as by the crate; it only uses [`super::variables`].
 
-use super::variables::{Causality, LOG_CATEGORIES, ModelInfo, VarType, find_by_name};
+use crate::variables::{Causality, LOG_CATEGORIES, ModelInfo, VarType, find_by_name};
 use std::fmt::Write;
 
 fn esc(s: &str) -> String {
