@@ -1,6 +1,6 @@
-//! Figures for issue 2, "Benchmark": the exact solver of `src/model/solver.rs` on the paper's
+//! Figures for issue 2, "Benchmark": the exact solver of the `asst-model` crate on the paper's
 //! scenarios (Section 4), and a table of error against cost beside two fixed-step RK4 baselines of
-//! Eq (16) written here, independently of `src/model`.
+//! Eq (16) written here, independently of the model crate.
 //!
 //! Run everything with `cargo bench --bench model`, or some sections with
 //! `cargo bench --bench model -- tool parts reference table`. `-- profile [scenario] [reps]` runs

@@ -30,7 +30,7 @@ impl Locate {
 }
 
 /// Eq (16) under the loading of Section 4, with the constants of Eqs (8), (9) and (13) computed
-/// here from Table 2 (not taken from `src/model`).
+/// here from Table 2 (not taken from the model crate).
 ///
 /// With Phi_t = Omega_t t, U_t = V_t t, W_b = W_0 + W_1 sin(w t), T_b = T_0 + T_1 sin(w t):
 /// T_e = r_i W_b + T_b (Eq 11; the top accelerations vanish) and, while activated,

@@ -2,7 +2,7 @@
 //! section 4.2.4 "State Machine of Calling Sequence from Master to Slave"
 //! (modelica/fmi-standard, branch v2.0.x, docs/4_2_co-simulation_api.adoc). Shared by the state
 //! machine test and the fuzz interpreter (fuzz/src/interp.rs includes this file), independent of
-//! the implementation's own table in src/fmi2/instance.rs.
+//! the implementation's own table in crates/fmi2/src/lifecycle.rs.
 #![allow(dead_code)]
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -628,7 +628,7 @@ pub fn snapshot(i: &Inst) -> *mut c_void {
 }
 
 /// The debug-build-only panic trigger of the FMI layer: SetDebugLogging with this category panics
-/// inside the export (see src/fmi2, `TEST_PANIC_CATEGORY`). Only compiled into debug builds.
+/// inside the export (see crates/fmi2/src/logging.rs, `TEST_PANIC_CATEGORY`). Only compiled into debug builds.
 pub const PANIC_CATEGORY: &str = "fmi2-test-panic";
 
 pub fn trigger_panic(i: &Inst) -> Status {
