@@ -818,3 +818,40 @@ fn parameters_of_an_absurdly_stiff_tool_are_refused_at_the_end_of_initialization
     let l = i.lines();
     assert!(l.last().unwrap().2.contains("natural frequency"), "{l:?}");
 }
+
+/// A model declares its capabilities; the layer writes them into the XML and refuses what the
+/// model does not declare (here FMU states, for the test model that declares none).
+#[test]
+fn capabilities_come_from_the_model_and_the_layer_keeps_to_them() {
+    let xml = fmi2::xml::model_description(&PANICKY_INFO, "{panicky}");
+    for attr in [
+        r#"canHandleVariableCommunicationStepSize="true""#,
+        r#"canInterpolateInputs="false""#,
+        r#"maxOutputDerivativeOrder="0""#,
+        r#"canGetAndSetFMUstate="false""#,
+        r#"canSerializeFMUstate="false""#,
+    ] {
+        assert!(xml.contains(attr), "{attr} missing from\n{xml}");
+    }
+    let ours = asst::MODEL_DESCRIPTION;
+    for attr in [
+        r#"canInterpolateInputs="true""#,
+        r#"maxOutputDerivativeOrder="1""#,
+        r#"canGetAndSetFMUstate="true""#,
+        r#"canSerializeFMUstate="true""#,
+    ] {
+        assert!(ours.contains(attr), "{attr} missing from the ASST's XML");
+    }
+    let log = Log::default();
+    let cb = callbacks(&log);
+    let mut inst =
+        fmi2::Instance::<Panicky>::instantiate(Some("p"), fmi2CoSimulation, Some("{panicky}"), Some(&cb), false)
+            .expect("instantiate");
+    assert_eq!(inst.get_fmu_state(None), Err(fmi2Status::fmi2Error));
+    let lines = log.0.lock().unwrap();
+    assert_eq!(lines.len(), 1, "{lines:?}");
+    assert!(
+        lines[0].2.contains("fmi2GetFMUstate") && lines[0].2.contains("canGetAndSetFMUstate = false"),
+        "{lines:?}"
+    );
+}

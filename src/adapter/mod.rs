@@ -12,7 +12,7 @@
 mod input;
 mod layout;
 
-use crate::table::{CALCULATED, INPUTS, INT_OUTPUTS, MODEL_INFO, REAL_OUTPUTS, vr};
+use crate::table::{CALCULATED, INT_OUTPUTS, MODEL_INFO, REAL_OUTPUTS, VARIABLES, vr};
 use asst_model::{Outputs, Params, Signal, Tool};
 use fmi2::variables::{Causality, ModelInfo, Variable};
 use fmi2::{FmuModel, StateReader, StateWriter};
@@ -195,6 +195,11 @@ impl ToolFmu {
         };
     }
 
+    /// Something was set: nothing applied is valid any more.
+    fn after_set(&mut self) {
+        self.held = std::mem::replace(&mut self.held, Held::Unmade).after_set();
+    }
+
     fn started(&self) -> bool {
         matches!(
             self.held,
@@ -218,13 +223,20 @@ impl FmuModel for ToolFmu {
     const GUID: &'static str = GUID;
 
     fn new() -> Self {
-        let start = |i: usize| INPUTS[i].start.unwrap_or(0.0);
+        // Every variable at the start value of its one declaration (the parameters' is Table 2).
+        let start = |vr: u32| {
+            VARIABLES
+                .iter()
+                .find(|v| v.vr == vr)
+                .and_then(|v| v.start)
+                .unwrap_or(0.0)
+        };
         Self {
             params: Params::table2(),
-            omega_t_start: 0.0,
-            v_t_start: 0.0,
+            omega_t_start: start(vr::OMEGA_T_START),
+            v_t_start: start(vr::V_T_START),
             t0: 0.0,
-            u: [start(PHI_T), start(U_T), start(W_B), start(T_B)],
+            u: [start(vr::PHI_T), start(vr::U_T), start(vr::W_B), start(vr::T_B)],
             du: [[None; 2]; 4],
             prev: None,
             means: None,
@@ -234,7 +246,7 @@ impl FmuModel for ToolFmu {
 
     fn setup(&mut self, t0: f64) {
         self.t0 = t0;
-        self.held = std::mem::replace(&mut self.held, Held::Unmade).after_set();
+        self.after_set();
     }
 
     fn set_real(&mut self, var: &Variable, value: f64) -> Result<(), String> {
@@ -250,7 +262,7 @@ impl FmuModel for ToolFmu {
                 _ => self.params.set(var.name, value).ok_or_else(|| unknown(var))?,
             }
         }
-        self.held = std::mem::replace(&mut self.held, Held::Unmade).after_set();
+        self.after_set();
         Ok(())
     }
 
@@ -267,7 +279,7 @@ impl FmuModel for ToolFmu {
             return Err(format!("derivative order {order} is not accepted (orders 1 and 2)"));
         }
         self.du[i][order as usize - 1] = Some(value);
-        self.held = std::mem::replace(&mut self.held, Held::Unmade).after_set();
+        self.after_set();
         Ok(())
     }
 
@@ -392,7 +404,11 @@ impl FmuModel for ToolFmu {
     }
 
     fn drain_events(&mut self, sink: &mut dyn FnMut(&dyn fmt::Display)) {
-        if let Held::Made { tool, .. } | Held::Stepped { tool, .. } | Held::Applied { tool, .. } = &mut self.held {
+        if let Held::Made { tool, .. }
+        | Held::Stepped { tool, .. }
+        | Held::Set { end: tool }
+        | Held::Applied { tool, .. } = &mut self.held
+        {
             // One line per event, category logEvents (the model's own format).
             for e in tool.drain_events() {
                 sink(&e);

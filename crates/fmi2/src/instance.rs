@@ -397,6 +397,22 @@ impl<M: FmuModel> Instance<M> {
                     format_args!("derivative of order {order} of {} = {v} is not finite", var.name),
                 ));
             }
+            let max = M::INFO.capabilities.max_input_derivative_order as i32;
+            if !(1..=max).contains(&order) {
+                let accepted = match max {
+                    0 => "none: canInterpolateInputs = false".to_string(),
+                    1 => "order 1".to_string(),
+                    2 => "orders 1 and 2".to_string(),
+                    _ => format!("orders 1 to {max}"),
+                };
+                return Err(self.fail(
+                    F,
+                    format_args!(
+                        "{}, order {order}, value {v:?}: derivative order {order} is not accepted ({accepted})",
+                        var.name
+                    ),
+                ));
+            }
             if let Err(m) = self.model.set_input_derivative(var, order, v) {
                 return Err(self.fail(F, format_args!("{}, order {order}, value {v:?}: {m}", var.name)));
             }
@@ -418,6 +434,16 @@ impl<M: FmuModel> Instance<M> {
             let var = self.var(F, vr, VarType::Real)?;
             if var.causality != Causality::Output {
                 return Err(self.fail(F, format_args!("{} is not an output", var.name)));
+            }
+            let max = M::INFO.capabilities.max_output_derivative_order as i32;
+            if !(1..=max).contains(&order) {
+                return Err(self.fail(
+                    F,
+                    format_args!(
+                        "{}, order {order}: derivative order {order} is not provided (maxOutputDerivativeOrder = {max})",
+                        var.name
+                    ),
+                ));
             }
             match self.model.output_derivative(var, order) {
                 Ok(v) if v.is_finite() => *slot = v,

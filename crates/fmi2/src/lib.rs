@@ -51,13 +51,15 @@ pub trait FmuModel: Clone + Send + Sized + 'static {
     fn set_real(&mut self, var: &Variable, value: f64) -> Result<(), String>;
     /// Sets a parameter or an input (Integer).
     fn set_integer(&mut self, var: &Variable, value: i32) -> Result<(), String>;
-    /// Sets the `order`-th time derivative (1 or 2) of a Real input, used over the next step.
+    /// Sets the `order`-th time derivative of a Real input, used over the next step; the layer
+    /// passes only orders 1 to the model's `max_input_derivative_order`.
     fn set_input_derivative(&mut self, var: &Variable, order: i32, value: f64) -> Result<(), String>;
     /// End of initialization: the parameters are fixed from now on and checked here.
     fn exit_initialization(&mut self) -> Result<(), String>;
     fn get_real(&mut self, var: &Variable) -> Result<f64, String>;
     fn get_integer(&mut self, var: &Variable) -> Result<i32, String>;
-    /// The `order`-th time derivative of a Real output at the current time.
+    /// The `order`-th time derivative of a Real output at the current time; the layer asks only
+    /// for orders 1 to the model's `max_output_derivative_order`.
     fn output_derivative(&mut self, var: &Variable, order: i32) -> Result<f64, String>;
     /// The model's own time, if it keeps one: the layer refuses a restored FMU state whose model
     /// time differs from the layer's clock.
