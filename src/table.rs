@@ -193,46 +193,22 @@ const fn real_type(
 }
 
 /// Declared types of the TypeDefinitions.
+#[rustfmt::skip]
 pub const TYPES: [SimpleType; 15] = [
     real_type("Angle", "Angle", "rad", "Rotation angle"),
     real_type("Length", "Length", "m", "Length or axial displacement"),
     real_type("Force", "Force", "N", "Force"),
     real_type("Torque", "Torque", "N.m", "Torque"),
     real_type("Mass", "Mass", "kg", "Mass"),
-    real_type(
-        "Inertia",
-        "MomentOfInertia",
-        "kg.m2",
-        "Moment of inertia about the tool axis",
-    ),
-    real_type(
-        "TranslationalSpringConstant",
-        "TranslationalSpringConstant",
-        "N/m",
-        "Axial spring stiffness",
-    ),
-    real_type(
-        "TranslationalDampingConstant",
-        "TranslationalDampingConstant",
-        "N.s/m",
-        "Axial damping coefficient",
-    ),
+    real_type("Inertia", "MomentOfInertia", "kg.m2", "Moment of inertia about the tool axis"),
+    real_type("TranslationalSpringConstant", "TranslationalSpringConstant", "N/m", "Axial spring stiffness"),
+    real_type("TranslationalDampingConstant", "TranslationalDampingConstant", "N.s/m", "Axial damping coefficient"),
     real_type("Acceleration", "Acceleration", "m/s2", "Acceleration"),
     real_type("AngularVelocity", "AngularVelocity", "rad/s", "Angular velocity"),
     real_type("Velocity", "Velocity", "m/s", "Velocity"),
-    real_type(
-        "LeadPerAngle",
-        "",
-        "m/rad",
-        "Axial travel per radian of relative rotation",
-    ),
+    real_type("LeadPerAngle", "", "m/rad", "Axial travel per radian of relative rotation"),
     real_type("Coefficient", "", "", "Dimensionless coefficient"),
-    real_type(
-        "InertiaCoupling",
-        "",
-        "kg.m",
-        "Load per unit acceleration between the angular and the axial motion",
-    ),
+    real_type("InertiaCoupling", "", "kg.m", "Load per unit acceleration between the angular and the axial motion"),
     SimpleType {
         name: "ToolStateCode",
         ty: VarType::Integer,
