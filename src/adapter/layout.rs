@@ -91,12 +91,12 @@ fn write_tool(w: &mut StateWriter, tool: Option<&Tool>) {
     }
 }
 
-fn read_tool(r: &mut StateReader<'_>, p: Params) -> Result<Option<Tool>, String> {
+fn read_tool(r: &mut StateReader<'_>, p: Params) -> Result<Option<Box<Tool>>, String> {
     if !r.bool()? {
         return Ok(None);
     }
     let m = read_memory(r)?;
-    Tool::restore(p, &m).map(Some).map_err(param_error)
+    Tool::restore(p, &m).map(|t| Some(Box::new(t))).map_err(param_error)
 }
 
 /// What the adapter holds as the flags of the layout: stepped at least once, inputs applied to
@@ -113,7 +113,7 @@ fn flags(held: &Held) -> ([bool; 4], Option<&Tool>, Option<&Tool>) {
 }
 
 /// The held tool from the flags, the tool and its saved start; `None` when they contradict.
-fn held(flags: [bool; 4], tool: Option<Tool>, base: Option<Tool>) -> Option<Held> {
+fn held(flags: [bool; 4], tool: Option<Box<Tool>>, base: Option<Box<Tool>>) -> Option<Held> {
     let [started, applied, stale, _] = flags;
     Some(match (started, tool) {
         (false, Some(tool)) if applied && !stale => Held::Made { tool, out: None },

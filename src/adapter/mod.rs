@@ -27,26 +27,27 @@ pub const GUID: &str = env!("ASST_GUID");
 pub const MAX_MAGNITUDE: f64 = 1e12;
 
 /// The tool the adapter holds at the current communication point, and what of it is cached.
-// Variants differ by a Tool or two; boxing them would allocate on every step for nothing.
-#[allow(clippy::large_enum_variant)]
+/// The tools are boxed so that a change of variant moves a pointer, not a kilobyte: a step
+/// reuses its box from set to step to set, and only a copy (the inputs applied for a read)
+/// allocates.
 #[derive(Clone, Debug)]
 enum Held {
     /// Before the first step, with no tool made under the inputs and parameters as they are now.
     Unmade,
     /// Before the first step: the tool at rest at the start under the inputs as set, and its
     /// outputs once read.
-    Made { tool: Tool, out: Option<Outputs> },
+    Made { tool: Box<Tool>, out: Option<Outputs> },
     /// After a step, nothing set since: the tool as the step left it, and its outputs (those the
     /// step checked). Reads show the end of the step; the next step applies the inputs to it.
-    Stepped { tool: Tool, out: Option<Outputs> },
+    Stepped { tool: Box<Tool>, out: Option<Outputs> },
     /// After a step, inputs set since: the tool as the step left it. A read applies the inputs to
     /// a copy ([`Held::Applied`]); a step applies them to it.
-    Set { end: Tool },
+    Set { end: Box<Tool> },
     /// After a step, the inputs applied for a read: the tool as the step left it (a further set
     /// applies again from it), the tool with the inputs, and its outputs once read.
     Applied {
-        end: Tool,
-        tool: Tool,
+        end: Box<Tool>,
+        tool: Box<Tool>,
         out: Option<Outputs>,
     },
 }
@@ -104,11 +105,12 @@ fn row<T>(rows: &'static [T], var: &Variable, vr_of: fn(&T) -> u32) -> Option<&'
 
 impl ToolFmu {
     /// A tool at rest at the start under the inputs as set.
-    fn make(&self) -> Result<Tool, String> {
+    fn make(&self) -> Result<Box<Tool>, String> {
         // A restored FMU state may hold any finite parameters (it skips
         // fmi2ExitInitializationMode): check them before the first tool is made (issue 4).
         checked_derived(&self.params)?;
-        Tool::new(self.params, self.t0, self.signals(self.t0, None)).map_err(param_error)
+        let tool = Tool::new(self.params, self.t0, self.signals(self.t0, None)).map_err(param_error)?;
+        Ok(Box::new(tool))
     }
 
     /// Applies the inputs as set to `tool`, the tool as a step left it. `forced`: an input was
@@ -125,22 +127,21 @@ impl ToolFmu {
     /// Makes the held tool readable (made, or with the inputs applied to a copy of the end of the
     /// step) and returns it with its cached outputs.
     fn readable(&mut self) -> Result<(&Tool, &mut Option<Outputs>), String> {
-        match std::mem::replace(&mut self.held, Held::Unmade) {
+        // Held is large (up to two tools): it is changed in place, and moved only on the two
+        // transitions, never on a read that finds it readable.
+        match &self.held {
             Held::Unmade => {
-                self.held = Held::Made {
-                    tool: self.make()?,
-                    out: None,
-                }
+                let tool = self.make()?;
+                self.held = Held::Made { tool, out: None };
             }
             Held::Set { end } => {
                 let mut tool = end.clone();
-                if let Err(e) = self.apply(&mut tool, true) {
-                    self.held = Held::Set { end };
-                    return Err(e);
+                self.apply(&mut tool, true)?;
+                if let Held::Set { end } = std::mem::replace(&mut self.held, Held::Unmade) {
+                    self.held = Held::Applied { end, tool, out: None };
                 }
-                self.held = Held::Applied { end, tool, out: None };
             }
-            held => self.held = held,
+            Held::Made { .. } | Held::Stepped { .. } | Held::Applied { .. } => {}
         }
         match &mut self.held {
             Held::Made { tool, out } | Held::Stepped { tool, out } | Held::Applied { tool, out, .. } => Ok((tool, out)),
@@ -154,13 +155,13 @@ impl ToolFmu {
     }
 
     /// The outputs of [`ToolFmu::current`], computed once per state of the tool.
-    fn outputs(&mut self) -> Result<Outputs, String> {
+    fn outputs(&mut self) -> Result<&Outputs, String> {
         let (tool, out) = self.readable()?;
-        Ok(*out.get_or_insert_with(|| tool.outputs()))
+        Ok(out.get_or_insert_with(|| tool.outputs()))
     }
 
     /// The tool a step from t starts with: the held one with the inputs as set applied.
-    fn stepping(&mut self) -> Result<Tool, String> {
+    fn stepping(&mut self) -> Result<Box<Tool>, String> {
         match std::mem::replace(&mut self.held, Held::Unmade) {
             Held::Unmade => self.make(),
             Held::Made { tool, .. } | Held::Applied { tool, .. } => Ok(tool),
@@ -183,7 +184,7 @@ impl ToolFmu {
     }
 
     /// The held tool after a step that failed part-way: reads show it as it is.
-    fn failed(&mut self, tool: Tool, started: bool) {
+    fn failed(&mut self, tool: Box<Tool>, started: bool) {
         self.held = if started {
             Held::Applied {
                 end: tool.clone(),
@@ -197,7 +198,10 @@ impl ToolFmu {
 
     /// Something was set: nothing applied is valid any more.
     fn after_set(&mut self) {
-        self.held = std::mem::replace(&mut self.held, Held::Unmade).after_set();
+        // Only the first set after a step or a read moves the held tool.
+        if !matches!(self.held, Held::Unmade | Held::Set { .. }) {
+            self.held = std::mem::replace(&mut self.held, Held::Unmade).after_set();
+        }
     }
 
     fn started(&self) -> bool {
@@ -313,7 +317,7 @@ impl FmuModel for ToolFmu {
         let means = self.means;
         let o = self.outputs()?;
         let out = row(&REAL_OUTPUTS, var, |r| r.var.vr).ok_or_else(|| unknown(var))?;
-        Ok((out.get)(&o, &means.unwrap_or([o.T_top, o.F_top])))
+        Ok((out.get)(o, &means.unwrap_or([o.T_top, o.F_top])))
     }
 
     fn get_integer(&mut self, var: &Variable) -> Result<i32, String> {
