@@ -1,5 +1,12 @@
-//! The anti stick-slip tool of "Internal Mechanics of Anti Stick-Slip Tool", Sections 2-3.
-//! Pure physics: no FFI and no FMI words.
+//! The anti stick-slip tool of "Internal Mechanics of Anti Stick-Slip Tool", Sections 2-4.
+//! Pure physics: no dependencies, no FFI and no FMI words.
+//!
+//! * [`params`]: Table 2, each parameter declared once, and the derived constants;
+//!   [`state`]: the states of Table 1 and the events; [`inputs`]: inputs over an interval and the
+//!   paper's loading; [`dynamics`]: Eqs (9)-(14).
+//! * The solver: [`oscillator`] (the closed form of Eq 9), [`roots`] (the root search),
+//!   [`segment`] (one activated stretch), [`tool`] (the event driver, [`Tool`]) and [`outputs`].
+//! * [`drive`]: the one driving loop; [`scenario`]: the scenarios of Section 4.
 
 pub mod drive;
 pub mod dynamics;
