@@ -9,7 +9,7 @@
 //! Value references are unique over all types: inputs 0-3, Real outputs 10-27, parameters
 //! 100-110, calculated parameters 200-203, Integer outputs 300-303.
 
-use asst_model::{Derived, EventCounts, Outputs, PARAMETERS, Parameter, ToolState};
+use asst_model::{Derived, EventCounts, Inputs, Outputs, PARAMETERS, Parameter, ToolState};
 use fmi2::variables::{Capabilities, Causality, Initial, ModelInfo, SimpleType, Unit, VarType, Variability, Variable};
 
 /// Value references, by variable (the table below uses these; the FMU dispatches on them). The
@@ -64,6 +64,19 @@ pub mod vr {
 pub struct RealOutput {
     pub var: Variable,
     pub get: fn(&Outputs, &[f64; 2]) -> f64,
+    /// Its first time derivative (fmi2GetRealOutputDerivatives), from the outputs, the derived
+    /// constants and the inputs anchored at the current time; `None`: not provided.
+    pub rate: Option<Rate>,
+}
+
+/// The first derivative of a Real output: from the outputs, the derived constants and the inputs.
+pub type Rate = fn(&Outputs, &Derived, &Inputs) -> f64;
+
+impl RealOutput {
+    const fn with_rate(mut self, rate: Rate) -> Self {
+        self.rate = Some(rate);
+        self
+    }
 }
 
 /// A calculated parameter and how it follows from the parameters.
@@ -261,6 +274,7 @@ const fn output(
 ) -> RealOutput {
     RealOutput {
         get,
+        rate: None,
         var: Variable {
             name,
             vr,
@@ -356,7 +370,8 @@ const fn own_parameter(
     v
 }
 
-const fn same(a: &str, b: &str) -> bool {
+/// Equality of two strings in a const context.
+pub const fn same(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
     if a.len() != b.len() {
         return false;
@@ -461,19 +476,21 @@ pub const INPUTS: [Variable; 4] = [
     input(vr::T_B, "T_b", "Torque", "N.m", 8e3, "Torque on bit T_b: the rock's resisting torque, positive against the rotation (start: 8e3 N.m, the mean load of Section 4.1)"),
 ];
 
-/// The Real outputs, sorted by value reference.
+/// The Real outputs, sorted by value reference. The rates: omega_b = Phi_t' - dPhi', v_b likewise
+/// (Eq 1), T_i of Eq (12) and T_e of Eq (11) differentiated (the FMU's inputs are quadratic over a
+/// step, so Phi_t''' and U_t''' vanish), T_top and F_top from the model.
 #[rustfmt::skip]
 pub const REAL_OUTPUTS: [RealOutput; 18] = [
-    output(vr::PHI_B, "Phi_b", "Angle", "rad", "Rotation of the lower part (BHA below the tool) Phi_b = Phi_t - dPhi", D_PHI_T, D_PHI_T, |o, _| o.Phi_b),
-    output(vr::U_B, "U_b", "Length", "m", "Axial displacement of the lower part U_b = U_t - dU, positive downwards", D_U_T, D_U_T, |o, _| o.U_b),
-    output(vr::OMEGA_B, "omega_b", "AngularVelocity", "rad/s", "Angular velocity of the lower part, dPhi_b/dt", NO_DEPS, &["omega_t_start"], |o, _| o.omega_b),
-    output(vr::V_B, "v_b", "Velocity", "m/s", "Axial velocity of the lower part dU_b/dt, positive downwards", NO_DEPS, &["v_t_start"], |o, _| o.v_b),
-    output(vr::D_PHI, "dPhi", "Angle", "rad", "Relative rotation dPhi = Phi_t - Phi_b >= 0: the lag of the bit behind the top (Eq 1)", NO_DEPS, NO_DEPS, |o, _| o.dPhi),
-    output(vr::D_U, "dU", "Length", "m", "Axial contraction of the tool dU = U_t - U_b = alpha dPhi >= 0 (Eq 1): the bit retracts by dU", NO_DEPS, NO_DEPS, |o, _| o.dU),
-    output(vr::T_E, "T_e", "Torque", "N.m", "External torque compressing the tool, T_e = r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b (Eq 11)", D_ALL, I_T_E, |o, _| o.T_e),
-    output(vr::T_I, "T_i", "Torque", "N.m", "Internal torque that expands the tool, T_i = T_a + D_b alpha r_i dPhi' + K_b alpha r_i dPhi (Eq 12)", NO_DEPS, I_T_A, |o, _| o.T_i),
-    output(vr::T_TOP, "T_top", "Torque", "N.m", "Torque the top section passes to the lower part, I_b Phi_b'' + T_b (Eq 7), positive in the sense of rotation; the lower part acts on the top with its opposite", D_ALL, I_ACT, |o, _| o.T_top),
-    output(vr::F_TOP, "F_top", "Force", "N", "Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6), positive downwards; the lower part acts on the top with its opposite", D_ALL, I_ACT, |o, _| o.F_top),
+    output(vr::PHI_B, "Phi_b", "Angle", "rad", "Rotation of the lower part (BHA below the tool) Phi_b = Phi_t - dPhi", D_PHI_T, D_PHI_T, |o, _| o.Phi_b).with_rate(|o, _, _| o.omega_b),
+    output(vr::U_B, "U_b", "Length", "m", "Axial displacement of the lower part U_b = U_t - dU, positive downwards", D_U_T, D_U_T, |o, _| o.U_b).with_rate(|o, _, _| o.v_b),
+    output(vr::OMEGA_B, "omega_b", "AngularVelocity", "rad/s", "Angular velocity of the lower part, dPhi_b/dt", NO_DEPS, &["omega_t_start"], |o, _| o.omega_b).with_rate(|o, _, u| u.Phi_t.eval(0.0)[2] - o.dPhi_ddot),
+    output(vr::V_B, "v_b", "Velocity", "m/s", "Axial velocity of the lower part dU_b/dt, positive downwards", NO_DEPS, &["v_t_start"], |o, _| o.v_b).with_rate(|o, d, u| u.U_t.eval(0.0)[2] - d.alpha * o.dPhi_ddot),
+    output(vr::D_PHI, "dPhi", "Angle", "rad", "Relative rotation dPhi = Phi_t - Phi_b >= 0: the lag of the bit behind the top (Eq 1)", NO_DEPS, NO_DEPS, |o, _| o.dPhi).with_rate(|o, _, _| o.dPhi_dot),
+    output(vr::D_U, "dU", "Length", "m", "Axial contraction of the tool dU = U_t - U_b = alpha dPhi >= 0 (Eq 1): the bit retracts by dU", NO_DEPS, NO_DEPS, |o, _| o.dU).with_rate(|o, _, _| o.dU_dot),
+    output(vr::T_E, "T_e", "Torque", "N.m", "External torque compressing the tool, T_e = r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b (Eq 11)", D_ALL, I_T_E, |o, _| o.T_e).with_rate(|_, d, u| d.r_i * u.W_b.eval(0.0)[1] + u.T_b.eval(0.0)[1]),
+    output(vr::T_I, "T_i", "Torque", "N.m", "Internal torque that expands the tool, T_i = T_a + D_b alpha r_i dPhi' + K_b alpha r_i dPhi (Eq 12)", NO_DEPS, I_T_A, |o, _| o.T_i).with_rate(|o, d, _| d.c * o.dPhi_ddot + d.k * o.dPhi_dot),
+    output(vr::T_TOP, "T_top", "Torque", "N.m", "Torque the top section passes to the lower part, I_b Phi_b'' + T_b (Eq 7), positive in the sense of rotation; the lower part acts on the top with its opposite", D_ALL, I_ACT, |o, _| o.T_top).with_rate(|o, _, _| o.T_top_rate),
+    output(vr::F_TOP, "F_top", "Force", "N", "Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6), positive downwards; the lower part acts on the top with its opposite", D_ALL, I_ACT, |o, _| o.F_top).with_rate(|o, _, _| o.F_top_rate),
     output(vr::T_TOP_MEAN, "T_top_mean", "Torque", "N.m", "T_top averaged over the last communication step, the impulses of the stops included: h T_top_mean is the angular momentum the tool passed up over the step, I_b (omega_b(t + h) - omega_b(t)) + int T_b (Eq 7 integrated); before the first step the value at the start", NO_DEPS, I_ACT, |_, m| m[0]),
     output(vr::F_TOP_MEAN, "F_top_mean", "Force", "N", "F_top averaged over the last communication step, the impulses of the stops included: M_b (v_b(t + h) - v_b(t)) / h - M_b g + mean W_b (Eq 6 integrated); before the first step the value at the start", NO_DEPS, I_ACT, |_, m| m[1]),
     output(vr::T_TOP0, "T_top0", "Torque", "N.m", "The part of T_top that does not depend on the top's accelerations: T_top = T_top0 + J_tt Phi_t'' + J_tu U_t'' in the state holding", D_ALL, I_ACT, |o, _| o.T_top0),

@@ -24,12 +24,21 @@
 //! with velocities only (docs/coupling.md). The rate over the last step does not extrapolate.
 
 use super::ToolFmu;
+use crate::table::{INPUTS, same};
 use asst_model::{Inputs, Signal, Tool};
 
+/// The positions of the inputs in the table's [`INPUTS`], their indices in the adapter's arrays.
 pub(super) const PHI_T: usize = 0;
 pub(super) const U_T: usize = 1;
 pub(super) const W_B: usize = 2;
 pub(super) const T_B: usize = 3;
+const _: () = assert!(
+    same(INPUTS[PHI_T].name, "Phi_t")
+        && same(INPUTS[U_T].name, "U_t")
+        && same(INPUTS[W_B].name, "W_b")
+        && same(INPUTS[T_B].name, "T_b"),
+    "the input indices follow the table"
+);
 
 /// The top at the start of a step: the time and the values of Phi_t and U_t.
 #[derive(Clone, Copy, Debug, PartialEq)]

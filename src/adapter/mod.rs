@@ -12,7 +12,7 @@
 mod input;
 mod layout;
 
-use crate::table::{CALCULATED, INT_OUTPUTS, MODEL_INFO, REAL_OUTPUTS, VARIABLES, vr};
+use crate::table::{CALCULATED, INPUTS, INT_OUTPUTS, MODEL_INFO, REAL_OUTPUTS, VARIABLES, vr};
 use asst_model::{Outputs, Params, Signal, Tool};
 use fmi2::variables::{Causality, ModelInfo, Variable};
 use fmi2::{FmuModel, StateReader, StateWriter};
@@ -211,14 +211,9 @@ impl ToolFmu {
         )
     }
 
+    /// The position of an input in the table, which is its index in `u` and `du`.
     fn input_index(var: &Variable) -> Option<usize> {
-        match var.vr {
-            vr::PHI_T => Some(PHI_T),
-            vr::U_T => Some(U_T),
-            vr::W_B => Some(W_B),
-            vr::T_B => Some(T_B),
-            _ => None,
-        }
+        INPUTS.iter().position(|v| v.vr == var.vr)
     }
 }
 
@@ -327,33 +322,13 @@ impl FmuModel for ToolFmu {
         Ok(i32::try_from((out.get)(state, &counts)).unwrap_or(i32::MAX))
     }
 
-    fn output_derivative(&mut self, var: &Variable, order: i32) -> Result<f64, String> {
-        if order != 1 {
-            return Err(format!(
-                "derivative order {order} is not provided (maxOutputDerivativeOrder = 1)"
-            ));
-        }
+    fn output_derivative(&mut self, var: &Variable, _order: i32) -> Result<f64, String> {
+        // The layer asks only for order 1 (maxOutputDerivativeOrder).
+        let rate = row(&REAL_OUTPUTS, var, |r| r.var.vr)
+            .and_then(|r| r.rate)
+            .ok_or_else(|| format!("the derivative of {} is not provided", var.name))?;
         let tool = self.current()?;
-        let o = tool.outputs();
-        let d = *tool.derived();
-        let now = tool.inputs_now();
-        let phi_t_dd = now.Phi_t.eval(0.0)[2];
-        let u_t_dd = now.U_t.eval(0.0)[2];
-        Ok(match var.vr {
-            vr::PHI_B => o.omega_b,
-            vr::U_B => o.v_b,
-            vr::OMEGA_B => phi_t_dd - o.dPhi_ddot,
-            vr::V_B => u_t_dd - d.alpha * o.dPhi_ddot,
-            vr::D_PHI => o.dPhi_dot,
-            vr::D_U => o.dU_dot,
-            vr::T_I => d.c * o.dPhi_ddot + d.k * o.dPhi_dot,
-            // Eq (11) differentiated; the FMU's inputs are quadratic over a step, so U_t''' and
-            // Phi_t''' vanish.
-            vr::T_E => d.r_i * now.W_b.eval(0.0)[1] + now.T_b.eval(0.0)[1],
-            vr::T_TOP => o.T_top_rate,
-            vr::F_TOP => o.F_top_rate,
-            _ => return Err(format!("the derivative of {} is not provided", var.name)),
-        })
+        Ok(rate(&tool.outputs(), tool.derived(), &tool.inputs_now()))
     }
 
     fn time(&self) -> Option<f64> {
@@ -384,14 +359,16 @@ impl FmuModel for ToolFmu {
         ];
         // Should inputs or parameters ever overflow an output product (MAX_MAGNITUDE keeps them
         // far from it), refuse the step here rather than fail on a later fmi2GetReal (issue 4):
-        // every Real output of the table, and the derivatives of T_top and F_top.
-        let rates = [("T_top'", o.T_top_rate), ("F_top'", o.F_top_rate)];
-        let values = REAL_OUTPUTS.iter().map(|r| (r.var.name, (r.get)(&o, &means)));
-        if let Some((name, v)) = values.chain(rates).find(|(_, v)| !v.is_finite()) {
+        // every Real output of the table, and the model's own rates of T_top and F_top (the other
+        // derivatives are sums of these values and of the input derivatives, which the layer
+        // checks when they are asked for).
+        let values = REAL_OUTPUTS.iter().map(|r| (r.var.name, "", (r.get)(&o, &means)));
+        let rates = [("T_top", "'", o.T_top_rate), ("F_top", "'", o.F_top_rate)];
+        if let Some((name, prime, v)) = values.chain(rates).find(|(_, _, v)| !v.is_finite()) {
             let u = self.u;
             self.failed(tool, started);
             return Err(format!(
-                "output {name} = {v} is not finite: the inputs Phi_t = {:e}, U_t = {:e}, W_b = {:e}, T_b = {:e} \
+                "output {name}{prime} = {v} is not finite: the inputs Phi_t = {:e}, U_t = {:e}, W_b = {:e}, T_b = {:e} \
                  are beyond what the model can represent",
                 u[PHI_T], u[U_T], u[W_B], u[T_B]
             ));
