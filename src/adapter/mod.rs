@@ -1,13 +1,13 @@
 //! The ASST as an FMI 2.0 Co-Simulation model: [`ToolFmu`], the [`FmuModel`] on top of the
 //! model's [`Tool`], dispatching on the variable table of [`crate::table`].
 //!
-//! * [`input`]: the input model over a communication step (how the master's samples and input
+//! * `input`: the input model over a communication step (how the master's samples and input
 //!   derivatives become the tool's inputs);
-//! * [`layout`]: the ASST's part of a serialized FMU state.
+//! * `layout`: the ASST's part of a serialized FMU state.
 //!
-//! What the adapter holds between calls is one [`Held`]: a set moves it to a variant without an
+//! What the adapter holds between calls is one `Held`: a set moves it to a variant without an
 //! applied tool, a read applies the inputs once and caches the outputs, a step starts from the
-//! variant it finds and ends in [`Held::Stepped`].
+//! variant it finds and ends in `Held::Stepped`.
 
 mod input;
 mod layout;

@@ -5,8 +5,8 @@
 //! ```
 //!
 //! for a forcing that is a quadratic plus harmonic terms ([`Forcing`]). Its solution is a
-//! particular solution found by undetermined coefficients ([`Particular`]) plus the free response
-//! e^{-sigma s} (y0 C(s) + w S(s)) ([`Free`]), so x and its first three derivatives are known in
+//! particular solution found by undetermined coefficients (`Particular`) plus the free response
+//! e^{-sigma s} (y0 C(s) + w S(s)) (`Free`), so x and its first three derivatives are known in
 //! closed form at any instant.
 
 use crate::dynamics::{Forcing, MAX_HARMONICS};
