@@ -1,14 +1,14 @@
-//! FMU states: snapshots held by handle (fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate) and
-//! their byte format (fmi2SerializeFMUstate, fmi2DeSerializeFMUstate): magic, format version, the
-//! GUID's hash, the total length, the lifecycle state and the clock, the model's own versioned
-//! section, and a checksum. Every read checks lengths; a state this layer could not have written
-//! is refused with the field and its value.
+//! FMU states: the snapshots an instance holds by handle (fmi2GetFMUstate, fmi2SetFMUstate,
+//! fmi2FreeFMUstate) and their byte format (fmi2SerializeFMUstate, fmi2DeSerializeFMUstate):
+//! magic, format version, the GUID's hash, the total length, the lifecycle state and the clock,
+//! the model's own versioned section, and a checksum. Every read checks lengths; a state this
+//! layer could not have written is refused with the field and its value.
 
 use crate::FmuModel;
 use crate::clock::Clock;
-use crate::instance::{Fail, Instance};
-use crate::lifecycle::{LifeState, allowed};
+use crate::lifecycle::LifeState;
 use crate::xml::fnv1a64;
+use std::collections::HashMap;
 
 /// An FMU state (fmi2GetFMUstate): everything needed to continue identically.
 #[derive(Clone)]
@@ -18,221 +18,137 @@ pub(crate) struct Snapshot<M> {
     pub(crate) model: M,
 }
 
-impl<M: FmuModel> Instance<M> {
-    /// Checks that `f` may be called now and that the model declares the capability it needs.
-    fn allow_state(&mut self, f: &str, serialize: bool) -> Result<(), Fail> {
-        self.allow(f, allowed::FMU_STATE)?;
-        let caps = M::INFO.capabilities;
-        if !caps.get_and_set_state || (serialize && !caps.serialize_state) {
-            let what = if serialize {
-                "canSerializeFMUstate"
-            } else {
-                "canGetAndSetFMUstate"
-            };
-            return Err(self.fail(f, format_args!("not provided ({what} = false)")));
-        }
-        Ok(())
+/// The FMU states an instance handed out, by the handle the importer holds: the address of the
+/// box, stable while it lives here. A handle not in the map is not ours, or freed.
+pub(crate) struct States<M> {
+    map: HashMap<usize, Box<Snapshot<M>>>,
+}
+
+impl<M> States<M> {
+    pub(crate) fn new() -> Self {
+        Self { map: HashMap::new() }
     }
 
-    fn snapshot(&self) -> Snapshot<M> {
-        Snapshot {
-            life: self.life,
-            clock: self.clock,
-            model: self.model.clone(),
-        }
-    }
-
-    fn store(&mut self, handle: Option<usize>, snap: Snapshot<M>) -> usize {
+    /// Stores `snap` over the state `handle` if it is one of ours, else as a new one.
+    pub(crate) fn store(&mut self, handle: Option<usize>, snap: Snapshot<M>) -> usize {
         if let Some(h) = handle
-            && let Some(slot) = self.states.get_mut(&h)
+            && let Some(slot) = self.map.get_mut(&h)
         {
             **slot = snap;
             return h;
         }
         let b = Box::new(snap);
         let h = &*b as *const Snapshot<M> as usize;
-        self.states.insert(h, b);
+        self.map.insert(h, b);
         h
     }
 
-    fn known_state(&mut self, f: &str, handle: usize) -> Result<(), Fail> {
-        if self.states.contains_key(&handle) {
-            Ok(())
-        } else {
-            Err(self.fail(
-                f,
-                format_args!("FMU state {handle:#x} was not created by this instance, or has been freed"),
-            ))
-        }
+    pub(crate) fn get(&self, handle: usize) -> Option<&Snapshot<M>> {
+        self.map.get(&handle).map(|b| &**b)
     }
 
-    /// fmi2GetFMUstate: a new state for `None` (NULL on input), else the given one updated.
-    pub fn get_fmu_state(&mut self, existing: Option<usize>) -> Result<usize, Fail> {
-        const F: &str = "fmi2GetFMUstate";
-        self.allow_state(F, false)?;
-        if let Some(h) = existing {
-            self.known_state(F, h)?;
-        }
-        let snap = self.snapshot();
-        Ok(self.store(existing, snap))
+    pub(crate) fn remove(&mut self, handle: usize) {
+        self.map.remove(&handle);
     }
+}
 
-    pub fn set_fmu_state(&mut self, handle: usize) -> Result<(), Fail> {
-        const F: &str = "fmi2SetFMUstate";
-        self.allow_state(F, false)?;
-        self.known_state(F, handle)?;
-        let snap = self.states[&handle].as_ref().clone();
-        self.life = snap.life;
-        self.clock = snap.clock;
-        self.model = snap.model;
-        Ok(())
-    }
+/// The bytes of an FMU state (fmi2SerializeFMUstate).
+pub(crate) fn serialize<M: FmuModel>(snap: &Snapshot<M>) -> Vec<u8> {
+    let mut w = StateWriter::default();
+    w.bytes(MAGIC);
+    w.u32(FORMAT_VERSION);
+    w.u64(fnv1a64(M::GUID.as_bytes(), 0));
+    w.u64(0); // total length, patched below
+    w.u8(snap.life as u8);
+    let c = &snap.clock;
+    w.bool(c.stop.is_some());
+    w.f64(c.start);
+    w.f64(c.stop.unwrap_or(0.0));
+    w.f64(c.now);
+    w.f64(c.anchor);
+    w.f64(c.h);
+    w.u64(c.n);
+    let at = w.buf.len();
+    w.u64(0); // model length, patched below
+    snap.model.write_state(&mut w);
+    let model_len = (w.buf.len() - at - 8) as u64;
+    w.buf[at..at + 8].copy_from_slice(&model_len.to_le_bytes());
+    let total = (w.buf.len() + 8) as u64;
+    w.buf[20..28].copy_from_slice(&total.to_le_bytes());
+    let sum = fnv1a64(&w.buf, 0);
+    w.u64(sum);
+    w.buf
+}
 
-    pub fn free_fmu_state(&mut self, handle: Option<usize>) -> Result<(), Fail> {
-        const F: &str = "fmi2FreeFMUstate";
-        self.allow_state(F, false)?;
-        let Some(h) = handle else { return Ok(()) };
-        self.known_state(F, h)?;
-        self.states.remove(&h);
-        Ok(())
+/// The FMU state of bytes that [`serialize`] could have written; anything else is an error
+/// naming the field and its value.
+pub(crate) fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
+    if bytes.len() < 36 {
+        return Err(format!("{} bytes are too few for an FMU state", bytes.len()));
     }
-
-    fn serialize(&self, snap: &Snapshot<M>) -> Vec<u8> {
-        let mut w = StateWriter::default();
-        w.bytes(MAGIC);
-        w.u32(FORMAT_VERSION);
-        w.u64(fnv1a64(M::GUID.as_bytes(), 0));
-        w.u64(0); // total length, patched below
-        w.u8(snap.life as u8);
-        let c = &snap.clock;
-        w.bool(c.stop.is_some());
-        w.f64(c.start);
-        w.f64(c.stop.unwrap_or(0.0));
-        w.f64(c.now);
-        w.f64(c.anchor);
-        w.f64(c.h);
-        w.u64(c.n);
-        let at = w.buf.len();
-        w.u64(0); // model length, patched below
-        snap.model.write_state(&mut w);
-        let model_len = (w.buf.len() - at - 8) as u64;
-        w.buf[at..at + 8].copy_from_slice(&model_len.to_le_bytes());
-        let total = (w.buf.len() + 8) as u64;
-        w.buf[20..28].copy_from_slice(&total.to_le_bytes());
-        let sum = fnv1a64(&w.buf, 0);
-        w.u64(sum);
-        w.buf
+    let mut r = StateReader::new(bytes);
+    if r.take(8)? != MAGIC {
+        return Err("not an FMU state of this layer (wrong magic bytes)".into());
     }
-
-    fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot<M>, String> {
-        if bytes.len() < 36 {
-            return Err(format!("{} bytes are too few for an FMU state", bytes.len()));
-        }
-        let mut r = StateReader::new(bytes);
-        if r.take(8)? != MAGIC {
-            return Err("not an FMU state of this layer (wrong magic bytes)".into());
-        }
-        let version = r.u32()?;
-        if version != FORMAT_VERSION {
-            return Err(format!(
-                "FMU state format version {version}, this binary reads {FORMAT_VERSION}"
-            ));
-        }
-        if r.u64()? != fnv1a64(M::GUID.as_bytes(), 0) {
-            return Err("FMU state of another FMU or version (GUID hash differs)".into());
-        }
-        let total = r.u64()?;
-        if total != bytes.len() as u64 {
-            return Err(format!("FMU state says {total} bytes, {} given", bytes.len()));
-        }
-        let (body, sum) = bytes.split_at(bytes.len() - 8);
-        if fnv1a64(body, 0).to_le_bytes() != sum {
-            return Err("FMU state checksum mismatch (corrupted bytes)".into());
-        }
-        let life = LifeState::from_u8(r.u8()?).ok_or("invalid lifecycle state")?;
-        if matches!(life, LifeState::Fatal | LifeState::StepInProgress) {
-            return Err(format!("an FMU state cannot hold lifecycle state {}", life.name()));
-        }
-        let stop_defined = r.bool()?;
-        let start = r.f64()?;
-        let stop = r.f64()?;
-        let clock = Clock {
-            start,
-            stop: stop_defined.then_some(stop),
-            now: r.f64()?,
-            anchor: r.f64()?,
-            h: r.f64()?,
-            n: r.u64()?,
-        };
-        if ![clock.start, stop, clock.now, clock.anchor, clock.h]
-            .iter()
-            .all(|v| v.is_finite())
-        {
-            return Err("FMU state holds a non-finite time".into());
-        }
-        let model_len = r.u64()?;
-        let model_end = bytes.len() - 8;
-        if r.pos > model_end || model_len != (model_end - r.pos) as u64 {
-            return Err("FMU state model section has the wrong length".into());
-        }
-        clock.check()?;
-        if matches!(life, LifeState::Instantiated | LifeState::InitializationMode) && clock.n != 0 {
-            return Err(format!("FMU state: {} steps taken in state {}", clock.n, life.name()));
-        }
-        let mut mr = StateReader::new(&bytes[r.pos..model_end]);
-        let model = M::read_state(&mut mr)?;
-        mr.finish()?;
-        if let Some(t) = model.time()
-            && t != clock.now
-        {
-            return Err(format!(
-                "FMU state: the model is at t = {t:?}, its clock at t = {:?}",
-                clock.now
-            ));
-        }
-        Ok(Snapshot { life, clock, model })
+    let version = r.u32()?;
+    if version != FORMAT_VERSION {
+        return Err(format!(
+            "FMU state format version {version}, this binary reads {FORMAT_VERSION}"
+        ));
     }
-
-    pub fn serialized_size(&mut self, handle: usize) -> Result<usize, Fail> {
-        const F: &str = "fmi2SerializedFMUstateSize";
-        self.allow_state(F, true)?;
-        self.known_state(F, handle)?;
-        Ok(self.serialize(&self.states[&handle]).len())
+    if r.u64()? != fnv1a64(M::GUID.as_bytes(), 0) {
+        return Err("FMU state of another FMU or version (GUID hash differs)".into());
     }
-
-    pub fn serialize_fmu_state(&mut self, handle: usize, out: Option<&mut [u8]>) -> Result<(), Fail> {
-        const F: &str = "fmi2SerializeFMUstate";
-        self.allow_state(F, true)?;
-        self.known_state(F, handle)?;
-        let bytes = self.serialize(&self.states[&handle]);
-        match out {
-            Some(out) if out.len() == bytes.len() => {
-                out.copy_from_slice(&bytes);
-                Ok(())
-            }
-            Some(out) => {
-                let n = out.len();
-                Err(self.fail(F, format_args!("size = {n}, the state needs {} bytes", bytes.len())))
-            }
-            None => Err(self.fail(F, "serializedState is NULL")),
-        }
+    let total = r.u64()?;
+    if total != bytes.len() as u64 {
+        return Err(format!("FMU state says {total} bytes, {} given", bytes.len()));
     }
-
-    /// fmi2DeSerializeFMUstate into a new state (`None`) or over an existing one.
-    pub fn deserialize_fmu_state(&mut self, bytes: Option<&[u8]>, existing: Option<usize>) -> Result<usize, Fail> {
-        const F: &str = "fmi2DeSerializeFMUstate";
-        self.allow_state(F, true)?;
-        let Some(bytes) = bytes else {
-            return Err(self.fail(F, "serializedState is NULL"));
-        };
-        if let Some(h) = existing {
-            self.known_state(F, h)?;
-        }
-        match self.deserialize(bytes) {
-            Ok(snap) => Ok(self.store(existing, snap)),
-            Err(m) => Err(self.fail(F, m)),
-        }
+    let (body, sum) = bytes.split_at(bytes.len() - 8);
+    if fnv1a64(body, 0).to_le_bytes() != sum {
+        return Err("FMU state checksum mismatch (corrupted bytes)".into());
     }
+    let life = LifeState::from_u8(r.u8()?).ok_or("invalid lifecycle state")?;
+    if matches!(life, LifeState::Fatal | LifeState::StepInProgress) {
+        return Err(format!("an FMU state cannot hold lifecycle state {}", life.name()));
+    }
+    let stop_defined = r.bool()?;
+    let start = r.f64()?;
+    let stop = r.f64()?;
+    let clock = Clock {
+        start,
+        stop: stop_defined.then_some(stop),
+        now: r.f64()?,
+        anchor: r.f64()?,
+        h: r.f64()?,
+        n: r.u64()?,
+    };
+    if ![clock.start, stop, clock.now, clock.anchor, clock.h]
+        .iter()
+        .all(|v| v.is_finite())
+    {
+        return Err("FMU state holds a non-finite time".into());
+    }
+    let model_len = r.u64()?;
+    let model_end = bytes.len() - 8;
+    if r.pos > model_end || model_len != (model_end - r.pos) as u64 {
+        return Err("FMU state model section has the wrong length".into());
+    }
+    clock.check()?;
+    if matches!(life, LifeState::Instantiated | LifeState::InitializationMode) && clock.n != 0 {
+        return Err(format!("FMU state: {} steps taken in state {}", clock.n, life.name()));
+    }
+    let mut mr = StateReader::new(&bytes[r.pos..model_end]);
+    let model = M::read_state(&mut mr)?;
+    mr.finish()?;
+    if let Some(t) = model.time()
+        && t != clock.now
+    {
+        return Err(format!(
+            "FMU state: the model is at t = {t:?}, its clock at t = {:?}",
+            clock.now
+        ));
+    }
+    Ok(Snapshot { life, clock, model })
 }
 
 const MAGIC: &[u8; 8] = b"FMI2STAT";

@@ -1,5 +1,6 @@
-//! One FMU instance: the FMI 2.0 Co-Simulation state machine, the time bookkeeping, logging
-//! through the importer's logger, and FMU-state snapshots with their byte layout.
+//! One FMU instance: the calls of the FMI 2.0 Co-Simulation API on it, on top of its rooms: the
+//! state machine (`lifecycle`), the time (`clock`), the log (`logging`) and the FMU states
+//! (`fmu_state`).
 //!
 //! Everything here is safe Rust: `exports` turns the C arguments into references and slices
 //! first. Each method that an fmi2 function maps to checks the lifecycle state, its arguments
@@ -10,11 +11,10 @@
 use crate::FmuModel;
 use crate::clock::Clock;
 use crate::ffi::{Logger, fmi2CallbackFunctions, fmi2Status};
-use crate::fmu_state::Snapshot;
-use crate::lifecycle::{LifeState, allowed};
-use crate::logging::{ALL_CATEGORIES, CATEGORY_NAMES, Category, STATUS_CATEGORIES};
-use crate::variables::{Causality, Initial, VarType, Variability, Variable, find};
-use std::collections::HashMap;
+use crate::fmu_state::{Snapshot, States, deserialize, serialize};
+use crate::lifecycle::{LifeState, allowed, settable};
+use crate::logging::{CATEGORY_NAMES, Category, Log};
+use crate::variables::{Causality, Lookup, VarType, Variable, find};
 use std::ffi::CString;
 use std::fmt::Display;
 
@@ -23,34 +23,14 @@ pub type Fail = fmi2Status;
 
 /// One instance of an FMU of model `M`. No globals: instances are independent.
 pub struct Instance<M: FmuModel> {
-    pub(crate) name: CString,
-    pub(crate) logger: Logger,
-    pub(crate) categories: u8,
-    pub(crate) life: LifeState,
-    pub(crate) clock: Clock,
-    pub(crate) model: M,
-    /// FMU states handed out, by the handle the importer holds (the address of the box, stable
-    /// while it lives here). A handle not in this map is not ours, or freed.
-    pub(crate) states: HashMap<usize, Box<Snapshot<M>>>,
-    /// Table index + 1 by value reference (0: none), for references below its length.
-    pub(crate) by_vr: Vec<u16>,
-}
-
-/// A direct lookup of value references below 4096 (the table's binary search above).
-fn vr_index(vars: &[Variable]) -> Vec<u16> {
-    let top = vars.iter().map(|v| v.vr).max().map_or(0, |m| m as usize + 1);
-    if top > 4096 || vars.len() >= u16::MAX as usize {
-        return Vec::new();
-    }
-    let mut idx = vec![0u16; top];
-    for (i, v) in vars.iter().enumerate() {
-        idx[v.vr as usize] = i as u16 + 1;
-    }
-    idx
-}
-
-fn var_kind(v: &Variable) -> &'static str {
-    v.ty.xml()
+    log: Log,
+    life: LifeState,
+    clock: Clock,
+    model: M,
+    /// The FMU states handed out.
+    states: States<M>,
+    /// The variables by value reference.
+    lookup: Lookup,
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -92,16 +72,15 @@ impl<M: FmuModel> Instance<M> {
         let mut model = M::new();
         model.setup(M::INFO.default_start);
         let inst = Box::new(Self {
-            name: CString::new(name).unwrap_or_default(),
-            logger,
-            categories: if logging_on { ALL_CATEGORIES } else { STATUS_CATEGORIES },
+            log: Log::new(CString::new(name).unwrap_or_default(), logger, logging_on),
             life: LifeState::Instantiated,
             clock: Clock::new(M::INFO.default_start),
             model,
-            states: HashMap::new(),
-            by_vr: vr_index(M::INFO.variables),
+            states: States::new(),
+            lookup: Lookup::new(M::INFO.variables),
         });
-        inst.trace(|| format!("{F}: instance {name:?} of {} created", M::INFO.model_name));
+        inst.log
+            .trace(|| format!("{F}: instance {name:?} of {} created", M::INFO.model_name));
         Some(inst)
     }
 
@@ -118,8 +97,9 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Logs an error of function `f` and moves to the error state (fatal stays fatal).
-    pub(crate) fn fail(&mut self, f: &str, msg: impl Display) -> Fail {
-        self.log(fmi2Status::fmi2Error, Category::Error, &format!("{f}: {msg}"));
+    fn fail(&mut self, f: &str, msg: impl Display) -> Fail {
+        self.log
+            .line(fmi2Status::fmi2Error, Category::Error, &format!("{f}: {msg}"));
         if self.life != LifeState::Fatal {
             self.life = LifeState::Error;
         }
@@ -131,15 +111,16 @@ impl<M: FmuModel> Instance<M> {
         self.fail(f, msg)
     }
 
-    pub(crate) fn discard(&self, f: &str, msg: impl Display) -> Fail {
-        self.log(fmi2Status::fmi2Discard, Category::Discard, &format!("{f}: {msg}"));
+    fn discard(&self, f: &str, msg: impl Display) -> Fail {
+        self.log
+            .line(fmi2Status::fmi2Discard, Category::Discard, &format!("{f}: {msg}"));
         fmi2Status::fmi2Discard
     }
 
     /// An internal panic was caught at the C boundary: the instance is lost.
     pub fn on_panic(&mut self, f: &str, what: &str) -> fmi2Status {
         self.life = LifeState::Fatal;
-        self.log(
+        self.log.line(
             fmi2Status::fmi2Fatal,
             Category::Fatal,
             &format!("{f}: internal error (panic: {what}); the instance can only be freed"),
@@ -153,7 +134,7 @@ impl<M: FmuModel> Instance<M> {
             return Ok(());
         }
         if self.life == LifeState::Fatal {
-            self.log(
+            self.log.line(
                 fmi2Status::fmi2Error,
                 Category::Error,
                 &format!("{f}: illegal call, the instance is in state fatal"),
@@ -164,29 +145,8 @@ impl<M: FmuModel> Instance<M> {
         Err(self.fail(f, format_args!("illegal call in state {life}")))
     }
 
-    pub(crate) fn var(&mut self, f: &str, vr: u32, ty: VarType) -> Result<&'static Variable, Fail> {
-        let vars = M::INFO.variables;
-        let found = match self.by_vr.get(vr as usize) {
-            Some(&i) => i.checked_sub(1).map(usize::from),
-            None if self.by_vr.is_empty() => find(vars, vr),
-            None => None,
-        };
-        match found {
-            None => Err(self.fail(f, format_args!("unknown value reference {vr}"))),
-            Some(i) if vars[i].ty != ty => {
-                let v = &vars[i];
-                Err(self.fail(
-                    f,
-                    format_args!(
-                        "value reference {vr} is {} of type {}, not {}",
-                        v.name,
-                        var_kind(v),
-                        ty.xml()
-                    ),
-                ))
-            }
-            Some(i) => Ok(&vars[i]),
-        }
+    fn var(&mut self, f: &str, vr: u32, ty: VarType) -> Result<&'static Variable, Fail> {
+        self.lookup.get(M::INFO.variables, vr, ty).map_err(|m| self.fail(f, m))
     }
 
     fn both<A, B>(&mut self, f: &str, a: Option<A>, b: Option<B>) -> Result<(A, B), Fail> {
@@ -194,6 +154,17 @@ impl<M: FmuModel> Instance<M> {
             (Some(a), Some(b)) => Ok((a, b)),
             _ => Err(self.fail(f, "vr[] or value[] is NULL with nvr > 0")),
         }
+    }
+
+    /// fmi2SetDebugLogging. `categories` is `None` for a NULL array with n > 0; an entry is
+    /// `None` for a NULL or non-UTF-8 name.
+    pub fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&str>]>) -> Result<(), Fail> {
+        const F: &str = "fmi2SetDebugLogging";
+        self.allow(F, allowed::SET_DEBUG_LOGGING)?;
+        let Some(categories) = categories else {
+            return Err(self.fail(F, "categories[] is NULL with nCategories > 0"));
+        };
+        self.log.set(on, categories).map_err(|m| self.fail(F, m))
     }
 
     pub fn setup_experiment(&mut self, start: f64, stop_defined: bool, stop: f64) -> Result<(), Fail> {
@@ -211,7 +182,8 @@ impl<M: FmuModel> Instance<M> {
         self.clock = Clock::new(start);
         self.clock.stop = stop_defined.then_some(stop);
         self.model.setup(start);
-        self.trace(|| format!("{F}: startTime = {start}, stopTime = {:?}", self.clock.stop));
+        self.log
+            .trace(|| format!("{F}: startTime = {start}, stopTime = {:?}", self.clock.stop));
         Ok(())
     }
 
@@ -228,7 +200,8 @@ impl<M: FmuModel> Instance<M> {
             return Err(self.fail(F, m));
         }
         self.life = LifeState::StepComplete;
-        self.trace(|| format!("{F}: initialized at t = {:?}", self.clock.now));
+        self.log
+            .trace(|| format!("{F}: initialized at t = {:?}", self.clock.now));
         Ok(())
     }
 
@@ -297,7 +270,7 @@ impl<M: FmuModel> Instance<M> {
                     let v = &vars[i];
                     self.fail(
                         f,
-                        format_args!("value reference {vr} is {} of type {}", v.name, var_kind(v)),
+                        format_args!("value reference {vr} is {} of type {}", v.name, v.ty.xml()),
                     )
                 }
                 None => self.fail(f, format_args!("unknown value reference {vr}")),
@@ -306,39 +279,9 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    /// Whether a variable may be set now: conditions 1, 3 and 6 of the Co-Simulation state
-    /// table of FMI 2.0 (section 4.2.4). Instantiated: variability != constant with initial =
-    /// exact or approx; initialization mode: those with initial = exact, and inputs;
-    /// stepComplete: inputs and tunable parameters (fixed parameters are fixed from then on).
-    /// One leniency: inputs are accepted in the instantiated state too (the standard leaves
-    /// them out because they have no initial attribute; FMPy sets input start values there).
-    pub(crate) fn settable(&mut self, f: &str, var: &Variable) -> Result<(), Fail> {
-        let exact_or_approx = matches!(var.initial, Some(Initial::Exact | Initial::Approx));
-        let ok = var.variability != Variability::Constant
-            && match self.life {
-                LifeState::Instantiated => exact_or_approx || var.causality == Causality::Input,
-                LifeState::InitializationMode => {
-                    var.initial == Some(Initial::Exact) || var.causality == Causality::Input
-                }
-                LifeState::StepComplete => {
-                    var.causality == Causality::Input
-                        || (var.causality == Causality::Parameter && var.variability == Variability::Tunable)
-                }
-                _ => false,
-            };
-        if ok {
-            return Ok(());
-        }
-        let life = self.life.name();
-        Err(self.fail(
-            f,
-            format_args!(
-                "{} ({} {}) cannot be set in state {life}",
-                var.name,
-                var.variability.xml(),
-                var.causality.xml()
-            ),
-        ))
+    /// Whether a variable may be set now (`lifecycle::settable`).
+    fn settable(&mut self, f: &str, var: &Variable) -> Result<(), Fail> {
+        settable(self.life, var).map_err(|m| self.fail(f, m))
     }
 
     pub fn set_real(&mut self, vrs: Option<&[u32]>, values: Option<&[f64]>) -> Result<(), Fail> {
@@ -481,6 +424,16 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
+    /// The model's events since the last step, one line each (category logEvents).
+    fn log_events(&mut self) {
+        let Self { model, log, .. } = self;
+        model.drain_events(&mut |e| {
+            if log.enabled(Category::Events) {
+                log.line(fmi2Status::fmi2OK, Category::Events, &e.to_string());
+            }
+        });
+    }
+
     pub fn cancel_step(&mut self) -> Result<(), Fail> {
         self.allow("fmi2CancelStep", allowed::CANCEL_STEP)
     }
@@ -518,5 +471,115 @@ impl<M: FmuModel> Instance<M> {
             return Ok(false);
         }
         self.get_status(F, kind, has_value).map(|_| false)
+    }
+
+    // ---- FMU states (fmu_state.rs holds them and their bytes) ----------------------------
+
+    /// Checks that `f` may be called now and that the model declares the capability it needs.
+    fn allow_state(&mut self, f: &str, serialize: bool) -> Result<(), Fail> {
+        self.allow(f, allowed::FMU_STATE)?;
+        let caps = M::INFO.capabilities;
+        if !caps.get_and_set_state || (serialize && !caps.serialize_state) {
+            let what = if serialize {
+                "canSerializeFMUstate"
+            } else {
+                "canGetAndSetFMUstate"
+            };
+            return Err(self.fail(f, format_args!("not provided ({what} = false)")));
+        }
+        Ok(())
+    }
+
+    fn snapshot(&self) -> Snapshot<M> {
+        Snapshot {
+            life: self.life,
+            clock: self.clock,
+            model: self.model.clone(),
+        }
+    }
+
+    fn known_state(&mut self, f: &str, handle: usize) -> Result<(), Fail> {
+        if self.states.get(handle).is_some() {
+            Ok(())
+        } else {
+            Err(self.fail(
+                f,
+                format_args!("FMU state {handle:#x} was not created by this instance, or has been freed"),
+            ))
+        }
+    }
+
+    /// fmi2GetFMUstate: a new state for `None` (NULL on input), else the given one updated.
+    pub fn get_fmu_state(&mut self, existing: Option<usize>) -> Result<usize, Fail> {
+        const F: &str = "fmi2GetFMUstate";
+        self.allow_state(F, false)?;
+        if let Some(h) = existing {
+            self.known_state(F, h)?;
+        }
+        let snap = self.snapshot();
+        Ok(self.states.store(existing, snap))
+    }
+
+    pub fn set_fmu_state(&mut self, handle: usize) -> Result<(), Fail> {
+        const F: &str = "fmi2SetFMUstate";
+        self.allow_state(F, false)?;
+        self.known_state(F, handle)?;
+        let Some(snap) = self.states.get(handle).cloned() else {
+            return Err(self.fail(F, "FMU state vanished"));
+        };
+        self.life = snap.life;
+        self.clock = snap.clock;
+        self.model = snap.model;
+        Ok(())
+    }
+
+    pub fn free_fmu_state(&mut self, handle: Option<usize>) -> Result<(), Fail> {
+        const F: &str = "fmi2FreeFMUstate";
+        self.allow_state(F, false)?;
+        let Some(h) = handle else { return Ok(()) };
+        self.known_state(F, h)?;
+        self.states.remove(h);
+        Ok(())
+    }
+
+    pub fn serialized_size(&mut self, handle: usize) -> Result<usize, Fail> {
+        const F: &str = "fmi2SerializedFMUstateSize";
+        self.allow_state(F, true)?;
+        self.known_state(F, handle)?;
+        Ok(self.states.get(handle).map_or(0, |s| serialize(s).len()))
+    }
+
+    pub fn serialize_fmu_state(&mut self, handle: usize, out: Option<&mut [u8]>) -> Result<(), Fail> {
+        const F: &str = "fmi2SerializeFMUstate";
+        self.allow_state(F, true)?;
+        self.known_state(F, handle)?;
+        let bytes = self.states.get(handle).map(serialize).unwrap_or_default();
+        match out {
+            Some(out) if out.len() == bytes.len() => {
+                out.copy_from_slice(&bytes);
+                Ok(())
+            }
+            Some(out) => {
+                let n = out.len();
+                Err(self.fail(F, format_args!("size = {n}, the state needs {} bytes", bytes.len())))
+            }
+            None => Err(self.fail(F, "serializedState is NULL")),
+        }
+    }
+
+    /// fmi2DeSerializeFMUstate into a new state (`None`) or over an existing one.
+    pub fn deserialize_fmu_state(&mut self, bytes: Option<&[u8]>, existing: Option<usize>) -> Result<usize, Fail> {
+        const F: &str = "fmi2DeSerializeFMUstate";
+        self.allow_state(F, true)?;
+        let Some(bytes) = bytes else {
+            return Err(self.fail(F, "serializedState is NULL"));
+        };
+        if let Some(h) = existing {
+            self.known_state(F, h)?;
+        }
+        match deserialize::<M>(bytes) {
+            Ok(snap) => Ok(self.states.store(existing, snap)),
+            Err(m) => Err(self.fail(F, m)),
+        }
     }
 }

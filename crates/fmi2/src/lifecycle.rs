@@ -1,5 +1,8 @@
 //! The lifecycle of an instance: the states of the FMI 2.0 Co-Simulation state machine and, from
-//! the standard's state table (section 4.2.4), the states in which each function may be called.
+//! the standard's state table (section 4.2.4), the states in which each function may be called
+//! and the variables that may be set in each.
+
+use crate::variables::{Causality, Initial, Variability, Variable};
 
 /// The states of the FMI 2.0 Co-Simulation state machine (section 4.2.4 of the standard).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -85,4 +88,34 @@ pub mod allowed {
     pub const DO_STEP: u16 = SC;
     pub const CANCEL_STEP: u16 = SIP;
     pub const GET_STATUS: u16 = SC | SIP | SF | T;
+}
+
+/// Whether a variable may be set in state `life`: conditions 1, 3 and 6 of the Co-Simulation state
+/// table of FMI 2.0 (section 4.2.4). Instantiated: variability != constant with initial = exact
+/// or approx; initialization mode: those with initial = exact, and inputs; stepComplete: inputs
+/// and tunable parameters (fixed parameters are fixed from then on). One leniency: inputs are
+/// accepted in the instantiated state too (the standard leaves them out because they have no
+/// initial attribute; FMPy sets input start values there).
+pub(crate) fn settable(life: LifeState, var: &Variable) -> Result<(), String> {
+    let exact_or_approx = matches!(var.initial, Some(Initial::Exact | Initial::Approx));
+    let ok = var.variability != Variability::Constant
+        && match life {
+            LifeState::Instantiated => exact_or_approx || var.causality == Causality::Input,
+            LifeState::InitializationMode => var.initial == Some(Initial::Exact) || var.causality == Causality::Input,
+            LifeState::StepComplete => {
+                var.causality == Causality::Input
+                    || (var.causality == Causality::Parameter && var.variability == Variability::Tunable)
+            }
+            _ => false,
+        };
+    if ok {
+        return Ok(());
+    }
+    Err(format!(
+        "{} ({} {}) cannot be set in state {}",
+        var.name,
+        var.variability.xml(),
+        var.causality.xml(),
+        life.name()
+    ))
 }

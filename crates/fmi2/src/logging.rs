@@ -1,12 +1,9 @@
 //! Logging through the importer's callback: the log categories an instance offers, which of
-//! them are on (fmi2SetDebugLogging), and the lines of model events (logEvents).
+//! them are on (fmi2SetDebugLogging), and one line per message.
 
-use crate::FmuModel;
-use crate::ffi::fmi2Status;
-use crate::instance::{Fail, Instance};
-use crate::lifecycle::allowed;
+use crate::ffi::{Logger, fmi2Status};
 use crate::variables::LOG_CATEGORIES;
-use std::ffi::CStr;
+use std::ffi::{CStr, CString};
 
 /// Log categories, in the order of [`LOG_CATEGORIES`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -27,21 +24,38 @@ pub(crate) const CATEGORY_NAMES: [&CStr; 6] = [
     c"logStatusFatal",
     c"logAll",
 ];
-pub(crate) const ALL_CATEGORIES: u8 = 0b11_1111;
+const ALL_CATEGORIES: u8 = 0b11_1111;
 /// Debug builds only: fmi2SetDebugLogging with this category panics inside the instance, so that
 /// tests/fmi_hostile.rs can check that a panic becomes fmi2Fatal with a log line and never
 /// reaches the host (issue 4). In release builds the category is unknown (fmi2Error).
 #[cfg(debug_assertions)]
 pub const TEST_PANIC_CATEGORY: &str = "fmi2-test-panic";
 /// Messages about failed calls are delivered even when debug logging is off.
-pub(crate) const STATUS_CATEGORIES: u8 = 0b01_1110;
+const STATUS_CATEGORIES: u8 = 0b01_1110;
 
-impl<M: FmuModel> Instance<M> {
+/// The log of one instance: its name, the importer's logger and the categories that are on.
+pub(crate) struct Log {
+    name: CString,
+    logger: Logger,
+    categories: u8,
+}
+
+impl Log {
+    /// A log with every category on (`logging_on`) or only the status categories.
+    pub(crate) fn new(name: CString, logger: Logger, logging_on: bool) -> Self {
+        Self {
+            name,
+            logger,
+            categories: if logging_on { ALL_CATEGORIES } else { STATUS_CATEGORIES },
+        }
+    }
+
     pub(crate) fn enabled(&self, c: Category) -> bool {
         self.categories & (1 << c as u8) != 0
     }
 
-    pub(crate) fn log(&self, status: fmi2Status, c: Category, msg: &str) {
+    /// One line in category `c`, if it is on.
+    pub(crate) fn line(&self, status: fmi2Status, c: Category, msg: &str) {
         if self.enabled(c) {
             self.logger.log(&self.name, status, CATEGORY_NAMES[c as usize], msg);
         }
@@ -50,23 +64,14 @@ impl<M: FmuModel> Instance<M> {
     /// A line of the call trace (logAll); the text is only built when it is logged.
     pub(crate) fn trace(&self, msg: impl FnOnce() -> String) {
         if self.enabled(Category::All) {
-            self.logger.log(
-                &self.name,
-                fmi2Status::fmi2OK,
-                CATEGORY_NAMES[Category::All as usize],
-                &msg(),
-            );
+            self.line(fmi2Status::fmi2OK, Category::All, &msg());
         }
     }
 
-    /// fmi2SetDebugLogging. `categories` is `None` for a NULL array with n > 0; an entry is
-    /// `None` for a NULL or non-UTF-8 name.
-    pub fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&str>]>) -> Result<(), Fail> {
-        const F: &str = "fmi2SetDebugLogging";
-        self.allow(F, allowed::SET_DEBUG_LOGGING)?;
-        let Some(categories) = categories else {
-            return Err(self.fail(F, "categories[] is NULL with nCategories > 0"));
-        };
+    /// fmi2SetDebugLogging's categories: all of them or only the status ones for an empty list,
+    /// else those named switched on or off. An unknown name (`None`: NULL or not UTF-8) changes
+    /// nothing and is the error returned.
+    pub(crate) fn set(&mut self, on: bool, categories: &[Option<&str>]) -> Result<(), String> {
         if categories.is_empty() {
             self.categories = if on { ALL_CATEGORIES } else { STATUS_CATEGORIES };
             return Ok(());
@@ -82,13 +87,10 @@ impl<M: FmuModel> Instance<M> {
                 Some(i) => bits |= 1 << i,
                 None => {
                     let known: Vec<_> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
-                    return Err(self.fail(
-                        F,
-                        format_args!(
-                            "unknown log category {:?} (known: {})",
-                            c.unwrap_or("NULL"),
-                            known.join(", ")
-                        ),
+                    return Err(format!(
+                        "unknown log category {:?} (known: {})",
+                        c.unwrap_or("NULL"),
+                        known.join(", ")
                     ));
                 }
             }
@@ -99,22 +101,5 @@ impl<M: FmuModel> Instance<M> {
             self.categories &= !bits;
         }
         Ok(())
-    }
-
-    pub(crate) fn log_events(&mut self) {
-        let on = self.enabled(Category::Events);
-        let Self {
-            model, logger, name, ..
-        } = self;
-        model.drain_events(&mut |e| {
-            if on {
-                logger.log(
-                    name,
-                    fmi2Status::fmi2OK,
-                    CATEGORY_NAMES[Category::Events as usize],
-                    &e.to_string(),
-                );
-            }
-        });
     }
 }

@@ -1,8 +1,7 @@
-//! The one variable table type of an FMU: what `build.rs` writes into modelDescription.xml and
-//! what the FMI layer dispatches get/set calls by.
-//!
-//! This file is self-contained (no `crate::` paths) because `build.rs` compiles it too, so the XML
-//! and the binary are generated from the same table and cannot drift apart.
+//! The one variable table type of an FMU: what a model's `build.rs` writes into
+//! modelDescription.xml (with this crate as a build-dependency) and what the layer dispatches
+//! get/set calls by, so that the XML and the binary cannot drift apart; the model's capabilities;
+//! the lookup of a value reference.
 
 /// The FMI 2.0 base type of a scalar variable. Only the types the layer dispatches are here.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -204,6 +203,49 @@ pub const LOG_CATEGORIES: [(&str, &str); 6] = [
 /// The index of a variable of `vars` with value reference `vr` (the table is sorted by vr).
 pub fn find(vars: &[Variable], vr: u32) -> Option<usize> {
     vars.binary_search_by_key(&vr, |v| v.vr).ok()
+}
+
+/// A direct lookup of value references below 4096 (the table's binary search above).
+pub(crate) struct Lookup {
+    /// Table index + 1 by value reference (0: none), for references below its length.
+    by_vr: Vec<u16>,
+}
+
+impl Lookup {
+    pub(crate) fn new(vars: &[Variable]) -> Self {
+        let top = vars.iter().map(|v| v.vr).max().map_or(0, |m| m as usize + 1);
+        if top > 4096 || vars.len() >= u16::MAX as usize {
+            return Self { by_vr: Vec::new() };
+        }
+        let mut by_vr = vec![0u16; top];
+        for (i, v) in vars.iter().enumerate() {
+            by_vr[v.vr as usize] = i as u16 + 1;
+        }
+        Self { by_vr }
+    }
+
+    /// The variable of `vars` (the table this lookup was made from) with value reference `vr`,
+    /// of type `ty`; else what is wrong with `vr`.
+    pub(crate) fn get(&self, vars: &'static [Variable], vr: u32, ty: VarType) -> Result<&'static Variable, String> {
+        let found = match self.by_vr.get(vr as usize) {
+            Some(&i) => i.checked_sub(1).map(usize::from),
+            None if self.by_vr.is_empty() => find(vars, vr),
+            None => None,
+        };
+        match found {
+            None => Err(format!("unknown value reference {vr}")),
+            Some(i) if vars[i].ty != ty => {
+                let v = &vars[i];
+                Err(format!(
+                    "value reference {vr} is {} of type {}, not {}",
+                    v.name,
+                    v.ty.xml(),
+                    ty.xml()
+                ))
+            }
+            Some(i) => Ok(&vars[i]),
+        }
+    }
 }
 
 /// The index of the variable called `name`.
