@@ -5,9 +5,9 @@
 //! `catch_unwind`: a panic becomes fmi2Fatal and a log line, and never crosses the C boundary
 //! (pitfall 9). This file and `ffi.rs` hold every `unsafe` of the layer.
 
-use crate::FmuModel;
 use crate::ffi::{fmi2Component, fmi2Status};
 use crate::instance::{Fail, Instance};
+use crate::model::FmuModel;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 fn status(r: Result<(), Fail>) -> fmi2Status {

@@ -8,12 +8,12 @@
 //! and value where there is one), moves the instance to the state the standard prescribes and
 //! returns the status to hand back.
 
-use crate::FmuModel;
 use crate::clock::Clock;
 use crate::ffi::{Logger, fmi2CallbackFunctions, fmi2Status};
 use crate::fmu_state::{Snapshot, States, deserialize, serialize};
 use crate::lifecycle::{LifeState, allowed, settable};
 use crate::logging::{CATEGORY_NAMES, Category, Log};
+use crate::model::FmuModel;
 use crate::variables::{Causality, Lookup, VarType, Variable, find};
 use std::ffi::CString;
 use std::fmt::Display;

@@ -10,10 +10,14 @@
 //!   modelDescription.xml and the GUID from them; [`package`] (feature `package`): the `.fmu`
 //!   archive.
 //!
+//! * [`model`]: [`FmuModel`], what the layer needs from a model; [`bytes`]: the reader and writer
+//!   of a serialized state.
+//!
 //! Nothing here knows what the model is: a model provides its table and implements [`FmuModel`].
 
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
 
+pub mod bytes;
 pub mod clock;
 pub mod exports;
 pub mod ffi;
@@ -21,57 +25,14 @@ pub mod fmu_state;
 pub mod instance;
 pub mod lifecycle;
 pub mod logging;
+pub mod model;
 #[cfg(feature = "package")]
 pub mod package;
 pub mod variables;
 pub mod xml;
 
-pub use fmu_state::{StateReader, StateWriter};
+pub use bytes::{StateReader, StateWriter};
 pub use instance::Instance;
 pub use lifecycle::LifeState;
+pub use model::FmuModel;
 pub use variables::{ModelInfo, Variable};
-
-/// What the FMI layer needs from a model.
-///
-/// The layer checks value references, types, causality, the lifecycle and the time; the model
-/// sees only calls that are legal, with finite arguments, for variables of its own table.
-/// Errors are messages that name the variable and the value; the layer logs them and returns
-/// fmi2Error.
-pub trait FmuModel: Clone + Send + Sized + 'static {
-    /// Static description: variables (sorted by value reference), units, types, experiment.
-    const INFO: &'static ModelInfo;
-    /// The GUID of the XML, derived from `INFO` by `build.rs` and embedded in the binary.
-    const GUID: &'static str;
-
-    /// A fresh model with every variable at its start value.
-    fn new() -> Self;
-    /// The start time of the experiment (fmi2SetupExperiment; the default experiment otherwise).
-    fn setup(&mut self, t0: f64);
-    /// Sets a parameter or an input (Real).
-    fn set_real(&mut self, var: &Variable, value: f64) -> Result<(), String>;
-    /// Sets a parameter or an input (Integer).
-    fn set_integer(&mut self, var: &Variable, value: i32) -> Result<(), String>;
-    /// Sets the `order`-th time derivative of a Real input, used over the next step; the layer
-    /// passes only orders 1 to the model's `max_input_derivative_order`.
-    fn set_input_derivative(&mut self, var: &Variable, order: i32, value: f64) -> Result<(), String>;
-    /// End of initialization: the parameters are fixed from now on and checked here.
-    fn exit_initialization(&mut self) -> Result<(), String>;
-    fn get_real(&mut self, var: &Variable) -> Result<f64, String>;
-    fn get_integer(&mut self, var: &Variable) -> Result<i32, String>;
-    /// The `order`-th time derivative of a Real output at the current time; the layer asks only
-    /// for orders 1 to the model's `max_output_derivative_order`.
-    fn output_derivative(&mut self, var: &Variable, order: i32) -> Result<f64, String>;
-    /// The model's own time, if it keeps one: the layer refuses a restored FMU state whose model
-    /// time differs from the layer's clock.
-    fn time(&self) -> Option<f64> {
-        None
-    }
-    /// Advances from `t` to `t_end` (> t; the layer keeps the time).
-    fn do_step(&mut self, t: f64, t_end: f64) -> Result<(), String>;
-    /// Hands every model event since the last call to `sink` (one line each) and forgets it.
-    fn drain_events(&mut self, sink: &mut dyn FnMut(&dyn std::fmt::Display));
-    /// Appends the model's state in an explicit, versioned little-endian layout.
-    fn write_state(&self, out: &mut StateWriter);
-    /// The model from bytes written by `write_state`; anything else is an error.
-    fn read_state(input: &mut StateReader<'_>) -> Result<Self, String>;
-}
