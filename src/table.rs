@@ -46,8 +46,9 @@ pub mod vr {
     pub const R_S: u32 = super::parameter_vr("r_s");
     pub const MU: u32 = super::parameter_vr("mu");
     pub const G: u32 = super::parameter_vr("g");
-    pub const OMEGA_T_START: u32 = 109;
-    pub const V_T_START: u32 = 110;
+    // The FMU's own parameters follow the model's.
+    pub const OMEGA_T_START: u32 = 100 + super::PARAMETERS.len() as u32;
+    pub const V_T_START: u32 = OMEGA_T_START + 1;
     pub const ALPHA: u32 = 200;
     pub const R_I: u32 = 201;
     pub const M_EQ: u32 = 202;
@@ -94,98 +95,21 @@ pub struct IntOutput {
 }
 
 /// Units of the UnitDefinitions.
+#[rustfmt::skip]
 pub const UNITS: [Unit; 13] = [
-    Unit {
-        name: "rad",
-        kg: 0,
-        m: 0,
-        s: 0,
-        rad: 1,
-    },
-    Unit {
-        name: "m",
-        kg: 0,
-        m: 1,
-        s: 0,
-        rad: 0,
-    },
-    Unit {
-        name: "N",
-        kg: 1,
-        m: 1,
-        s: -2,
-        rad: 0,
-    },
-    Unit {
-        name: "N.m",
-        kg: 1,
-        m: 2,
-        s: -2,
-        rad: 0,
-    },
-    Unit {
-        name: "kg",
-        kg: 1,
-        m: 0,
-        s: 0,
-        rad: 0,
-    },
-    Unit {
-        name: "kg.m2",
-        kg: 1,
-        m: 2,
-        s: 0,
-        rad: 0,
-    },
-    Unit {
-        name: "N/m",
-        kg: 1,
-        m: 0,
-        s: -2,
-        rad: 0,
-    },
-    Unit {
-        name: "N.s/m",
-        kg: 1,
-        m: 0,
-        s: -1,
-        rad: 0,
-    },
-    Unit {
-        name: "m/s2",
-        kg: 0,
-        m: 1,
-        s: -2,
-        rad: 0,
-    },
-    Unit {
-        name: "rad/s",
-        kg: 0,
-        m: 0,
-        s: -1,
-        rad: 1,
-    },
-    Unit {
-        name: "m/s",
-        kg: 0,
-        m: 1,
-        s: -1,
-        rad: 0,
-    },
-    Unit {
-        name: "m/rad",
-        kg: 0,
-        m: 1,
-        s: 0,
-        rad: -1,
-    },
-    Unit {
-        name: "kg.m",
-        kg: 1,
-        m: 1,
-        s: 0,
-        rad: 0,
-    },
+    Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1 },
+    Unit { name: "m", kg: 0, m: 1, s: 0, rad: 0 },
+    Unit { name: "N", kg: 1, m: 1, s: -2, rad: 0 },
+    Unit { name: "N.m", kg: 1, m: 2, s: -2, rad: 0 },
+    Unit { name: "kg", kg: 1, m: 0, s: 0, rad: 0 },
+    Unit { name: "kg.m2", kg: 1, m: 2, s: 0, rad: 0 },
+    Unit { name: "N/m", kg: 1, m: 0, s: -2, rad: 0 },
+    Unit { name: "N.s/m", kg: 1, m: 0, s: -1, rad: 0 },
+    Unit { name: "m/s2", kg: 0, m: 1, s: -2, rad: 0 },
+    Unit { name: "rad/s", kg: 0, m: 0, s: -1, rad: 1 },
+    Unit { name: "m/s", kg: 0, m: 1, s: -1, rad: 0 },
+    Unit { name: "m/rad", kg: 0, m: 1, s: 0, rad: -1 },
+    Unit { name: "kg.m", kg: 1, m: 1, s: 0, rad: 0 },
 ];
 
 const fn real_type(
