@@ -159,6 +159,25 @@ pub const TYPES: [SimpleType; 15] = [
 
 const NO_DEPS: &[&str] = &[];
 
+/// What the constructors below have in common: a Real variable without start, range or
+/// dependencies; each sets what its kind has.
+const REAL: Variable = Variable {
+    name: "",
+    vr: 0,
+    ty: VarType::Real,
+    causality: Causality::Local,
+    variability: Variability::Continuous,
+    initial: None,
+    unit: "",
+    declared_type: "",
+    description: "",
+    start: None,
+    min: None,
+    max: None,
+    output_deps: NO_DEPS,
+    initial_deps: NO_DEPS,
+};
+
 const fn input(
     vr: u32,
     name: &'static str,
@@ -170,18 +189,12 @@ const fn input(
     Variable {
         name,
         vr,
-        ty: VarType::Real,
         causality: Causality::Input,
-        variability: Variability::Continuous,
-        initial: None,
         unit,
         declared_type: ty,
         description,
         start: Some(start),
-        min: None,
-        max: None,
-        output_deps: NO_DEPS,
-        initial_deps: NO_DEPS,
+        ..REAL
     }
 }
 
@@ -196,26 +209,19 @@ const fn output(
     initial_deps: &'static [&'static str],
     get: fn(&Outputs, &[f64; 2]) -> f64,
 ) -> RealOutput {
-    RealOutput {
-        get,
-        rate: None,
-        var: Variable {
-            name,
-            vr,
-            ty: VarType::Real,
-            causality: Causality::Output,
-            variability: Variability::Continuous,
-            initial: Some(Initial::Calculated),
-            unit,
-            declared_type: ty,
-            description,
-            start: None,
-            min: None,
-            max: None,
-            output_deps,
-            initial_deps,
-        },
-    }
+    let var = Variable {
+        name,
+        vr,
+        causality: Causality::Output,
+        initial: Some(Initial::Calculated),
+        unit,
+        declared_type: ty,
+        description,
+        output_deps,
+        initial_deps,
+        ..REAL
+    };
+    RealOutput { var, get, rate: None }
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -229,25 +235,22 @@ const fn int_output(
     initial_deps: &'static [&'static str],
     get: fn(ToolState, &EventCounts) -> u64,
 ) -> IntOutput {
-    IntOutput {
-        get,
-        var: Variable {
-            name,
-            vr,
-            ty: VarType::Integer,
-            causality: Causality::Output,
-            variability: Variability::Discrete,
-            initial: Some(Initial::Calculated),
-            unit: "",
-            declared_type: ty,
-            description,
-            start: None,
-            min: Some(0.0),
-            max,
-            output_deps,
-            initial_deps,
-        },
-    }
+    let var = Variable {
+        name,
+        vr,
+        ty: VarType::Integer,
+        causality: Causality::Output,
+        variability: Variability::Discrete,
+        initial: Some(Initial::Calculated),
+        declared_type: ty,
+        description,
+        min: Some(0.0),
+        max,
+        output_deps,
+        initial_deps,
+        ..REAL
+    };
+    IntOutput { var, get }
 }
 
 /// The FMU variable of a parameter of the model: its declared type is the first of [`TYPES`]
@@ -256,7 +259,6 @@ const fn parameter(vr: u32, p: &Parameter) -> Variable {
     Variable {
         name: p.name,
         vr,
-        ty: VarType::Real,
         causality: Causality::Parameter,
         variability: Variability::Fixed,
         initial: Some(Initial::Exact),
@@ -266,8 +268,7 @@ const fn parameter(vr: u32, p: &Parameter) -> Variable {
         start: Some(p.start),
         min: p.min,
         max: p.max,
-        output_deps: NO_DEPS,
-        initial_deps: NO_DEPS,
+        ..REAL
     }
 }
 
@@ -279,19 +280,18 @@ const fn own_parameter(
     unit: &'static str,
     description: &'static str,
 ) -> Variable {
-    let mut v = parameter(
-        vr,
-        &Parameter {
-            name,
-            unit,
-            start: 0.0,
-            min: None,
-            max: None,
-            description,
-        },
-    );
-    v.declared_type = ty;
-    v
+    let p = Parameter {
+        name,
+        unit,
+        start: 0.0,
+        min: None,
+        max: None,
+        description,
+    };
+    Variable {
+        declared_type: ty,
+        ..parameter(vr, &p)
+    }
 }
 
 /// Equality of two strings in a const context.
@@ -342,25 +342,19 @@ const fn calculated(
     initial_deps: &'static [&'static str],
     get: fn(&Derived) -> f64,
 ) -> Calculated {
-    Calculated {
-        get,
-        var: Variable {
-            name,
-            vr,
-            ty: VarType::Real,
-            causality: Causality::CalculatedParameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Calculated),
-            unit,
-            declared_type: ty,
-            description,
-            start: None,
-            min: None,
-            max: None,
-            output_deps: NO_DEPS,
-            initial_deps,
-        },
-    }
+    let var = Variable {
+        name,
+        vr,
+        causality: Causality::CalculatedParameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Calculated),
+        unit,
+        declared_type: ty,
+        description,
+        initial_deps,
+        ..REAL
+    };
+    Calculated { var, get }
 }
 
 // Dependencies. At a communication point (Outputs) an output depends directly on an input when
