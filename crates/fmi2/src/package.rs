@@ -2,6 +2,7 @@
 //! modelDescription.xml, `binaries/linux64/<modelIdentifier>.so` and `documentation/`.
 
 use crate::variables::ModelInfo;
+use crate::xml::esc;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
@@ -20,7 +21,6 @@ pub struct Fmu<'a> {
 
 /// An HTML page listing the variables of `info`: name, causality, unit and description.
 pub fn minimal_index(info: &ModelInfo) -> String {
-    let esc = |s: &str| s.replace('&', "&amp;").replace('<', "&lt;");
     let mut rows = String::new();
     for v in info.variables {
         rows.push_str(&format!(

@@ -5,7 +5,8 @@
 use crate::variables::{Causality, LOG_CATEGORIES, ModelInfo, VarType, find_by_name};
 use std::fmt::Write;
 
-fn esc(s: &str) -> String {
+/// `s` with the characters XML (and HTML) text or attributes may not hold raw, escaped.
+pub(crate) fn esc(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for ch in s.chars() {
         match ch {
