@@ -498,14 +498,19 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
+    /// A handle that is not one of this instance's FMU states: logged, error state.
+    fn unknown_state(&mut self, f: &str, handle: usize) -> Fail {
+        self.fail(
+            f,
+            format_args!("FMU state {handle:#x} was not created by this instance, or has been freed"),
+        )
+    }
+
+    /// Fails unless `handle` is one of this instance's FMU states.
     fn known_state(&mut self, f: &str, handle: usize) -> Result<(), Fail> {
-        if self.states.get(handle).is_some() {
-            Ok(())
-        } else {
-            Err(self.fail(
-                f,
-                format_args!("FMU state {handle:#x} was not created by this instance, or has been freed"),
-            ))
+        match self.states.get(handle) {
+            Some(_) => Ok(()),
+            None => Err(self.unknown_state(f, handle)),
         }
     }
 
@@ -523,9 +528,8 @@ impl<M: FmuModel> Instance<M> {
     pub fn set_fmu_state(&mut self, handle: usize) -> Result<(), Fail> {
         const F: &str = "fmi2SetFMUstate";
         self.allow_state(F, false)?;
-        self.known_state(F, handle)?;
         let Some(snap) = self.states.get(handle).cloned() else {
-            return Err(self.fail(F, "FMU state vanished"));
+            return Err(self.unknown_state(F, handle));
         };
         self.life = snap.life;
         self.clock = snap.clock;
@@ -545,15 +549,18 @@ impl<M: FmuModel> Instance<M> {
     pub fn serialized_size(&mut self, handle: usize) -> Result<usize, Fail> {
         const F: &str = "fmi2SerializedFMUstateSize";
         self.allow_state(F, true)?;
-        self.known_state(F, handle)?;
-        Ok(self.states.get(handle).map_or(0, |s| serialize(s).len()))
+        match self.states.get(handle) {
+            Some(snap) => Ok(serialize(snap).len()),
+            None => Err(self.unknown_state(F, handle)),
+        }
     }
 
     pub fn serialize_fmu_state(&mut self, handle: usize, out: Option<&mut [u8]>) -> Result<(), Fail> {
         const F: &str = "fmi2SerializeFMUstate";
         self.allow_state(F, true)?;
-        self.known_state(F, handle)?;
-        let bytes = self.states.get(handle).map(serialize).unwrap_or_default();
+        let Some(bytes) = self.states.get(handle).map(serialize) else {
+            return Err(self.unknown_state(F, handle));
+        };
         match out {
             Some(out) if out.len() == bytes.len() => {
                 out.copy_from_slice(&bytes);
