@@ -52,16 +52,6 @@ enum Held {
     },
 }
 
-impl Held {
-    /// The state after a set of an input or a parameter: nothing applied is valid any more.
-    fn after_set(self) -> Self {
-        match self {
-            Held::Unmade | Held::Made { .. } => Held::Unmade,
-            Held::Stepped { tool: end, .. } | Held::Set { end } | Held::Applied { end, .. } => Held::Set { end },
-        }
-    }
-}
-
 /// The ASST FMU model: parameters, the input samples and derivatives set by the master, and the
 /// [`Tool`] at the current communication point.
 #[derive(Clone, Debug)]
@@ -198,10 +188,15 @@ impl ToolFmu {
 
     /// Something was set: nothing applied is valid any more.
     fn after_set(&mut self) {
-        // Only the first set after a step or a read moves the held tool.
-        if !matches!(self.held, Held::Unmade | Held::Set { .. }) {
-            self.held = std::mem::replace(&mut self.held, Held::Unmade).after_set();
+        // Sets after the first since a step or a read find nothing to drop: leave Held in place
+        // (moving it costs a quarter of the set).
+        if matches!(self.held, Held::Unmade | Held::Set { .. }) {
+            return;
         }
+        self.held = match std::mem::replace(&mut self.held, Held::Unmade) {
+            Held::Unmade | Held::Made { .. } => Held::Unmade,
+            Held::Stepped { tool: end, .. } | Held::Set { end } | Held::Applied { end, .. } => Held::Set { end },
+        };
     }
 
     fn started(&self) -> bool {
