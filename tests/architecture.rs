@@ -133,6 +133,7 @@ fn the_crates_are_the_workspace_members_with_the_dependencies_allowed() {
 #[test]
 fn every_source_file_is_listed_and_uses_only_what_its_row_allows() {
     let doc = read("ARCHITECTURE.md");
+    // The module tables sit under the headings that start with a crate name in backticks.
     let listed: Vec<Vec<String>> = rows(&doc, "`");
     let mut files = Vec::new();
     rust_files("src", &mut files);
