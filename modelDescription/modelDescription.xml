@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ASST" guid="{e0583ff9-b9f6-cb7a-c484-4e4479908f69}" description="Anti Stick-Slip Tool after &apos;Internal Mechanics of Anti Stick-Slip Tool&apos;: a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16)" author="ASST FMU project" version="0.1.0" generationTool="asst 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ASST" guid="{50a4f789-e6b7-4a8f-dcf7-349318afe4fc}" description="Anti Stick-Slip Tool after &apos;Internal Mechanics of Anti Stick-Slip Tool&apos;: a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16)" author="ASST FMU project" version="0.1.0" generationTool="asst 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ASST" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -40,6 +40,9 @@
     </Unit>
     <Unit name="kg.m">
       <BaseUnit kg="1" m="1"/>
+    </Unit>
+    <Unit name="J">
+      <BaseUnit kg="1" m="2" s="-2"/>
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
@@ -84,6 +87,9 @@
     </SimpleType>
     <SimpleType name="InertiaCoupling" description="Load per unit acceleration between the angular and the axial motion">
       <Real unit="kg.m"/>
+    </SimpleType>
+    <SimpleType name="Energy" description="Work or energy">
+      <Real quantity="Energy" unit="J"/>
     </SimpleType>
     <SimpleType name="ToolStateCode" description="State of Table 1: 0 non-activated, 1 compression, 2 transient equilibrium, 3 expansion">
       <Integer min="0" max="3"/>
@@ -140,11 +146,11 @@
       <Real declaredType="Length" unit="m"/>
     </ScalarVariable>
     <!-- index 11 -->
-    <ScalarVariable name="T_e" valueReference="16" description="External torque compressing the tool, T_e = r_i M_b U_t&apos;&apos; + I_b Phi_t&apos;&apos; + r_i W_b + T_b (Eq 11)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="T_e" valueReference="16" description="External torque compressing the tool, T_e = r_i M_b U_t&apos;&apos; + I_b Phi_t&apos;&apos; + r_i W_b + T_b (Eq 11), with the radius of the law in force (r_c at rest and compressing, r_e expanding, with friction_model = 1)" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Torque" unit="N.m"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="T_i" valueReference="17" description="Internal torque that expands the tool, T_i = T_a + D_b alpha r_i dPhi&apos; + K_b alpha r_i dPhi (Eq 12)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="T_i" valueReference="17" description="Internal torque that expands the tool, T_i = T_a + D_b alpha r_i dPhi&apos; + K_b alpha r_i dPhi (Eq 12), with the radius of the law in force (r_c or r_e with friction_model = 1)" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Torque" unit="N.m"/>
     </ScalarVariable>
     <!-- index 13 -->
@@ -188,79 +194,151 @@
       <Real declaredType="Mass" unit="kg"/>
     </ScalarVariable>
     <!-- index 23 -->
+    <ScalarVariable name="W_top" valueReference="28" description="Work of the top section on the tool since the start, int (T_top Phi_t&apos; + F_top U_t&apos;) dt (0 unless energy = 1)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="W_bit" valueReference="29" description="Work of the rock&apos;s loads on the bit since the start, -int (T_b Phi_b&apos; + W_b U_b&apos;) dt, negative while drilling (0 unless energy = 1)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="W_g" valueReference="30" description="Work of gravity on the lower part since the start, M_b g (U_b - U_b(start)) (0 unless energy = 1)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="dE_stored" valueReference="31" description="Change since the start of the stored energy, the lower part&apos;s kinetic energy plus the spring&apos;s P dU + K_b dU^2 / 2; W_top + W_bit + W_g = dE_stored + D_friction + D_damper + D_impact (0 unless energy = 1)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="D_friction" valueReference="32" description="Energy dissipated by the spline&apos;s friction since the start, int (T_top - alpha L) dPhi&apos; dt; &gt;= 0 at every instant with friction_model = 1, negative in compression with the paper&apos;s model (0 unless energy = 1)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="D_damper" valueReference="33" description="Energy dissipated by the axial damper D_b since the start (0 unless energy = 1)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="D_impact" valueReference="34" description="Energy taken by the impacts at the return stop and the end stop since the start (0 unless energy = 1)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <!-- index 30 -->
     <ScalarVariable name="M_b" valueReference="100" description="Mass of the BHA below the tool M_b (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Mass" unit="kg" min="0.0" start="11100.0"/>
     </ScalarVariable>
-    <!-- index 24 -->
+    <!-- index 31 -->
     <ScalarVariable name="I_b" valueReference="101" description="Inertia of the BHA below the tool I_b (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Inertia" unit="kg.m2" min="0.0" start="60.8"/>
     </ScalarVariable>
-    <!-- index 25 -->
+    <!-- index 32 -->
     <ScalarVariable name="K_b" valueReference="102" description="Axial spring stiffness K_b (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="TranslationalSpringConstant" unit="N/m" min="0.0" start="950000.0"/>
     </ScalarVariable>
-    <!-- index 26 -->
+    <!-- index 33 -->
     <ScalarVariable name="D_b" valueReference="103" description="Axial damping D_b (Table 2), &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="TranslationalDampingConstant" unit="N.s/m" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <!-- index 27 -->
+    <!-- index 34 -->
     <ScalarVariable name="theta" valueReference="104" description="Lead angle of the helical spline theta (Table 2); atan(mu) &lt; theta &lt; pi/2 so that r_i &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Angle" unit="rad" min="0.0" max="1.5707963267948966" start="0.7853981633974483"/>
     </ScalarVariable>
-    <!-- index 28 -->
+    <!-- index 35 -->
     <ScalarVariable name="P" valueReference="105" description="Static pre-load of the spring P (Eq 2, Table 2), &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Force" unit="N" min="0.0" start="100000.0"/>
     </ScalarVariable>
-    <!-- index 29 -->
+    <!-- index 36 -->
     <ScalarVariable name="r_s" valueReference="106" description="Mean radius of the spline thread r_s (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Length" unit="m" min="0.0" start="0.081"/>
     </ScalarVariable>
-    <!-- index 30 -->
+    <!-- index 37 -->
     <ScalarVariable name="mu" valueReference="107" description="Friction coefficient of the thread mu (Table 2), &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Coefficient" min="0.0" start="0.19"/>
     </ScalarVariable>
-    <!-- index 31 -->
+    <!-- index 38 -->
     <ScalarVariable name="g" valueReference="108" description="Gravitational acceleration g, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Acceleration" unit="m/s2" min="0.0" start="9.81"/>
     </ScalarVariable>
-    <!-- index 32 -->
-    <ScalarVariable name="omega_t_start" valueReference="109" description="Angular velocity of the top (and of the tool at rest with it) at the start when the master gives no input derivative (0: the top starts from rest)" causality="parameter" variability="fixed" initial="exact">
+    <!-- index 39 -->
+    <ScalarVariable name="friction_model" valueReference="109" description="Spline friction: 0 = the paper&apos;s (r_i = r_s tan(theta - atan(mu)) in compression and expansion, Eq 8), 1 = power screw (r_c = r_s tan(theta + atan(mu)) while the torque drives the spline, r_e = r_s tan(theta - atan(mu)) while the spring drives it back, and sticking in between; docs/physics.md)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="stroke" valueReference="110" description="Stroke of the tool: the largest contraction dU before the spline meets its end stop [m]; 0 = unlimited (the paper)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Length" unit="m" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="e_stroke" valueReference="111" description="Coefficient of restitution at the end stop dU = stroke: 0 = plastic (the tool rides the stop), 1 = elastic" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Coefficient" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="e_return" valueReference="112" description="Coefficient of restitution at the return stop dU = 0: 0 = plastic (the paper), 1 = elastic" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Coefficient" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="energy" valueReference="113" description="Energy accounting: 1 = integrate the work of the top and the bit and the energy dissipated by the spline, the damper and the stops over the run (docs/physics.md); 0 = off (no cost)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="omega_t_start" valueReference="114" description="Angular velocity of the top (and of the tool at rest with it) at the start when the master gives no input derivative (0: the top starts from rest)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="AngularVelocity" unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 33 -->
-    <ScalarVariable name="v_t_start" valueReference="110" description="Axial velocity of the top (and of the tool at rest with it) at the start when the master gives no input derivative, positive downwards" causality="parameter" variability="fixed" initial="exact">
+    <!-- index 45 -->
+    <ScalarVariable name="v_t_start" valueReference="115" description="Axial velocity of the top (and of the tool at rest with it) at the start when the master gives no input derivative, positive downwards" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Velocity" unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 34 -->
+    <!-- index 46 -->
     <ScalarVariable name="alpha" valueReference="200" description="Constraint constant alpha = r_s tan(theta): dU = alpha dPhi (Eq 1)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="LeadPerAngle" unit="m/rad"/>
     </ScalarVariable>
-    <!-- index 35 -->
+    <!-- index 47 -->
     <ScalarVariable name="r_i" valueReference="201" description="Effective radius of the internal constraint r_i = r_s tan(theta - atan(mu)) (Eq 8)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Length" unit="m"/>
     </ScalarVariable>
-    <!-- index 36 -->
+    <!-- index 48 -->
     <ScalarVariable name="M_eq" valueReference="202" description="Equivalent inertia M_eq = M_b alpha r_i + I_b (Eq 9)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Inertia" unit="kg.m2"/>
     </ScalarVariable>
-    <!-- index 37 -->
+    <!-- index 49 -->
     <ScalarVariable name="T_a" valueReference="203" description="Activation torque T_a = r_i (P + M_b g) (Eq 13)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Torque" unit="N.m"/>
     </ScalarVariable>
-    <!-- index 38 -->
+    <!-- index 50 -->
+    <ScalarVariable name="r_c" valueReference="204" description="Effective radius of the spline while the torque drives it: r_s tan(theta + atan(mu)) with friction_model = 1, r_i with the paper&apos;s model; from rest the tool activates above r_c (P + M_b g - W_b - M_b U_t&apos;&apos;)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="r_e" valueReference="205" description="Effective radius of the spline while the spring drives it back: r_s tan(theta - atan(mu)), the paper&apos;s r_i, in both models" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <!-- index 52 -->
     <ScalarVariable name="state" valueReference="300" description="State of Table 1 holding just after the current time: 0 non-activated, 1 compression, 2 transient equilibrium (lasting), 3 expansion" causality="output" variability="discrete" initial="calculated">
       <Integer declaredType="ToolStateCode" min="0" max="3"/>
     </ScalarVariable>
-    <!-- index 39 -->
+    <!-- index 53 -->
     <ScalarVariable name="n_activations" valueReference="301" description="Number of activations since the start, re-activations at a return included" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 40 -->
+    <!-- index 54 -->
     <ScalarVariable name="n_turns" valueReference="302" description="Number of turns (dPhi&apos; = 0 with dPhi &gt; 0) since the start" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 41 -->
+    <!-- index 55 -->
     <ScalarVariable name="n_returns" valueReference="303" description="Number of returns (plastic stops at dPhi = 0) since the start" causality="output" variability="discrete" initial="calculated">
+      <Integer min="0"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="n_sticks" valueReference="304" description="Number of sticks (dPhi&apos; = 0 held for a positive time with friction_model = 1) since the start" causality="output" variability="discrete" initial="calculated">
+      <Integer min="0"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="n_stroke_ends" valueReference="305" description="Number of impacts at the end stop dU = stroke since the start (a sequence of bounces ending at rest on it counts its end too)" causality="output" variability="discrete" initial="calculated">
+      <Integer min="0"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="n_bounces" valueReference="306" description="Number of bounces off the return stop (e_return &gt; 0) since the start" causality="output" variability="discrete" initial="calculated">
+      <Integer min="0"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="n_flanks" valueReference="307" description="Number of changes of the loaded flank of the spline (the axial load on it changed sign while sliding, friction_model = 1) since the start" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
   </ModelVariables>
@@ -284,38 +362,62 @@
       <Unknown index="20" dependencies="1 2 3 4"/>
       <Unknown index="21" dependencies="1 2 3 4"/>
       <Unknown index="22" dependencies="1 2 3 4"/>
-      <Unknown index="38" dependencies="1 2 3 4"/>
-      <Unknown index="39" dependencies="1 2 3 4"/>
-      <Unknown index="40" dependencies=""/>
-      <Unknown index="41" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="52" dependencies="1 2 3 4"/>
+      <Unknown index="53" dependencies="1 2 3 4"/>
+      <Unknown index="54" dependencies=""/>
+      <Unknown index="55" dependencies=""/>
+      <Unknown index="56" dependencies=""/>
+      <Unknown index="57" dependencies=""/>
+      <Unknown index="58" dependencies=""/>
+      <Unknown index="59" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5" dependencies="1"/>
       <Unknown index="6" dependencies="2"/>
-      <Unknown index="7" dependencies="32"/>
-      <Unknown index="8" dependencies="33"/>
+      <Unknown index="7" dependencies="44"/>
+      <Unknown index="8" dependencies="45"/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies="3 4 23 24 27 29 30"/>
-      <Unknown index="12" dependencies="23 27 28 29 30 31"/>
-      <Unknown index="13" dependencies="3 4 23 24 27 28 29 30 31"/>
-      <Unknown index="14" dependencies="3 4 23 24 27 28 29 30 31"/>
-      <Unknown index="15" dependencies="3 4 23 24 27 28 29 30 31"/>
-      <Unknown index="16" dependencies="3 4 23 24 27 28 29 30 31"/>
-      <Unknown index="17" dependencies="3 4 23 24 27 28 29 30 31"/>
-      <Unknown index="18" dependencies="3 4 23 24 27 28 29 30 31"/>
-      <Unknown index="19" dependencies="3 4 23 24 27 28 29 30 31"/>
-      <Unknown index="20" dependencies="3 4 23 24 27 28 29 30 31"/>
-      <Unknown index="21" dependencies="3 4 23 24 27 28 29 30 31"/>
-      <Unknown index="22" dependencies="3 4 23 24 27 28 29 30 31"/>
-      <Unknown index="34" dependencies="27 29"/>
-      <Unknown index="35" dependencies="27 29 30"/>
-      <Unknown index="36" dependencies="23 24 27 29 30"/>
-      <Unknown index="37" dependencies="23 27 28 29 30 31"/>
-      <Unknown index="38" dependencies="3 4 23 24 27 28 29 30 31"/>
-      <Unknown index="39" dependencies="3 4 23 24 27 28 29 30 31"/>
-      <Unknown index="40" dependencies=""/>
-      <Unknown index="41" dependencies=""/>
+      <Unknown index="11" dependencies="3 4 30 31 34 36 37 39"/>
+      <Unknown index="12" dependencies="30 34 35 36 37 38 39"/>
+      <Unknown index="13" dependencies="3 4 30 31 34 35 36 37 38 39"/>
+      <Unknown index="14" dependencies="3 4 30 31 34 35 36 37 38 39"/>
+      <Unknown index="15" dependencies="3 4 30 31 34 35 36 37 38 39"/>
+      <Unknown index="16" dependencies="3 4 30 31 34 35 36 37 38 39"/>
+      <Unknown index="17" dependencies="3 4 30 31 34 35 36 37 38 39"/>
+      <Unknown index="18" dependencies="3 4 30 31 34 35 36 37 38 39"/>
+      <Unknown index="19" dependencies="3 4 30 31 34 35 36 37 38 39"/>
+      <Unknown index="20" dependencies="3 4 30 31 34 35 36 37 38 39"/>
+      <Unknown index="21" dependencies="3 4 30 31 34 35 36 37 38 39"/>
+      <Unknown index="22" dependencies="3 4 30 31 34 35 36 37 38 39"/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="46" dependencies="34 36"/>
+      <Unknown index="47" dependencies="34 36 37"/>
+      <Unknown index="48" dependencies="30 31 34 36 37"/>
+      <Unknown index="49" dependencies="30 34 35 36 37 38"/>
+      <Unknown index="50" dependencies="34 36 37 39"/>
+      <Unknown index="51" dependencies="34 36 37"/>
+      <Unknown index="52" dependencies="3 4 30 31 34 35 36 37 38 39"/>
+      <Unknown index="53" dependencies="3 4 30 31 34 35 36 37 38 39"/>
+      <Unknown index="54" dependencies=""/>
+      <Unknown index="55" dependencies=""/>
+      <Unknown index="56" dependencies=""/>
+      <Unknown index="57" dependencies=""/>
+      <Unknown index="58" dependencies=""/>
+      <Unknown index="59" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -6,8 +6,8 @@
 //! compiles this very file as a module (with the layer and the model as build-dependencies), so
 //! it uses nothing of this crate.
 //!
-//! Value references are unique over all types: inputs 0-3, Real outputs 10-27, parameters
-//! 100-110, calculated parameters 200-203, Integer outputs 300-303.
+//! Value references are unique over all types: inputs 0-3, Real outputs 10-34, parameters
+//! 100-115, calculated parameters 200-205, Integer outputs 300-307.
 
 use asst_model::{Derived, EventCounts, Inputs, Outputs, PARAMETERS, ToolState};
 pub use fmi2::variables::same;
@@ -38,6 +38,13 @@ pub mod vr {
     pub const J_TU: u32 = 25;
     pub const J_UT: u32 = 26;
     pub const J_UU: u32 = 27;
+    pub const W_TOP: u32 = 28;
+    pub const W_BIT: u32 = 29;
+    pub const W_G: u32 = 30;
+    pub const DE_STORED: u32 = 31;
+    pub const D_FRICTION: u32 = 32;
+    pub const D_DAMPER: u32 = 33;
+    pub const D_IMPACT: u32 = 34;
     pub const M_B: u32 = super::parameter_vr("M_b");
     pub const I_B: u32 = super::parameter_vr("I_b");
     pub const K_B: u32 = super::parameter_vr("K_b");
@@ -54,10 +61,16 @@ pub mod vr {
     pub const R_I: u32 = 201;
     pub const M_EQ: u32 = 202;
     pub const T_A: u32 = 203;
+    pub const R_C: u32 = 204;
+    pub const R_E: u32 = 205;
     pub const STATE: u32 = 300;
     pub const N_ACTIVATIONS: u32 = 301;
     pub const N_TURNS: u32 = 302;
     pub const N_RETURNS: u32 = 303;
+    pub const N_STICKS: u32 = 304;
+    pub const N_STROKE_ENDS: u32 = 305;
+    pub const N_BOUNCES: u32 = 306;
+    pub const N_FLANKS: u32 = 307;
 }
 
 /// A Real output and how it is read: from the tool's outputs at the communication point and
@@ -97,7 +110,7 @@ pub struct IntOutput {
 
 /// Units of the UnitDefinitions.
 #[rustfmt::skip]
-pub const UNITS: [Unit; 13] = [
+pub const UNITS: [Unit; 14] = [
     Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1 },
     Unit { name: "m", kg: 0, m: 1, s: 0, rad: 0 },
     Unit { name: "N", kg: 1, m: 1, s: -2, rad: 0 },
@@ -111,11 +124,12 @@ pub const UNITS: [Unit; 13] = [
     Unit { name: "m/s", kg: 0, m: 1, s: -1, rad: 0 },
     Unit { name: "m/rad", kg: 0, m: 1, s: 0, rad: -1 },
     Unit { name: "kg.m", kg: 1, m: 1, s: 0, rad: 0 },
+    Unit { name: "J", kg: 1, m: 2, s: -2, rad: 0 },
 ];
 
 /// Declared types of the TypeDefinitions.
 #[rustfmt::skip]
-pub const TYPES: [SimpleType; 15] = [
+pub const TYPES: [SimpleType; 16] = [
     SimpleType::real("Angle", "Angle", "rad", "Rotation angle"),
     SimpleType::real("Length", "Length", "m", "Length or axial displacement"),
     SimpleType::real("Force", "Force", "N", "Force"),
@@ -130,6 +144,7 @@ pub const TYPES: [SimpleType; 15] = [
     SimpleType::real("LeadPerAngle", "", "m/rad", "Axial travel per radian of relative rotation"),
     SimpleType::real("Coefficient", "", "", "Dimensionless coefficient"),
     SimpleType::real("InertiaCoupling", "", "kg.m", "Load per unit acceleration between the angular and the axial motion"),
+    SimpleType::real("Energy", "Energy", "J", "Work or energy"),
     SimpleType {
         name: "ToolStateCode",
         ty: VarType::Integer,
@@ -179,7 +194,10 @@ const fn int_output(
 
 /// The model's parameters as FMU variables, value references 100 and up: each of the first of
 /// [`TYPES`] with its unit.
-const PARAMS: [Variable; PARAMETERS.len()] = parameters(100, &PARAMETERS, &TYPES, &[]);
+const PARAMS: [Variable; PARAMETERS.len()] = parameters(100, &PARAMETERS, &TYPES, &INTEGER_PARAMETERS);
+
+/// The model's parameters that are Integer variables (a choice, not a quantity).
+pub const INTEGER_PARAMETERS: [&str; 2] = ["friction_model", "energy"];
 
 /// A parameter of the FMU's own (not of the model's physics).
 const fn own_parameter(
@@ -236,11 +254,26 @@ const D_ALL: &[&str] = &["Phi_t", "U_t", "W_b", "T_b"];
 // accelerations given as input derivatives (M_b, I_b).
 const I_ALPHA: &[&str] = &["theta", "r_s"];
 const I_R_I: &[&str] = &["theta", "r_s", "mu"];
+const I_R_C: &[&str] = &["theta", "r_s", "mu", "friction_model"];
 const I_M_EQ: &[&str] = &["M_b", "I_b", "theta", "r_s", "mu"];
 const I_T_A: &[&str] = &["M_b", "theta", "P", "r_s", "mu", "g"];
-const I_T_E: &[&str] = &["W_b", "T_b", "M_b", "I_b", "theta", "r_s", "mu"];
+// At rest the outputs T_e and T_i take the law of the rest and of compression: r_c, which the
+// friction model chooses (r_c = r_i in the paper's model).
+const I_T_I: &[&str] = &["M_b", "theta", "P", "r_s", "mu", "g", "friction_model"];
+const I_T_E: &[&str] = &["W_b", "T_b", "M_b", "I_b", "theta", "r_s", "mu", "friction_model"];
 // T_top, F_top, state, n_activations: T_e against T_a, and the acceleration (T_e - T_a) / M_eq.
-const I_ACT: &[&str] = &["W_b", "T_b", "M_b", "I_b", "theta", "P", "r_s", "mu", "g"];
+const I_ACT: &[&str] = &[
+    "W_b",
+    "T_b",
+    "M_b",
+    "I_b",
+    "theta",
+    "P",
+    "r_s",
+    "mu",
+    "g",
+    "friction_model",
+];
 // The interface inertia: I_b, M_b, alpha, r_i and M_eq in the state holding, which T_e against T_a
 // decides (a threshold, as for the Integer unknowns).
 const I_J: &[&str] = I_ACT;
@@ -258,15 +291,15 @@ pub const INPUTS: [Variable; 4] = [
 /// (Eq 1), T_i of Eq (12) and T_e of Eq (11) differentiated (the FMU's inputs are quadratic over a
 /// step, so Phi_t''' and U_t''' vanish), T_top and F_top from the model.
 #[rustfmt::skip]
-pub const REAL_OUTPUTS: [RealOutput; 18] = [
+pub const REAL_OUTPUTS: [RealOutput; 25] = [
     output(vr::PHI_B, "Phi_b", "Angle", "rad", "Rotation of the lower part (BHA below the tool) Phi_b = Phi_t - dPhi", D_PHI_T, D_PHI_T, |o, _| o.Phi_b).with_rate(|o, _, _| o.omega_b),
     output(vr::U_B, "U_b", "Length", "m", "Axial displacement of the lower part U_b = U_t - dU, positive downwards", D_U_T, D_U_T, |o, _| o.U_b).with_rate(|o, _, _| o.v_b),
     output(vr::OMEGA_B, "omega_b", "AngularVelocity", "rad/s", "Angular velocity of the lower part, dPhi_b/dt", NO_DEPS, &["omega_t_start"], |o, _| o.omega_b).with_rate(|o, _, u| u.Phi_t.eval(0.0)[2] - o.dPhi_ddot),
     output(vr::V_B, "v_b", "Velocity", "m/s", "Axial velocity of the lower part dU_b/dt, positive downwards", NO_DEPS, &["v_t_start"], |o, _| o.v_b).with_rate(|o, d, u| u.U_t.eval(0.0)[2] - d.alpha * o.dPhi_ddot),
     output(vr::D_PHI, "dPhi", "Angle", "rad", "Relative rotation dPhi = Phi_t - Phi_b >= 0: the lag of the bit behind the top (Eq 1)", NO_DEPS, NO_DEPS, |o, _| o.dPhi).with_rate(|o, _, _| o.dPhi_dot),
     output(vr::D_U, "dU", "Length", "m", "Axial contraction of the tool dU = U_t - U_b = alpha dPhi >= 0 (Eq 1): the bit retracts by dU", NO_DEPS, NO_DEPS, |o, _| o.dU).with_rate(|o, _, _| o.dU_dot),
-    output(vr::T_E, "T_e", "Torque", "N.m", "External torque compressing the tool, T_e = r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b (Eq 11)", D_ALL, I_T_E, |o, _| o.T_e).with_rate(|_, d, u| d.r_i * u.W_b.eval(0.0)[1] + u.T_b.eval(0.0)[1]),
-    output(vr::T_I, "T_i", "Torque", "N.m", "Internal torque that expands the tool, T_i = T_a + D_b alpha r_i dPhi' + K_b alpha r_i dPhi (Eq 12)", NO_DEPS, I_T_A, |o, _| o.T_i).with_rate(|o, d, _| d.c * o.dPhi_ddot + d.k * o.dPhi_dot),
+    output(vr::T_E, "T_e", "Torque", "N.m", "External torque compressing the tool, T_e = r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b (Eq 11), with the radius of the law in force (r_c at rest and compressing, r_e expanding, with friction_model = 1)", D_ALL, I_T_E, |o, _| o.T_e).with_rate(|_, d, u| d.r_i * u.W_b.eval(0.0)[1] + u.T_b.eval(0.0)[1]),
+    output(vr::T_I, "T_i", "Torque", "N.m", "Internal torque that expands the tool, T_i = T_a + D_b alpha r_i dPhi' + K_b alpha r_i dPhi (Eq 12), with the radius of the law in force (r_c or r_e with friction_model = 1)", NO_DEPS, I_T_I, |o, _| o.T_i).with_rate(|o, d, _| d.c * o.dPhi_ddot + d.k * o.dPhi_dot),
     output(vr::T_TOP, "T_top", "Torque", "N.m", "Torque the top section passes to the lower part, I_b Phi_b'' + T_b (Eq 7), positive in the sense of rotation; the lower part acts on the top with its opposite", D_ALL, I_ACT, |o, _| o.T_top).with_rate(|o, _, _| o.T_top_rate),
     output(vr::F_TOP, "F_top", "Force", "N", "Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6), positive downwards; the lower part acts on the top with its opposite", D_ALL, I_ACT, |o, _| o.F_top).with_rate(|o, _, _| o.F_top_rate),
     output(vr::T_TOP_MEAN, "T_top_mean", "Torque", "N.m", "T_top averaged over the last communication step, the impulses of the stops included: h T_top_mean is the angular momentum the tool passed up over the step, I_b (omega_b(t + h) - omega_b(t)) + int T_b (Eq 7 integrated); before the first step the value at the start", NO_DEPS, I_ACT, |_, m| m[0]),
@@ -277,6 +310,13 @@ pub const REAL_OUTPUTS: [RealOutput; 18] = [
     output(vr::J_TU, "J_tu", "InertiaCoupling", "kg.m", "Interface inertia dT_top/dU_t'': 0 at rest, -I_b r_i M_b / M_eq activated", D_ALL, I_J, |o, _| o.J[1]),
     output(vr::J_UT, "J_ut", "InertiaCoupling", "kg.m", "Interface inertia dF_top/dPhi_t'': 0 at rest, -M_b alpha I_b / M_eq activated", D_ALL, I_J, |o, _| o.J[2]),
     output(vr::J_UU, "J_uu", "Mass", "kg", "Interface inertia dF_top/dU_t'': M_b at rest, M_b I_b / M_eq activated", D_ALL, I_J, |o, _| o.J[3]),
+    output(vr::W_TOP, "W_top", "Energy", "J", "Work of the top section on the tool since the start, int (T_top Phi_t' + F_top U_t') dt (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.W_top),
+    output(vr::W_BIT, "W_bit", "Energy", "J", "Work of the rock's loads on the bit since the start, -int (T_b Phi_b' + W_b U_b') dt, negative while drilling (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.W_bit),
+    output(vr::W_G, "W_g", "Energy", "J", "Work of gravity on the lower part since the start, M_b g (U_b - U_b(start)) (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.W_g),
+    output(vr::DE_STORED, "dE_stored", "Energy", "J", "Change since the start of the stored energy, the lower part's kinetic energy plus the spring's P dU + K_b dU^2 / 2; W_top + W_bit + W_g = dE_stored + D_friction + D_damper + D_impact (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.dE_stored),
+    output(vr::D_FRICTION, "D_friction", "Energy", "J", "Energy dissipated by the spline's friction since the start, int (T_top - alpha L) dPhi' dt; >= 0 at every instant with friction_model = 1, negative in compression with the paper's model (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.D_friction),
+    output(vr::D_DAMPER, "D_damper", "Energy", "J", "Energy dissipated by the axial damper D_b since the start (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.D_damper),
+    output(vr::D_IMPACT, "D_impact", "Energy", "J", "Energy taken by the impacts at the return stop and the end stop since the start (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.D_impact),
 ];
 
 /// The FMU's own parameters: the top's velocity at the start, when no input derivative gives it.
@@ -288,20 +328,26 @@ const OWN_PARAMETERS: [Variable; 2] = [
 
 /// The calculated parameters (Eqs 1, 8, 9, 13).
 #[rustfmt::skip]
-pub const CALCULATED: [Calculated; 4] = [
+pub const CALCULATED: [Calculated; 6] = [
     calculated(vr::ALPHA, "alpha", "LeadPerAngle", "m/rad", "Constraint constant alpha = r_s tan(theta): dU = alpha dPhi (Eq 1)", I_ALPHA, |d| d.alpha),
     calculated(vr::R_I, "r_i", "Length", "m", "Effective radius of the internal constraint r_i = r_s tan(theta - atan(mu)) (Eq 8)", I_R_I, |d| d.r_i),
     calculated(vr::M_EQ, "M_eq", "Inertia", "kg.m2", "Equivalent inertia M_eq = M_b alpha r_i + I_b (Eq 9)", I_M_EQ, |d| d.M_eq),
     calculated(vr::T_A, "T_a", "Torque", "N.m", "Activation torque T_a = r_i (P + M_b g) (Eq 13)", I_T_A, |d| d.T_a),
+    calculated(vr::R_C, "r_c", "Length", "m", "Effective radius of the spline while the torque drives it: r_s tan(theta + atan(mu)) with friction_model = 1, r_i with the paper's model; from rest the tool activates above r_c (P + M_b g - W_b - M_b U_t'')", I_R_C, |d| d.r_c),
+    calculated(vr::R_E, "r_e", "Length", "m", "Effective radius of the spline while the spring drives it back: r_s tan(theta - atan(mu)), the paper's r_i, in both models", I_R_I, |d| d.r_e),
 ];
 
 /// The Integer outputs.
 #[rustfmt::skip]
-pub const INT_OUTPUTS: [IntOutput; 4] = [
+pub const INT_OUTPUTS: [IntOutput; 8] = [
     int_output(vr::STATE, "state", "ToolStateCode", "State of Table 1 holding just after the current time: 0 non-activated, 1 compression, 2 transient equilibrium (lasting), 3 expansion", Some(3.0), D_ALL, I_ACT, |s, _| s.code() as u64),
     int_output(vr::N_ACTIVATIONS, "n_activations", "", "Number of activations since the start, re-activations at a return included", None, D_ALL, I_ACT, |_, c| c.activations.saturating_add(c.reactivations)),
     int_output(vr::N_TURNS, "n_turns", "", "Number of turns (dPhi' = 0 with dPhi > 0) since the start", None, NO_DEPS, NO_DEPS, |_, c| c.turns),
     int_output(vr::N_RETURNS, "n_returns", "", "Number of returns (plastic stops at dPhi = 0) since the start", None, NO_DEPS, NO_DEPS, |_, c| c.returns),
+    int_output(vr::N_STICKS, "n_sticks", "", "Number of sticks (dPhi' = 0 held for a positive time with friction_model = 1) since the start", None, NO_DEPS, NO_DEPS, |_, c| c.sticks),
+    int_output(vr::N_STROKE_ENDS, "n_stroke_ends", "", "Number of impacts at the end stop dU = stroke since the start (a sequence of bounces ending at rest on it counts its end too)", None, NO_DEPS, NO_DEPS, |_, c| c.stroke_ends),
+    int_output(vr::N_BOUNCES, "n_bounces", "", "Number of bounces off the return stop (e_return > 0) since the start", None, NO_DEPS, NO_DEPS, |_, c| c.bounces),
+    int_output(vr::N_FLANKS, "n_flanks", "", "Number of changes of the loaded flank of the spline (the axial load on it changed sign while sliding, friction_model = 1) since the start", None, NO_DEPS, NO_DEPS, |_, c| c.flanks),
 ];
 
 const N_VARIABLES: usize =

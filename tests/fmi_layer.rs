@@ -772,9 +772,21 @@ fn initial_dependencies_are_exact() {
     };
     let base = read(&i);
     for k in &knowns {
-        let v0 = i.get(k.name).1;
-        let v1 = if v0 == 0.0 { 1.0 } else { v0 * 1.01 };
-        assert_eq!(i.set(k.name, v1), fmi2Status::fmi2OK, "{}", k.name);
+        let v0 = if k.ty == VarType::Integer { 0.0 } else { i.get(k.name).1 };
+        if k.ty == VarType::Integer {
+            // An Integer parameter (a choice: friction_model, energy) goes from 0 to 1.
+            assert_eq!(ints(&i, &[k.name])[0], 0.0, "{}", k.name);
+            let (r, one) = ([k.vr], [1]);
+            assert_eq!(
+                unsafe { fmi2SetInteger(i.c, r.as_ptr(), 1, one.as_ptr()) },
+                fmi2Status::fmi2OK,
+                "{}",
+                k.name
+            );
+        } else {
+            let v1 = if v0 == 0.0 { 1.0 } else { v0 * 1.01 };
+            assert_eq!(i.set(k.name, v1), fmi2Status::fmi2OK, "{}", k.name);
+        }
         let now = read(&i);
         for (u, (a, b)) in unknowns.iter().zip(base.iter().zip(&now)) {
             let listed = u.initial_deps.contains(&k.name);
@@ -798,7 +810,15 @@ fn initial_dependencies_are_exact() {
                 );
             }
         }
-        assert_eq!(i.set(k.name, v0), fmi2Status::fmi2OK);
+        if k.ty == VarType::Integer {
+            let (r, zero) = ([k.vr], [0]);
+            assert_eq!(
+                unsafe { fmi2SetInteger(i.c, r.as_ptr(), 1, zero.as_ptr()) },
+                fmi2Status::fmi2OK
+            );
+        } else {
+            assert_eq!(i.set(k.name, v0), fmi2Status::fmi2OK);
+        }
     }
     assert_eq!(read(&i), base);
     // Across the threshold the Integer unknowns follow T_b: with T_b = 0, T_e = r_i W_b < T_a.

@@ -45,10 +45,21 @@ fn table_keeps_the_fmi_rules_and_the_agreed_names() {
             "J_tu",
             "J_ut",
             "J_uu",
+            "W_top",
+            "W_bit",
+            "W_g",
+            "dE_stored",
+            "D_friction",
+            "D_damper",
+            "D_impact",
             "state",
             "n_activations",
             "n_turns",
-            "n_returns"
+            "n_returns",
+            "n_sticks",
+            "n_stroke_ends",
+            "n_bounces",
+            "n_flanks"
         ]
     );
     assert_eq!(
@@ -63,11 +74,19 @@ fn table_keeps_the_fmi_rules_and_the_agreed_names() {
             "r_s",
             "mu",
             "g",
+            "friction_model",
+            "stroke",
+            "e_stroke",
+            "e_return",
+            "energy",
             "omega_t_start",
             "v_t_start"
         ]
     );
-    assert_eq!(names(Causality::CalculatedParameter), ["alpha", "r_i", "M_eq", "T_a"]);
+    assert_eq!(
+        names(Causality::CalculatedParameter),
+        ["alpha", "r_i", "M_eq", "T_a", "r_c", "r_e"]
+    );
     // The parameters start at Table 2 of the paper.
     let p = asst_model::Params::table2();
     for name in asst_model::Params::NAMES {

@@ -34,6 +34,7 @@ fn energy_after(h: &Hand, e: &Event) -> f64 {
         EventKind::Turn => 0.5 * h.k * e.dPhi * e.dPhi,
         EventKind::Activation | EventKind::Reactivation => 0.0,
         EventKind::Return => panic!("no motion after a return"),
+        other => panic!("the paper's model has no {} event", other.name()),
     }
 }
 

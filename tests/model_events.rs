@@ -92,6 +92,7 @@ fn check(name: &str) -> usize {
                 assert!(oa.T_e > oa.T_a);
                 assert_eq!(oa.state, ToolState::Compression);
             }
+            other => panic!("the paper's model has no {} event", other.name()),
         }
         checked += 1;
     }

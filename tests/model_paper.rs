@@ -117,6 +117,7 @@ fn invariants_of_every_scenario() {
                         && e.dPhi == 0.0
                         && e.dPhi_dot < 0.0
                 }
+                _ => false,
             };
             assert!(ok, "{name}: inconsistent event {e:?}");
             state = e.to;

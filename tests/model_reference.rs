@@ -19,6 +19,7 @@ fn kind_of(k: EventKind) -> Kind {
         EventKind::Turn => Kind::Turn,
         EventKind::Return => Kind::Return,
         EventKind::Reactivation => Kind::Reactivation,
+        other => panic!("the paper's model has no {} event", other.name()),
     }
 }
 

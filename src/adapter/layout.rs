@@ -6,12 +6,12 @@
 
 use super::input::Sample;
 use super::{Held, MAX_MAGNITUDE, ToolFmu, checked_derived, param_error};
-use asst_model::{EventCounts, Inputs, Memory, Params, Signal, Tool};
+use asst_model::{Energy, EventCounts, Inputs, Memory, Params, Signal, Tool};
 use fmi2::{FmuModel, StateReader, StateWriter};
 
 /// Layout version (2: the previous sample without impulse flags, and the means over the last
-/// step).
-const STATE_VERSION: u32 = 2;
+/// step; 3: the tool's hold and law, the counts of the new events and the energy tallies).
+const STATE_VERSION: u32 = 3;
 
 fn write_signal(w: &mut StateWriter, s: &Signal) {
     for v in s.c {
@@ -50,6 +50,21 @@ fn write_memory(w: &mut StateWriter, m: &Memory) {
     w.u64(m.counts.turns);
     w.u64(m.counts.returns);
     w.u64(m.counts.reactivations);
+    w.bool(m.held);
+    w.bool(m.law_c);
+    for n in [
+        m.counts.sticks,
+        m.counts.slips,
+        m.counts.flanks,
+        m.counts.stroke_ends,
+        m.counts.bounces,
+    ] {
+        w.u64(n);
+    }
+    let e = &m.energy;
+    for v in [e.W_top, e.W_bit, e.W_g, e.D_friction, e.D_damper, e.D_impact, e.E_start] {
+        w.f64(v);
+    }
 }
 
 fn read_memory(r: &mut StateReader<'_>) -> Result<Memory, String> {
@@ -64,14 +79,36 @@ fn read_memory(r: &mut StateReader<'_>) -> Result<Memory, String> {
     let active = r.bool()?;
     let x = r.finite()?;
     let v = r.finite()?;
+    let (activations, turns, returns, reactivations) = (r.u64()?, r.u64()?, r.u64()?, r.u64()?);
+    let held = r.bool()?;
+    let law_c = r.bool()?;
     let counts = EventCounts {
-        activations: r.u64()?,
-        turns: r.u64()?,
-        returns: r.u64()?,
-        reactivations: r.u64()?,
+        activations,
+        turns,
+        returns,
+        reactivations,
+        sticks: r.u64()?,
+        slips: r.u64()?,
+        flanks: r.u64()?,
+        stroke_ends: r.u64()?,
+        bounces: r.u64()?,
+    };
+    let energy = Energy {
+        W_top: r.finite()?,
+        W_bit: r.finite()?,
+        W_g: r.finite()?,
+        D_friction: r.finite()?,
+        D_damper: r.finite()?,
+        D_impact: r.finite()?,
+        E_start: r.finite()?,
     };
     if t < t_in {
         return Err("FMU state: tool time before its input anchor".into());
+    }
+    if held && !(active && x > 0.0 && v == 0.0) {
+        return Err(format!(
+            "FMU state: a held tool must be activated with dPhi > 0 and dPhi_dot = 0 (active = {active}, dPhi = {x}, dPhi_dot = {v})"
+        ));
     }
     Ok(Memory {
         t,
@@ -80,7 +117,10 @@ fn read_memory(r: &mut StateReader<'_>) -> Result<Memory, String> {
         active,
         x,
         v,
+        held,
+        law_c,
         counts,
+        energy,
     })
 }
 

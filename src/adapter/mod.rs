@@ -260,8 +260,16 @@ impl FmuModel for ToolFmu {
         Ok(())
     }
 
-    fn set_integer(&mut self, var: &Variable, _value: i32) -> Result<(), String> {
-        Err(unknown(var))
+    fn set_integer(&mut self, var: &Variable, value: i32) -> Result<(), String> {
+        // Only the Integer parameters (friction_model, energy); the model validates their values.
+        if var.causality != Causality::Parameter {
+            return Err(unknown(var));
+        }
+        self.params
+            .set(var.name, f64::from(value))
+            .ok_or_else(|| unknown(var))?;
+        self.after_set();
+        Ok(())
     }
 
     fn set_input_derivative(&mut self, var: &Variable, order: i32, value: f64) -> Result<(), String> {
@@ -311,6 +319,12 @@ impl FmuModel for ToolFmu {
     }
 
     fn get_integer(&mut self, var: &Variable) -> Result<i32, String> {
+        if var.causality == Causality::Parameter {
+            // An Integer parameter holds an integral value (set by fmi2SetInteger, checked by the
+            // model before use).
+            let v = self.params.get(var.name).ok_or_else(|| unknown(var))?;
+            return Ok(v as i32);
+        }
         let state = self.outputs()?.state;
         let counts = self.current()?.counts();
         let out = row(&INT_OUTPUTS, var, |r| r.var.vr).ok_or_else(|| unknown(var))?;

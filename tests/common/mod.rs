@@ -58,6 +58,12 @@ pub fn table2_by_hand() -> Params {
         r_s: 0.081,
         mu: 0.19,
         g: 9.81,
+        // The paper's model: one friction law, unlimited stroke, plastic return stop.
+        friction_model: 0.0,
+        stroke: 0.0,
+        e_stroke: 0.0,
+        e_return: 0.0,
+        energy: 0.0,
     }
 }
 

@@ -185,7 +185,14 @@ impl<'a> Host<'a> {
             assert_eq!(self.b.fmi2EnterInitializationMode(self.c), OK);
         }
         for (n, v) in params {
-            assert_eq!(self.set_real(&[vr(n)], &[*v]), OK, "{n}");
+            let var = asst::VARIABLES.iter().find(|x| x.name == *n).unwrap();
+            let status = if var.ty == fmi2::variables::VarType::Integer {
+                let (r, i) = ([var.vr], [*v as i32]);
+                unsafe { self.b.fmi2SetInteger(self.c, r.as_ptr(), 1, i.as_ptr()) }
+            } else {
+                self.set_real(&[var.vr], &[*v])
+            };
+            assert_eq!(status, OK, "{n}");
         }
         assert_eq!(self.set_inputs(inputs), OK);
         assert_eq!(unsafe { self.b.fmi2ExitInitializationMode(self.c) }, OK);

@@ -311,8 +311,13 @@ fn portrait(
     for e in &result.events {
         let p = (scale * e.dPhi, scale * e.dPhi_dot);
         match e.kind {
-            EventKind::Turn => chart.draw_series([Circle::new(p, 5, BLACK.stroke_width(2))])?,
-            EventKind::Return => chart.draw_series([Cross::new(p, 6, BLACK.stroke_width(2))])?,
+            EventKind::Turn | EventKind::Stick | EventKind::Slip => {
+                chart.draw_series([Circle::new(p, 5, BLACK.stroke_width(2))])?
+            }
+            EventKind::Return | EventKind::Bounce | EventKind::StrokeEnd => {
+                chart.draw_series([Cross::new(p, 6, BLACK.stroke_width(2))])?
+            }
+            EventKind::Flank => chart.draw_series([Circle::new(p, 3, BLACK.filled())])?,
             EventKind::Activation | EventKind::Reactivation => {
                 chart.draw_series([TriangleMarker::new(p, 7, BLACK.filled())])?
             }

@@ -169,6 +169,17 @@ impl Signal {
         ]
     }
 
+    /// As [`Signal::eval`], with sin and cos taken from (and kept in) `memo`.
+    #[inline]
+    pub fn eval_with(&self, tau: f64, memo: &SinCosMemo) -> [f64; 3] {
+        let [h, dh, ddh, _] = self.harmonic.eval_with(tau, memo);
+        [
+            self.c[0] + tau * (self.c[1] + 0.5 * tau * self.c[2]) + h,
+            self.c[1] + tau * self.c[2] + dh,
+            self.c[2] + ddh,
+        ]
+    }
+
     /// The same signal re-anchored at tau0.
     pub fn shifted(&self, tau0: f64) -> Self {
         let p = Signal {

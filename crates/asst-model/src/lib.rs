@@ -8,9 +8,12 @@
 //!   [`segment`] (one activated stretch), [`tool`] (the event driver, [`Tool`]) and [`outputs`].
 //! * [`drive`]: the one driving loop; [`scenario`]: the scenarios of Section 4.
 
+pub mod advance;
 pub mod drive;
 pub mod dynamics;
+pub mod energy;
 pub mod inputs;
+pub mod law;
 pub mod oscillator;
 pub mod outputs;
 pub mod params;
@@ -18,9 +21,11 @@ pub mod roots;
 pub mod scenario;
 pub mod segment;
 pub mod state;
+pub mod stops;
 pub mod tool;
 
 pub use drive::drive;
+pub use energy::Energy;
 pub use inputs::{Harmonic, HarmonicLoading, Inputs, Loading, Signal};
 pub use outputs::{Outputs, interface_inertia};
 pub use params::{Derived, MAX_OMEGA_N, PARAMETERS, ParamError, Parameter, Params};

@@ -3,6 +3,7 @@
 //! ([`interface_inertia`]).
 
 use crate::dynamics;
+use crate::energy::Energy;
 use crate::inputs::Signal;
 use crate::params::{Derived, Params};
 use crate::state::ToolState;
@@ -57,6 +58,10 @@ pub struct Outputs {
     pub T_top_rate: f64,
     pub F_top_rate: f64,
     pub state: ToolState,
+    /// The energy tallies since the start (zero unless `energy` = 1).
+    pub energy: Energy,
+    /// The change of E_kin + E_spring since the start (zero unless `energy` = 1) [J].
+    pub dE_stored: f64,
 }
 
 /// A column of a time history: its name and its value in a row of outputs.
@@ -135,17 +140,19 @@ impl Tool {
         let d = &self.d;
         let p = &self.p;
         let (x, v) = (self.x, self.v);
-        let (acc, jerk) = if self.active {
+        // Held (at rest, stuck or riding the end stop) the lower part moves with the top.
+        let sliding = self.active && !self.held;
+        let (acc, jerk) = if sliding {
             // Eq (14) and its derivative.
             let acc = dynamics::dPhi_ddot(d, f, x, v);
             (acc, dynamics::dPhi_ddot(d, f_rate, v, acc))
         } else {
             (0.0, 0.0)
         };
-        let J = interface_inertia(p, d, self.active);
+        let J = interface_inertia(p, d, sliding);
         // The loads passed up without the top's accelerations: Eqs (7) and (6) with Eq (14), the
         // forcing taken without its acceleration terms r_i M_b U_t'' + I_b Phi_t'' (Eq 11).
-        let (T_top0, F_top0) = if self.active {
+        let (T_top0, F_top0) = if sliding {
             let rest = dynamics::dPhi_ddot(d, d.r_i * w_b + t_b - d.T_a, x, v);
             (t_b - p.I_b * rest, w_b - p.M_b * p.g - p.M_b * d.alpha * rest)
         } else {
@@ -179,6 +186,12 @@ impl Tool {
             T_top_rate: p.I_b * (self.inputs.Phi_t.harmonic.eval(tau)[3] - jerk) + t_b_rate,
             F_top_rate: p.M_b * (self.inputs.U_t.harmonic.eval(tau)[3] - d.alpha * jerk) + w_b_rate,
             state: self.state_with(acc),
+            energy: self.energy,
+            dE_stored: if self.accounting() {
+                self.stored_energy() - self.energy.E_start
+            } else {
+                0.0
+            },
         }
     }
 }

@@ -26,6 +26,16 @@ param_table::parameters! {
     r_s ["m"] = 0.081, (Some(0.0), None), "Mean radius of the spline thread r_s (Table 2), > 0";
     mu [""] = 0.19, (Some(0.0), None), "Friction coefficient of the thread mu (Table 2), >= 0";
     g ["m/s2"] = 9.81, (Some(0.0), None), "Gravitational acceleration g, >= 0";
+    friction_model [""] = 0.0, (Some(0.0), Some(1.0)),
+        "Spline friction: 0 = the paper's (r_i = r_s tan(theta - atan(mu)) in compression and expansion, Eq 8), 1 = power screw (r_c = r_s tan(theta + atan(mu)) while the torque drives the spline, r_e = r_s tan(theta - atan(mu)) while the spring drives it back, and sticking in between; docs/physics.md)";
+    stroke ["m"] = 0.0, (Some(0.0), None),
+        "Stroke of the tool: the largest contraction dU before the spline meets its end stop [m]; 0 = unlimited (the paper)";
+    e_stroke [""] = 0.0, (Some(0.0), Some(1.0)),
+        "Coefficient of restitution at the end stop dU = stroke: 0 = plastic (the tool rides the stop), 1 = elastic";
+    e_return [""] = 0.0, (Some(0.0), Some(1.0)),
+        "Coefficient of restitution at the return stop dU = 0: 0 = plastic (the paper), 1 = elastic";
+    energy [""] = 0.0, (Some(0.0), Some(1.0)),
+        "Energy accounting: 1 = integrate the work of the top and the bit and the energy dissipated by the spline, the damper and the stops over the run (docs/physics.md); 0 = off (no cost)";
 }
 
 impl Params {
@@ -63,7 +73,7 @@ impl std::error::Error for ParamError {}
 
 /// Constants derived from [`Params`] (Section 2 and Eqs 4, 8, 9, 13).
 #[allow(non_snake_case)]
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Derived {
     /// Constraint constant alpha = r_s tan(theta) [m/rad] (Eq 1, Table 2's 0.081 m).
     pub alpha: f64,
@@ -83,6 +93,38 @@ pub struct Derived {
     pub omega_n: f64,
     /// Damping ratio c / (2 sqrt(k M_eq)) [-].
     pub zeta: f64,
+    /// The spline's effective radius while the torque drives it (compression with the load on
+    /// its usual flank) [m]: r_s tan(theta + phi_mu) with the screw model, r_i with the paper's.
+    pub r_c: f64,
+    /// The spline's effective radius while the spring drives it back [m]: r_s tan(theta - phi_mu)
+    /// in both models (the paper's r_i).
+    pub r_e: f64,
+    /// The deflection at the end stop, stroke / alpha [rad] (infinite for an unlimited stroke).
+    pub x_max: f64,
+    /// The screw friction model (`friction_model` = 1): r_c and r_e differ, the tool can stick.
+    pub screw: bool,
+}
+
+impl Derived {
+    /// The constants of Eq (9) with the spline's effective radius `r` in place of r_i: the law of
+    /// one sliding phase (r_c or r_e in the screw model; r_i, the constants themselves, in the
+    /// paper's). alpha, phi_mu, r_c, r_e and x_max do not change.
+    #[allow(non_snake_case)]
+    pub fn law(&self, p: &Params, r: f64) -> Derived {
+        let M_eq = p.M_b * self.alpha * r + p.I_b;
+        let c = p.D_b * self.alpha * r;
+        let k = p.K_b * self.alpha * r;
+        Derived {
+            r_i: r,
+            M_eq,
+            c,
+            k,
+            T_a: r * (p.P + p.M_b * p.g),
+            omega_n: (k / M_eq).sqrt(),
+            zeta: c / (2.0 * (k * M_eq).sqrt()),
+            ..*self
+        }
+    }
 }
 
 impl Params {
@@ -114,11 +156,28 @@ impl Params {
                 return Err(err(name, v, "> 0"));
             }
         }
-        for (name, v) in [("D_b", self.D_b), ("P", self.P), ("mu", self.mu), ("g", self.g)] {
+        for (name, v) in [
+            ("D_b", self.D_b),
+            ("P", self.P),
+            ("mu", self.mu),
+            ("g", self.g),
+            ("stroke", self.stroke),
+        ] {
             if v < 0.0 {
                 return Err(err(name, v, ">= 0"));
             }
         }
+        for (name, v) in [("friction_model", self.friction_model), ("energy", self.energy)] {
+            if v != 0.0 && v != 1.0 {
+                return Err(err(name, v, "0 or 1"));
+            }
+        }
+        for (name, v) in [("e_stroke", self.e_stroke), ("e_return", self.e_return)] {
+            if !(0.0..=1.0).contains(&v) {
+                return Err(err(name, v, "in [0, 1]"));
+            }
+        }
+        let screw = self.friction_model == 1.0;
         let phi_mu = self.mu.atan();
         if !(self.theta > phi_mu && self.theta < std::f64::consts::FRAC_PI_2) {
             return Err(err(
@@ -127,23 +186,61 @@ impl Params {
                 &format!("in (atan(mu), pi/2) = ({phi_mu}, {})", std::f64::consts::FRAC_PI_2),
             ));
         }
+        if screw && self.theta + phi_mu >= std::f64::consts::FRAC_PI_2 {
+            return Err(err(
+                "theta",
+                self.theta,
+                &format!(
+                    "below pi/2 - atan(mu) = {} with friction_model = 1, so that r_c = r_s tan(theta + atan(mu)) is finite",
+                    std::f64::consts::FRAC_PI_2 - phi_mu
+                ),
+            ));
+        }
         let alpha = self.r_s * self.theta.tan();
         let r_i = self.r_s * (self.theta - phi_mu).tan();
-        let M_eq = self.M_b * alpha * r_i + self.I_b;
-        let c = self.D_b * alpha * r_i;
-        let k = self.K_b * alpha * r_i;
-        let T_a = r_i * (self.P + self.M_b * self.g);
+        let r_c = if screw {
+            self.r_s * (self.theta + phi_mu).tan()
+        } else {
+            r_i
+        };
+        let x_max = if self.stroke > 0.0 {
+            self.stroke / alpha
+        } else {
+            f64::INFINITY
+        };
         let d = Derived {
             alpha,
             phi_mu,
-            r_i,
-            M_eq,
-            c,
-            k,
-            T_a,
-            omega_n: (k / M_eq).sqrt(),
-            zeta: c / (2.0 * (k * M_eq).sqrt()),
-        };
+            r_c,
+            r_e: r_i,
+            x_max,
+            // With mu = 0 the two laws are one (r_c = r_e = alpha): the paper's model.
+            screw: screw && r_c != r_i,
+            ..Derived::default()
+        }
+        .law(self, r_i);
+        if screw {
+            // The compression law: its constants must be as sound as those of Eq (9).
+            let c_law = d.law(self, r_c);
+            if !(c_law.M_eq.is_finite() && c_law.k.is_finite() && c_law.c.is_finite() && c_law.T_a.is_finite()) {
+                return Err(err(
+                    "mu",
+                    self.mu,
+                    "a value for which r_c = r_s tan(theta + atan(mu)) gives finite constants",
+                ));
+            }
+            if c_law.omega_n.is_nan() || c_law.omega_n > MAX_OMEGA_N {
+                return Err(err(
+                    "K_b",
+                    self.K_b,
+                    &format!(
+                        "a value for which the natural frequency sqrt(K_b alpha r_c / (M_b alpha r_c + I_b)) stays <= {MAX_OMEGA_N:e} rad/s (here {:e} rad/s)",
+                        c_law.omega_n
+                    ),
+                ));
+            }
+        }
+        let (M_eq, c, k, T_a) = (d.M_eq, d.c, d.k, d.T_a);
         // Extreme but finite values can still overflow (or underflow) a product: name the
         // parameter whose term carries it.
         let magnitude = "a magnitude whose derived constants are finite and positive";

@@ -9,7 +9,8 @@ pub enum ToolState {
     NonActivated = 0,
     /// dPhi_dot > 0: the bit lags the top and retracts (Eq 16).
     Compression = 1,
-    /// dPhi_dot = 0 with dPhi > 0: the instant of a turn, or a lasting equilibrium.
+    /// dPhi_dot = 0 with dPhi > 0: the instant of a turn, or a lasting equilibrium (a stick of the
+    /// screw model, or the tool riding its end stop).
     TransientEquilibrium = 2,
     /// dPhi_dot < 0: the bit leads the top and the spring extends the tool again.
     Expansion = 3,
@@ -44,6 +45,19 @@ pub enum EventKind {
     Return,
     /// T_e > T_a at the instant of a return: the tool activates again from rest at once.
     Reactivation,
+    /// dPhi_dot reached 0 with the torque inside the stick band of the screw model: the tool holds
+    /// its stroke (a lasting transient equilibrium).
+    Stick,
+    /// The torque left the stick band: the held tool slides again (into compression or expansion).
+    Slip,
+    /// The axial load on the spline changed sign while sliding: the other flank carries it and
+    /// the screw model's r_c and r_e swap.
+    Flank,
+    /// dU reached the stroke: impact at the end stop (with `e_stroke` = 0 the tool rides it; a
+    /// sequence of bounces ends here at its accumulation point).
+    StrokeEnd,
+    /// dPhi reached 0 while expanding with `e_return` > 0: the tool bounces off the return stop.
+    Bounce,
 }
 
 impl EventKind {
@@ -53,6 +67,11 @@ impl EventKind {
             Self::Turn => "turn",
             Self::Return => "return",
             Self::Reactivation => "reactivation",
+            Self::Stick => "stick",
+            Self::Slip => "slip",
+            Self::Flank => "flank",
+            Self::StrokeEnd => "stroke end",
+            Self::Bounce => "bounce",
         }
     }
 }
@@ -97,6 +116,11 @@ pub struct EventCounts {
     pub turns: u64,
     pub returns: u64,
     pub reactivations: u64,
+    pub sticks: u64,
+    pub slips: u64,
+    pub flanks: u64,
+    pub stroke_ends: u64,
+    pub bounces: u64,
 }
 
 impl EventCounts {
@@ -106,6 +130,11 @@ impl EventCounts {
             EventKind::Turn => self.turns += 1,
             EventKind::Return => self.returns += 1,
             EventKind::Reactivation => self.reactivations += 1,
+            EventKind::Stick => self.sticks += 1,
+            EventKind::Slip => self.slips += 1,
+            EventKind::Flank => self.flanks += 1,
+            EventKind::StrokeEnd => self.stroke_ends += 1,
+            EventKind::Bounce => self.bounces += 1,
         }
     }
 }

@@ -2,15 +2,19 @@
 //! every switch of Table 1 located inside it.
 //!
 //! Events are the roots of F = T_e - T_a (activation), of x' = dPhi_dot (turn) and of x = dPhi
-//! (return), searched by [`crate::roots`] on a grid of cells much shorter than every period
-//! involved, on the closed form of [`crate::oscillator`] through [`crate::segment`]. The
-//! trajectory restarts from each event in the new state, inside the interval.
+//! (return, stroke end), and with the screw model of the stick band's edges and of the load on
+//! the spline (flank), searched by [`crate::roots`] on a grid of cells much shorter than every
+//! period involved, on the closed form of [`crate::oscillator`] through [`crate::segment`]. The
+//! trajectory restarts from each event in the new state, inside the interval
+//! ([`crate::advance`]; the stops and their bounces in [`crate::stops`]).
 
 use crate::dynamics::{self, Forcing};
+use crate::energy::Energy;
 use crate::inputs::{Inputs, Signal, SinCosMemo};
+use crate::law::Law;
 use crate::oscillator::{Free, Particular};
 use crate::params::{Derived, ParamError, Params};
-use crate::roots::{Search, first_root, refine, sign_after};
+use crate::roots::sign_after;
 use crate::state::{Event, EventCounts, EventKind, ToolState};
 
 /// Cells per shortest period used to bracket roots.
@@ -97,7 +101,12 @@ pub struct Memory {
     pub active: bool,
     pub x: f64,
     pub v: f64,
+    /// Held at a fixed dPhi > 0 with dPhi' = 0: a stick of the screw model, or riding the end stop.
+    pub held: bool,
+    /// The compression law (r_c) in force rather than the expansion law (r_e); the screw model's.
+    pub law_c: bool,
     pub counts: EventCounts,
+    pub energy: Energy,
 }
 
 /// The anti stick-slip tool: parameters, the current inputs and the relative motion.
@@ -122,8 +131,15 @@ pub struct Tool {
     pub(crate) x: f64,
     /// dPhi_dot [rad/s].
     pub(crate) v: f64,
+    /// Held with dPhi_dot = 0 at dPhi > 0 (a stick, or riding the end stop): `active` too.
+    pub(crate) held: bool,
+    /// The law in force is the compression law r_c (the screw model; see [`crate::law`]).
+    pub(crate) law_c: bool,
+    /// The other law (the screw model's; unused with the paper's, whose two laws are one).
+    pub(crate) alt: Law,
     pub(crate) counts: EventCounts,
     pub(crate) events: Vec<Event>,
+    pub(crate) energy: Energy,
     /// sin_cos of the forcing's phase and of the free response's phase (pure caches).
     pub(crate) trig: SinCosMemo,
     pub(crate) trig_free: SinCosMemo,
@@ -145,7 +161,10 @@ impl Tool {
     /// A tool at rest (non-activated) at time `t0`, under `inputs` anchored at `t0`. If T_e > T_a
     /// already, it activates at once (level-triggered activation).
     pub fn new(p: Params, t0: f64, inputs: Inputs) -> Result<Self, ParamError> {
-        let d = p.validate()?;
+        let paper = p.validate()?;
+        // At rest and compressing the tool follows the compression law; the expansion law waits.
+        let d = paper.law(&p, paper.r_c);
+        let alt = Law::new(paper.law(&p, paper.r_e));
         let free = Free::new(&d);
         let mut tool = Tool {
             p,
@@ -161,12 +180,17 @@ impl Tool {
             active: false,
             x: 0.0,
             v: 0.0,
+            held: false,
+            law_c: true,
+            alt,
             counts: EventCounts::default(),
             events: Vec::new(),
+            energy: Energy::default(),
             trig: SinCosMemo::default(),
             trig_free: SinCosMemo::default(),
         };
         tool.load_inputs(inputs);
+        tool.start_energy();
         tool.trigger_at_rest(false);
         Ok(tool)
     }
@@ -179,7 +203,10 @@ impl Tool {
         tool.active = m.active;
         tool.x = m.x;
         tool.v = m.v;
+        tool.held = m.held && m.active;
+        tool.use_law(m.law_c || !tool.d.screw);
         tool.counts = m.counts;
+        tool.energy = m.energy;
         Ok(tool)
     }
 
@@ -191,7 +218,10 @@ impl Tool {
             active: self.active,
             x: self.x,
             v: self.v,
+            held: self.held,
+            law_c: self.law_c,
             counts: self.counts,
+            energy: self.energy,
         }
     }
 
@@ -239,13 +269,24 @@ impl Tool {
                 .zip(&previous_omegas)
                 .all(|(a, &w)| a.omega == w);
         if !same_frequencies || self.cell == 0.0 {
-            self.cell = self.free.period(&self.d).min(forcing.shortest_period()) / CELLS_PER_PERIOD;
+            let mut period = self.free.period(&self.d).min(forcing.shortest_period());
             let fastest_forcing = forcing.harmonics().iter().map(|h| h.omega.abs()).fold(0.0, f64::max);
             self.omega_max = (self.free.sigma + self.free.root)
                 .max(self.d.omega_n)
                 .max(fastest_forcing);
+            if self.d.screw {
+                // Cells and rates that serve both laws.
+                let other = &self.alt.free;
+                period = period.min(other.period(&self.alt.d));
+                self.omega_max = self.omega_max.max(other.sigma + other.root).max(self.alt.d.omega_n);
+            }
+            self.cell = period / CELLS_PER_PERIOD;
         }
         self.part.update(&self.d, &self.forcing);
+        if self.d.screw {
+            self.alt.forcing.rebuild(&self.p, &self.alt.d, &inputs);
+            self.alt.part.update(&self.alt.d, &self.alt.forcing);
+        }
     }
 
     /// New inputs from the current time on, anchored at it.
@@ -264,6 +305,7 @@ impl Tool {
             return Err(SolveError::NonFiniteInputs);
         }
         let old = if impulse { self.inputs_now() } else { inputs };
+        let stored = if self.accounting() { self.stored_energy() } else { 0.0 };
         self.load_inputs(inputs);
         if impulse {
             let (omega_t, v_t) = (inputs.Phi_t.eval(0.0)[1], inputs.U_t.eval(0.0)[1]);
@@ -278,10 +320,13 @@ impl Tool {
         if !self.active {
             self.trigger_at_rest(false);
         }
+        if self.accounting() {
+            self.tally_top_jump(stored);
+        }
         Ok(())
     }
 
-    fn push(&mut self, t: f64, kind: EventKind, from: ToolState, to: ToolState, dphi_dot: f64) {
+    pub(crate) fn push(&mut self, t: f64, kind: EventKind, from: ToolState, to: ToolState, dphi_dot: f64) {
         self.counts.record(kind);
         self.events.push(Event {
             t,
@@ -295,6 +340,7 @@ impl Tool {
 
     fn apply_relative_velocity_jump(&mut self, dv: f64) {
         let t = self.t;
+        let tau = t - self.t_in;
         if !self.active {
             if dv > 0.0 {
                 self.active = true;
@@ -306,13 +352,29 @@ impl Tool {
                     ToolState::Compression,
                     0.0,
                 );
+                self.choose_law(tau);
             }
             return;
         }
         let before = self.v;
+        let was_held = self.held;
+        self.held = false;
         self.v += dv;
         if self.x <= 0.0 && self.v < 0.0 {
-            self.return_to_rest(t, before);
+            self.return_stop(tau, tau, self.v);
+            return;
+        }
+        if self.x >= self.d.x_max && self.v > 0.0 {
+            self.stroke_stop(tau, tau, self.v);
+            return;
+        }
+        if was_held && self.v != 0.0 {
+            let to = if self.v > 0.0 {
+                ToolState::Compression
+            } else {
+                ToolState::Expansion
+            };
+            self.push(t, EventKind::Slip, ToolState::TransientEquilibrium, to, before);
         } else if before * self.v < 0.0 {
             let (from, to) = if before > 0.0 {
                 (ToolState::Compression, ToolState::Expansion)
@@ -321,177 +383,16 @@ impl Tool {
             };
             self.push(t, EventKind::Turn, from, to, before);
         }
+        self.held = was_held && self.v == 0.0;
+        self.choose_law(tau);
     }
 
-    fn return_to_rest(&mut self, t: f64, dphi_dot: f64) {
-        self.x = 0.0;
-        self.push(
-            t,
-            EventKind::Return,
-            ToolState::Expansion,
-            ToolState::NonActivated,
-            dphi_dot,
-        );
-        self.x = 0.0;
-        self.v = 0.0;
-        self.active = false;
-        self.trigger_at_rest(true);
-    }
-
-    /// Level-triggered activation at the current instant: T_e > T_a just after it.
-    fn trigger_at_rest(&mut self, after_return: bool) {
-        let f = self.forcing.eval(self.t - self.t_in);
-        if sign_after(&f) > 0.0 {
-            self.active = true;
-            self.x = 0.0;
-            self.v = 0.0;
-            let kind = if after_return {
-                EventKind::Reactivation
-            } else {
-                EventKind::Activation
-            };
-            self.push(self.t, kind, ToolState::NonActivated, ToolState::Compression, 0.0);
+    /// The screw model's law for the slide now (its direction and the load's flank).
+    fn choose_law(&mut self, tau: f64) {
+        if self.d.screw && self.v != 0.0 {
+            let n = self.flank_sign(tau, [self.x, self.v, 0.0, 0.0]);
+            self.use_law(Tool::law_for(self.v.signum(), n));
         }
-    }
-
-    /// Advances the tool by h: [`Tool::advance_to`] `(t + h)`.
-    pub fn advance(&mut self, h: f64) -> Result<(), SolveError> {
-        self.advance_to(self.t + h)
-    }
-
-    /// Advances the tool to `t_end` under the inputs in force (extrapolated from their anchor),
-    /// locating and carrying out every event inside the interval. The time afterwards is exactly
-    /// `t_end`: a caller that keeps time as t0 + n h accumulates no rounding here.
-    pub fn advance_to(&mut self, t_end: f64) -> Result<(), SolveError> {
-        let h = t_end - self.t;
-        if !(h.is_finite() && h > 0.0) {
-            return Err(SolveError::BadStep(h));
-        }
-        let cell = self.cell;
-        if h / cell > MAX_CELLS_PER_ADVANCE {
-            return Err(SolveError::StepTooLong { h, cell });
-        }
-        let tau_end = t_end - self.t_in;
-        let mut tau = self.t - self.t_in;
-        let mut n_events = 0usize;
-        // Evaluations so far (the bound on the work of this call).
-        let work = std::cell::Cell::new(0u64);
-        while tau < tau_end {
-            n_events += 1;
-            if n_events > MAX_EVENTS_PER_ADVANCE {
-                return Err(SolveError::TooManyEvents { t: self.t });
-            }
-            if work.get() > MAX_EVALUATIONS_PER_ADVANCE {
-                return Err(SolveError::TooMuchWork {
-                    t: self.t,
-                    events: n_events - 1,
-                });
-            }
-            if !self.active {
-                // Non-activated (Eq 15): wait for T_e > T_a.
-                let (forcing, trig) = (&self.forcing, &self.trig);
-                let g = |s: f64| {
-                    work.set(work.get() + 1);
-                    let [f, df, ddf] = forcing.eval_with(s, trig);
-                    [f, df, ddf, 0.0]
-                };
-                let at_lo = g(tau);
-                let found = if sign_after(&at_lo[..3]) > 0.0 {
-                    // Already above T_a (a restored or hand-made state): level-triggered, now.
-                    Search::Root(tau)
-                } else {
-                    first_root(g, 0, -1.0, tau, tau_end, cell, at_lo)
-                };
-                match found {
-                    Search::Root(ta) => {
-                        tau = ta;
-                        self.t = self.t_in + ta;
-                        self.active = true;
-                        self.x = 0.0;
-                        self.v = 0.0;
-                        self.push(
-                            self.t,
-                            EventKind::Activation,
-                            ToolState::NonActivated,
-                            ToolState::Compression,
-                            0.0,
-                        );
-                    }
-                    Search::Clear(_) => break,
-                }
-                continue;
-            }
-            // Activated (Eq 16): look for the next turn, and for a return before it.
-            let seg = self.segment(tau);
-            // x, dPhi_dot, and from Eq (14) and its derivative the relative acceleration and jerk,
-            // evaluated directly so that rounding in the closed form cannot flip their signs.
-            let [f, df, _] = self.forcing.eval(tau);
-            let acc = dynamics::dPhi_ddot(&self.d, f, self.x, self.v);
-            let jerk = dynamics::dPhi_ddot(&self.d, df, self.v, acc);
-            let start = [self.x, self.v, acc, jerk];
-            let sgn = match sign_after(&start[1..]) {
-                0.0 => 1.0,
-                s => s,
-            };
-            if sgn < 0.0 && self.x <= 0.0 {
-                self.return_to_rest(self.t, self.v);
-                continue;
-            }
-            let g = |s: f64| {
-                work.set(work.get() + 1);
-                self.eval_segment(&seg, s)
-            };
-            let (stop, turn, at) = match first_root(g, 1, sgn, tau, tau_end, cell, start) {
-                Search::Root(tt) => (tt, true, g(tt)),
-                Search::Clear(at) => (tau_end, false, at),
-            };
-            if sgn < 0.0 && turn && at[0].abs() <= seg.grazing() {
-                // The expansion ends with dPhi_dot = 0 at dPhi = 0 within [`GRAZING`] (dPhi is at
-                // its minimum there): a grazing return. dPhi has a double root, which only the
-                // simple root of dPhi_dot locates well.
-                tau = stop;
-                self.t = self.t_in + stop;
-                self.return_to_rest(self.t, at[1]);
-                continue;
-            }
-            if sgn < 0.0 && at[0] <= 0.0 {
-                // dPhi reaches 0 before the turn: x is monotone here, so one bracket holds the root.
-                let tr = refine(
-                    |s| {
-                        let r = g(s);
-                        (r[0], r[1])
-                    },
-                    tau,
-                    stop,
-                );
-                let v_stop = g(tr)[1];
-                tau = tr;
-                self.t = self.t_in + tr;
-                self.return_to_rest(self.t, v_stop);
-                continue;
-            }
-            tau = stop;
-            self.x = at[0];
-            self.v = at[1];
-            if !(self.x.is_finite() && self.v.is_finite()) {
-                return Err(SolveError::NonFiniteState { t: self.t_in + tau });
-            }
-            if turn {
-                self.t = self.t_in + stop;
-                self.v = 0.0;
-                let (from, to) = if sgn > 0.0 {
-                    (ToolState::Compression, ToolState::Expansion)
-                } else {
-                    (ToolState::Expansion, ToolState::Compression)
-                };
-                self.push(self.t, EventKind::Turn, from, to, 0.0);
-            }
-        }
-        self.t = t_end;
-        if self.active && !(self.x.is_finite() && self.v.is_finite()) {
-            return Err(SolveError::NonFiniteState { t: t_end });
-        }
-        Ok(())
     }
 
     /// The state holding just after the current time (Table 1).
@@ -509,6 +410,9 @@ impl Tool {
     pub(crate) fn state_with(&self, a: f64) -> ToolState {
         if !self.active {
             return ToolState::NonActivated;
+        }
+        if self.held {
+            return ToolState::TransientEquilibrium;
         }
         match sign_after(&[self.v, a]) {
             s if s > 0.0 => ToolState::Compression,

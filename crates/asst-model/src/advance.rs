@@ -1,0 +1,301 @@
+//! [`Tool::advance_to`]: the motion over an interval, event by event. Each pass takes one stretch
+//! in one mode: at rest or held (a stick, or riding the end stop), waiting for the torque to leave
+//! the band that holds the tool; or sliding under one law, waiting for a turn, a stop or a change
+//! of flank. Every event is located inside the interval and the motion restarts from it.
+
+use crate::dynamics;
+use crate::energy::Piece;
+use crate::roots::{Search, first_root, refine, sign_after};
+use crate::state::{EventKind, ToolState};
+use crate::tool::{MAX_CELLS_PER_ADVANCE, MAX_EVALUATIONS_PER_ADVANCE, MAX_EVENTS_PER_ADVANCE, SolveError, Tool};
+use std::cell::Cell;
+
+/// What ends a slide.
+enum SlideEnd {
+    /// dPhi_dot reaches 0 at tau with the motion `at` there.
+    Turn(f64, [f64; 4]),
+    /// dPhi reaches 0 (expanding) or the end stop (compressing) at tau, at speed v.
+    Stop(f64, f64),
+    /// The end of the interval, with the motion there.
+    Clear([f64; 4]),
+}
+
+impl Tool {
+    /// Advances the tool by h: [`Tool::advance_to`] `(t + h)`.
+    pub fn advance(&mut self, h: f64) -> Result<(), SolveError> {
+        self.advance_to(self.t + h)
+    }
+
+    /// Advances the tool to `t_end` under the inputs in force (extrapolated from their anchor),
+    /// locating and carrying out every event inside the interval. The time afterwards is exactly
+    /// `t_end`: a caller that keeps time as t0 + n h accumulates no rounding here.
+    pub fn advance_to(&mut self, t_end: f64) -> Result<(), SolveError> {
+        let h = t_end - self.t;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(SolveError::BadStep(h));
+        }
+        let cell = self.cell;
+        if h / cell > MAX_CELLS_PER_ADVANCE {
+            return Err(SolveError::StepTooLong { h, cell });
+        }
+        let tau_end = t_end - self.t_in;
+        let mut tau = self.t - self.t_in;
+        let mut n_events = 0usize;
+        // Evaluations so far (the bound on the work of this call).
+        let work = Cell::new(0u64);
+        while tau < tau_end {
+            n_events += 1;
+            if n_events > MAX_EVENTS_PER_ADVANCE {
+                return Err(SolveError::TooManyEvents { t: self.t });
+            }
+            if work.get() > MAX_EVALUATIONS_PER_ADVANCE {
+                return Err(SolveError::TooMuchWork {
+                    t: self.t,
+                    events: n_events - 1,
+                });
+            }
+            let next = if !self.active || self.held {
+                self.hold(tau, tau_end, &work)
+            } else {
+                self.slide(tau, tau_end, &work)?
+            };
+            match next {
+                Some(t) => tau = t,
+                None => break,
+            }
+        }
+        self.t = t_end;
+        if self.active && !(self.x.is_finite() && self.v.is_finite()) {
+            return Err(SolveError::NonFiniteState { t: t_end });
+        }
+        Ok(())
+    }
+
+    /// At rest (Eq 15) or held at dPhi = x with dPhi' = 0: waits for the drives of the two laws
+    /// (G_r = T0 - r L0, [`Tool::drives_held`]) to leave the band min G <= 0 <= max G. The tool
+    /// compresses when min G > 0 (not at the end stop) and expands when max G < 0 (not at rest).
+    /// With the paper's model the two drives are one, F = T_e - T_a at rest. Returns the time of the
+    /// exit, or `None` when the tool stays held to the end of the interval.
+    fn hold(&mut self, tau: f64, tau_end: f64, work: &Cell<u64>) -> Option<f64> {
+        let x = if self.active { self.x } else { 0.0 };
+        let can_compress = x < self.d.x_max;
+        let can_expand = self.active;
+        // (min G, max G) at s, each as [G, G', G'', 0], and whether the minimum is the law in force.
+        let band = |s: f64| {
+            work.set(work.get() + 1);
+            let (own, alt) = self.drives_held(s, x);
+            let own_lower = sign_after(&[own[0] - alt[0], own[1] - alt[1], own[2] - alt[2]]) <= 0.0;
+            let q = |g: [f64; 3]| [g[0], g[1], g[2], 0.0];
+            if own_lower {
+                (q(own), q(alt), true)
+            } else {
+                (q(alt), q(own), false)
+            }
+        };
+        let (lo, hi, _) = band(tau);
+        let mut exit: Option<(f64, bool)> = None;
+        if can_compress {
+            let found = if sign_after(&lo[..3]) > 0.0 {
+                Search::Root(tau)
+            } else {
+                first_root(|s| band(s).0, 0, -1.0, tau, tau_end, self.cell, lo)
+            };
+            if let Search::Root(tc) = found {
+                exit = Some((tc, true));
+            }
+        }
+        if can_expand {
+            let until = exit.map_or(tau_end, |(tc, _)| tc);
+            let found = if sign_after(&hi[..3]) < 0.0 {
+                Search::Root(tau)
+            } else {
+                first_root(|s| band(s).1, 0, 1.0, tau, until, self.cell, hi)
+            };
+            if let Search::Root(te) = found
+                && exit.is_none_or(|(tc, _)| te < tc)
+            {
+                exit = Some((te, false));
+            }
+        }
+        let Some((t_exit, compress)) = exit else {
+            self.tally(tau, tau_end, Piece::Held(x));
+            return None;
+        };
+        // The law of the slide: the one whose drive crossed zero.
+        let (_, _, own_lower) = band(t_exit);
+        let law_c = if compress == own_lower { self.law_c } else { !self.law_c };
+        self.tally(tau, t_exit, Piece::Held(x));
+        self.t = self.t_in + t_exit;
+        if self.d.screw {
+            self.use_law(law_c);
+        }
+        let (kind, from) = if self.active {
+            (EventKind::Slip, ToolState::TransientEquilibrium)
+        } else {
+            (EventKind::Activation, ToolState::NonActivated)
+        };
+        let to = if compress {
+            ToolState::Compression
+        } else {
+            ToolState::Expansion
+        };
+        self.active = true;
+        self.held = false;
+        self.x = x;
+        self.v = 0.0;
+        self.push(self.t, kind, from, to, 0.0);
+        Some(t_exit)
+    }
+
+    /// Activated and sliding (Eq 16) under the law in force: looks for the next turn, and before
+    /// it for a stop and (the screw model) a change of flank.
+    fn slide(&mut self, tau: f64, tau_end: f64, work: &Cell<u64>) -> Result<Option<f64>, SolveError> {
+        let seg = self.segment(tau);
+        // x, dPhi_dot, and from Eq (14) and its derivative the relative acceleration and jerk,
+        // evaluated directly so that rounding in the closed form cannot flip their signs.
+        let [f, df, _] = self.forcing.eval(tau);
+        let acc = dynamics::dPhi_ddot(&self.d, f, self.x, self.v);
+        let jerk = dynamics::dPhi_ddot(&self.d, df, self.v, acc);
+        let start = [self.x, self.v, acc, jerk];
+        let sgn = match sign_after(&start[1..]) {
+            0.0 => 1.0,
+            s => s,
+        };
+        if sgn < 0.0 && self.x <= 0.0 {
+            return Ok(Some(self.return_stop(tau, tau_end, self.v)));
+        }
+        if sgn > 0.0 && self.x >= self.d.x_max {
+            return Ok(Some(self.stroke_stop(tau, tau_end, self.v)));
+        }
+        let x_max = self.d.x_max;
+        let g = |s: f64| {
+            work.set(work.get() + 1);
+            self.eval_segment(&seg, s)
+        };
+        let (stop, turn, at) = match first_root(g, 1, sgn, tau, tau_end, self.cell, start) {
+            Search::Root(tt) => (tt, true, g(tt)),
+            Search::Clear(at) => (tau_end, false, at),
+        };
+        // x is monotone up to `stop`, so one bracket holds a root of x or of x - x_max.
+        let x_root = |target: f64| {
+            refine(
+                |s| {
+                    let r = g(s);
+                    (sgn * (target - r[0]), -sgn * r[1])
+                },
+                tau,
+                stop,
+            )
+        };
+        let end = if sgn < 0.0 && turn && at[0].abs() <= seg.grazing() {
+            // The expansion ends with dPhi_dot = 0 at dPhi = 0 within [`GRAZING`] (dPhi is at its
+            // minimum there): a grazing return. dPhi has a double root, which only the simple
+            // root of dPhi_dot locates well.
+            SlideEnd::Stop(stop, at[1])
+        } else if sgn < 0.0 && at[0] <= 0.0 {
+            let tr = x_root(0.0);
+            SlideEnd::Stop(tr, g(tr)[1])
+        } else if sgn > 0.0 && at[0] >= x_max {
+            let ts = x_root(x_max);
+            SlideEnd::Stop(ts, g(ts)[1])
+        } else if turn {
+            SlideEnd::Turn(stop, at)
+        } else {
+            SlideEnd::Clear(at)
+        };
+        if self.d.screw {
+            // A change of flank before the end found: the law changes, the motion goes on.
+            let until = match end {
+                SlideEnd::Turn(t, _) | SlideEnd::Stop(t, _) => t,
+                SlideEnd::Clear(_) => tau_end,
+            };
+            let n_sgn = self.flank_sign(tau, start);
+            let n = |s: f64| self.flank_indicator(s, g(s));
+            if let Search::Root(tf) = first_root(n, 0, n_sgn, tau, until, self.cell, n(tau))
+                && tf < until
+            {
+                let at = g(tf);
+                self.tally(tau, tf, Piece::Slide(&seg));
+                self.t = self.t_in + tf;
+                self.x = at[0];
+                self.v = at[1];
+                self.use_law(!self.law_c);
+                let state = if sgn > 0.0 {
+                    ToolState::Compression
+                } else {
+                    ToolState::Expansion
+                };
+                self.push(self.t, EventKind::Flank, state, state, self.v);
+                return Ok(Some(tf));
+            }
+        }
+        match end {
+            SlideEnd::Stop(ts, v) => {
+                self.tally(tau, ts, Piece::Slide(&seg));
+                self.t = self.t_in + ts;
+                Ok(Some(if sgn < 0.0 {
+                    self.return_stop(ts, tau_end, v)
+                } else {
+                    self.stroke_stop(ts, tau_end, v)
+                }))
+            }
+            SlideEnd::Clear(at) => {
+                self.tally(tau, tau_end, Piece::Slide(&seg));
+                self.x = at[0];
+                self.v = at[1];
+                if !(self.x.is_finite() && self.v.is_finite()) {
+                    return Err(SolveError::NonFiniteState { t: self.t_in + tau_end });
+                }
+                Ok(Some(tau_end))
+            }
+            SlideEnd::Turn(tt, at) => {
+                self.tally(tau, tt, Piece::Slide(&seg));
+                self.t = self.t_in + tt;
+                self.x = at[0];
+                self.v = 0.0;
+                if !self.x.is_finite() {
+                    return Err(SolveError::NonFiniteState { t: self.t });
+                }
+                self.turn(tt, sgn);
+                Ok(Some(tt))
+            }
+        }
+    }
+
+    /// dPhi_dot = 0 at dPhi > 0 after a slide in direction `sgn`: the tool reverses, or with the
+    /// screw model sticks when the torque lies in the band between the two laws (min G <= 0 <= max G).
+    fn turn(&mut self, tau: f64, sgn: f64) {
+        let from = if sgn > 0.0 {
+            ToolState::Compression
+        } else {
+            ToolState::Expansion
+        };
+        if !self.d.screw {
+            let to = if sgn > 0.0 {
+                ToolState::Expansion
+            } else {
+                ToolState::Compression
+            };
+            self.push(self.t, EventKind::Turn, from, to, 0.0);
+            return;
+        }
+        let (own, alt) = self.drives_held(tau, self.x);
+        let (s_own, s_alt) = (sign_after(&own), sign_after(&alt));
+        if s_own > 0.0 && s_alt > 0.0 || s_own < 0.0 && s_alt < 0.0 {
+            // Out of the band: the slide reverses, into compression under the law of the lower
+            // drive, into expansion under that of the higher (as from a stick).
+            let compress = s_own > 0.0;
+            let own_lower = own[0] <= alt[0];
+            self.use_law(if compress == own_lower { self.law_c } else { !self.law_c });
+            let to = if compress {
+                ToolState::Compression
+            } else {
+                ToolState::Expansion
+            };
+            self.push(self.t, EventKind::Turn, from, to, 0.0);
+        } else {
+            self.held = true;
+            self.push(self.t, EventKind::Stick, from, ToolState::TransientEquilibrium, 0.0);
+        }
+    }
+}

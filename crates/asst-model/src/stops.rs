@@ -1,0 +1,182 @@
+//! The two stops of the tool's travel and what happens at them: the return stop at dPhi = 0 (the
+//! tool fully expanded, Eq 15) and, with a finite `stroke`, the end stop at dU = stroke.
+//!
+//! An impact changes dPhi' from v to -e v, e the stop's coefficient of restitution (`e_return`,
+//! `e_stroke`). With e = 0 the impact is plastic: at the return stop the tool is at rest again
+//! (the paper's return), at the end stop it rides the stop while the load holds it there. With
+//! e > 0 it bounces. Near a stop, over a bounce of speed v, the drives of the two laws are constant
+//! to first order, so the bounces are those of a ball under two constant accelerations: a_away
+//! decelerating the flight away from the stop and a_back bringing it back. A flight of speed v
+//! lasts v / |a_away| + v / sqrt(a_away a_back) and returns at speed v sqrt(a_back / a_away), so
+//! the bounce speeds and durations fall by q = e sqrt(a_back / a_away) each time and, for q < 1,
+//! the whole sequence ends at rest after the finite time T = (first flight) / (1 - q): Zeno
+//! behaviour. The solver follows the bounces one by one while they are long; once the rest of the
+//! sequence T is so short that the drives cannot change over it (omega_max T <= [`ZENO_REACH`], so
+//! the accumulation point errs by about omega_max T of T) and it ends inside the interval, the
+//! tool is put at rest on the stop at t + T: the accumulation point, computed, whatever the step.
+
+use crate::energy::Piece;
+use crate::roots::sign_after;
+use crate::state::{EventKind, ToolState};
+use crate::tool::Tool;
+
+/// The largest omega_max T of a bounce sequence's remainder summed in closed form (see the
+/// module's documentation): its accumulation point then errs by less than 1e-8 of T, some 1e-16 s
+/// with Table 2.
+pub const ZENO_REACH: f64 = 1e-8;
+
+impl Tool {
+    /// dPhi reached 0 while expanding at speed `v` < 0, at tau.
+    /// Returns the time after it (later than tau at the end of a bounce sequence).
+    pub(crate) fn return_stop(&mut self, tau: f64, tau_end: f64, v: f64) -> f64 {
+        let e = self.p.e_return;
+        self.x = 0.0;
+        if e == 0.0 || v >= 0.0 {
+            self.tally_impact(tau, v, 0.0);
+            self.return_to_rest(self.t, v);
+            return tau;
+        }
+        let v_after = -e * v;
+        self.tally_impact(tau, v, v_after);
+        self.v = v_after;
+        self.push(
+            self.t,
+            EventKind::Bounce,
+            ToolState::Expansion,
+            ToolState::Compression,
+            v,
+        );
+        self.after_bounce(tau, tau_end, 1.0)
+    }
+
+    /// dPhi reached the end stop x_max while compressing at speed `v` > 0, at tau.
+    /// Returns the time after it (later than tau at the end of a bounce sequence).
+    pub(crate) fn stroke_stop(&mut self, tau: f64, tau_end: f64, v: f64) -> f64 {
+        let e = self.p.e_stroke;
+        self.x = self.d.x_max;
+        if e == 0.0 || v <= 0.0 {
+            self.tally_impact(tau, v, 0.0);
+            self.v = 0.0;
+            self.held = true;
+            self.push(
+                self.t,
+                EventKind::StrokeEnd,
+                ToolState::Compression,
+                ToolState::TransientEquilibrium,
+                v,
+            );
+            return tau;
+        }
+        let v_after = -e * v;
+        self.tally_impact(tau, v, v_after);
+        self.v = v_after;
+        self.push(
+            self.t,
+            EventKind::StrokeEnd,
+            ToolState::Compression,
+            ToolState::Expansion,
+            v,
+        );
+        self.after_bounce(tau, tau_end, -1.0)
+    }
+
+    /// After a bounce away from a stop in direction `away` (+1 from the return stop, -1 from the
+    /// end stop) at speed self.v: the law of the flight, and the sequence's accumulation point when
+    /// the rest of it is short enough (module documentation).
+    fn after_bounce(&mut self, tau: f64, tau_end: f64, away: f64) -> f64 {
+        let x = self.x;
+        let probe = [x, self.v, 0.0, 0.0];
+        let n_sign = self.flank_sign(tau, probe);
+        let (own, alt) = self.drives_held(tau, x);
+        let away_c = Tool::law_for(away, n_sign);
+        let back_c = Tool::law_for(-away, n_sign);
+        let accel = |c: bool| {
+            let (g, m) = if c == self.law_c {
+                (own[0], self.d.M_eq)
+            } else {
+                (alt[0], self.alt.d.M_eq)
+            };
+            g / m
+        };
+        let (a_away, a_back) = (accel(away_c), accel(back_c));
+        if self.d.screw {
+            self.use_law(away_c);
+        }
+        // Both accelerations must point into the stop for the flights to come back.
+        if !(a_away * away < 0.0 && a_back * away < 0.0) {
+            return tau;
+        }
+        let (a_away, a_back) = (a_away.abs(), a_back.abs());
+        let e = if away > 0.0 { self.p.e_return } else { self.p.e_stroke };
+        let q = e * (a_back / a_away).sqrt();
+        let speed = self.v.abs();
+        let first = speed / a_away + speed / (a_away * a_back).sqrt();
+        let rest = first / (1.0 - q);
+        if !(q < 1.0 && rest * self.omega_max <= ZENO_REACH && tau + rest <= tau_end) {
+            return tau;
+        }
+        // The accumulation point: the tool at rest on the stop. What the bounces had left of the
+        // kinetic energy the stop takes; the work of the loads over the remainder is held still.
+        self.tally(tau, tau + rest, Piece::Held(x));
+        self.tally_impact(tau + rest, self.v, 0.0);
+        self.t = self.t_in + tau + rest;
+        self.v = 0.0;
+        if away > 0.0 {
+            self.x = 0.0;
+            self.return_to_rest(self.t, 0.0);
+        } else {
+            self.held = true;
+            self.push(
+                self.t,
+                EventKind::StrokeEnd,
+                ToolState::Expansion,
+                ToolState::TransientEquilibrium,
+                0.0,
+            );
+        }
+        tau + rest
+    }
+
+    /// The plastic stop at dPhi = 0: the tool is at rest again (Eq 15), and activates again at once
+    /// if the torque is above the threshold.
+    pub(crate) fn return_to_rest(&mut self, t: f64, dphi_dot: f64) {
+        self.x = 0.0;
+        self.push(
+            t,
+            EventKind::Return,
+            ToolState::Expansion,
+            ToolState::NonActivated,
+            dphi_dot,
+        );
+        self.x = 0.0;
+        self.v = 0.0;
+        self.active = false;
+        self.held = false;
+        if self.d.screw {
+            self.use_law(true);
+        }
+        self.trigger_at_rest(true);
+    }
+
+    /// Level-triggered activation at the current instant: min G > 0 just after it (T_e > T_a with
+    /// the paper's model; above r_c (P + M_b g - W_b - M_b U_t'') with the screw model).
+    pub(crate) fn trigger_at_rest(&mut self, after_return: bool) {
+        let tau = self.t - self.t_in;
+        let (own, alt) = self.drives_held(tau, 0.0);
+        if sign_after(&own) > 0.0 && sign_after(&alt) > 0.0 {
+            if self.d.screw {
+                let own_lower = own[0] <= alt[0];
+                self.use_law(if own_lower { self.law_c } else { !self.law_c });
+            }
+            self.active = true;
+            self.x = 0.0;
+            self.v = 0.0;
+            let kind = if after_return {
+                EventKind::Reactivation
+            } else {
+                EventKind::Activation
+            };
+            self.push(self.t, kind, ToolState::NonActivated, ToolState::Compression, 0.0);
+        }
+    }
+}
