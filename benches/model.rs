@@ -95,9 +95,9 @@ enum Class {
 impl Class {
     fn of(kind: EventKind) -> Self {
         match kind {
-            EventKind::Activation | EventKind::Reactivation => Self::Activation,
-            EventKind::Turn => Self::Turn,
-            EventKind::Return => Self::Return,
+            EventKind::Activation | EventKind::Reactivation | EventKind::Slip => Self::Activation,
+            EventKind::Turn | EventKind::Stick | EventKind::Flank => Self::Turn,
+            EventKind::Return | EventKind::Bounce | EventKind::StrokeEnd => Self::Return,
         }
     }
 }

@@ -4,23 +4,27 @@
 # first command), against the SHA-256 of the files main wrote before the workspace restructure
 # (issue 8, at 1af10ca). A change that is meant to alter results (rounding, physics) updates the
 # list below in the same commit and says why.
+# Updated (issue 12): the Taylor series of a segment now serves to omega_max s = 1e-2 (was 1e-4),
+# where it is more exact than the closed form; results move by rounding: events by at most
+# 1.2e-14 s, dPhi by 9.5e-14 rad, and the agreement with the Taylor reference
+# (tests/model_reference.rs) is the same or better in every scenario.
 #   scripts/compare-outputs.sh          # builds what it needs; FMU part with --fmu
 set -euo pipefail
 cd "$(dirname "$0")/.."
 expected=$(cat <<'LIST'
-54e6e3242ca434c352540d26d6d63c280c7fd66a2f0abf897a0b9c5af3d136ea  figure7.csv
-486d0696d8e950f77e54684934ea0effe08c4bd866c776431548e39f0946923e  figure7_events.json
-695d7f532456ef6192507fecfd95a79e8794ed89b10fcf1fa451c24ae8845499  figure8a.csv
-d3fc423110a262d9a6ee9f58da806ce8bd3be3a25174a4f9c90af529bf34f074  figure8a_events.json
-54e6e3242ca434c352540d26d6d63c280c7fd66a2f0abf897a0b9c5af3d136ea  figure8b.csv
-486d0696d8e950f77e54684934ea0effe08c4bd866c776431548e39f0946923e  figure8b_events.json
-f3539cdfb7d1b96d399e6846267fbdeaa4e489441d9666203469c695d4a77ebf  figure8c.csv
-f60a36248a715a20b2e15021a245818be0fae307114ecffc4986017c523e6af4  figure8c_events.json
-0c327939545093d2c3035955ec5601ce79c9828c467079e4d4bd84a726e9fb6c  figure9.csv
-033c48ae3f9fb1c6797733cbb22dfeec3133038254fed60fedb347ccaf532274  figure9_events.json
+942939664540390cf6970c059914305228a5ca12c340d840aa41579382085e55  figure7.csv
+336fa2b8bd862ac1234196f92fdb2abaa5c594a88c1b7309c1242b339460567a  figure7_events.json
+31dbb620ca3c7b2127e6b6447f82350a0eda3f5e143536f5ad6211fa0d0a4966  figure8a.csv
+1aea63e254d059bb662d4deea6f1444e056121266804ff57d26c6ac524c3614e  figure8a_events.json
+942939664540390cf6970c059914305228a5ca12c340d840aa41579382085e55  figure8b.csv
+336fa2b8bd862ac1234196f92fdb2abaa5c594a88c1b7309c1242b339460567a  figure8b_events.json
+95db847d711e5e924eb7e192284cbc0f2fd0b18962e3deaf947bb93c582d7959  figure8c.csv
+22ff9230669ecf6c217b0352cee8e7b7ee7001f2094fd9701e1f2ca0580ac523  figure8c_events.json
+538597e6aee888a62150a653f83d65a5d8a48ac5fd8043235e59effc7c47acd7  figure9.csv
+5449ff569927cd76005ef3514aa64c776d196b67d17181004a874f128a8116d1  figure9_events.json
 LIST
 )
-fmu_expected="19f830788c14e08df523038608d7b989799d8eabc043cabed8bf52218dd8a357  figure7_fmu.csv"
+fmu_expected="ef614d8df78f22ae0c6ac790b7244932908b7e53d1b735f8007115e50eda21a9  figure7_fmu.csv"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 cargo build --release --locked --quiet -p asst-cli --bin asst

@@ -51,6 +51,7 @@ fn write_memory(w: &mut StateWriter, m: &Memory) {
     w.u64(m.counts.returns);
     w.u64(m.counts.reactivations);
     w.bool(m.held);
+    w.f64(m.gap);
     w.bool(m.law_c);
     for n in [
         m.counts.sticks,
@@ -81,6 +82,7 @@ fn read_memory(r: &mut StateReader<'_>) -> Result<Memory, String> {
     let v = r.finite()?;
     let (activations, turns, returns, reactivations) = (r.u64()?, r.u64()?, r.u64()?, r.u64()?);
     let held = r.bool()?;
+    let gap = r.f64()?;
     let law_c = r.bool()?;
     let counts = EventCounts {
         activations,
@@ -118,6 +120,7 @@ fn read_memory(r: &mut StateReader<'_>) -> Result<Memory, String> {
         x,
         v,
         held,
+        gap,
         law_c,
         counts,
         energy,

@@ -5,6 +5,7 @@
 #![allow(dead_code, non_snake_case)]
 
 pub mod reference;
+pub mod screw_reference;
 
 use asst_model::*;
 use std::f64::consts::PI;

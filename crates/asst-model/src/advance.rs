@@ -78,7 +78,7 @@ impl Tool {
     /// exit, or `None` when the tool stays held to the end of the interval.
     fn hold(&mut self, tau: f64, tau_end: f64, work: &Cell<u64>) -> Option<f64> {
         let x = if self.active { self.x } else { 0.0 };
-        let can_compress = x < self.d.x_max;
+        let can_compress = !self.active || self.gap > 0.0;
         let can_expand = self.active;
         // (min G, max G) at s, each as [G, G', G'', 0], and whether the minimum is the law in force.
         let band = |s: f64| {
@@ -121,8 +121,19 @@ impl Tool {
             self.tally(tau, tau_end, Piece::Held(x));
             return None;
         };
-        // The law of the slide: the one whose drive crossed zero.
-        let (_, _, own_lower) = band(t_exit);
+        // The law of the slide: the one whose drive crossed zero. A drive that reaches zero and
+        // stays there to the second order (a load balanced exactly, as at an end stop where the
+        // spring's force equals the load) holds the tool: leaving would chatter without end.
+        let (lo, hi, own_lower) = band(t_exit);
+        let strict = if compress {
+            sign_after(&lo[..3]) > 0.0
+        } else {
+            sign_after(&hi[..3]) < 0.0
+        };
+        if !strict {
+            self.tally(tau, tau_end, Piece::Held(x));
+            return None;
+        }
         let law_c = if compress == own_lower { self.law_c } else { !self.law_c };
         self.tally(tau, t_exit, Piece::Held(x));
         self.t = self.t_in + t_exit;
@@ -139,6 +150,9 @@ impl Tool {
         } else {
             ToolState::Expansion
         };
+        if !self.active {
+            self.gap = self.d.x_max;
+        }
         self.active = true;
         self.held = false;
         self.x = x;
@@ -164,10 +178,11 @@ impl Tool {
         if sgn < 0.0 && self.x <= 0.0 {
             return Ok(Some(self.return_stop(tau, tau_end, self.v)));
         }
-        if sgn > 0.0 && self.x >= self.d.x_max {
+        if sgn > 0.0 && self.gap <= 0.0 {
             return Ok(Some(self.stroke_stop(tau, tau_end, self.v)));
         }
-        let x_max = self.d.x_max;
+        let gap0 = self.gap;
+        let stroke = gap0.is_finite();
         let g = |s: f64| {
             work.set(work.get() + 1);
             self.eval_segment(&seg, s)
@@ -176,16 +191,28 @@ impl Tool {
             Search::Root(tt) => (tt, true, g(tt)),
             Search::Clear(at) => (tau_end, false, at),
         };
-        // x is monotone up to `stop`, so one bracket holds a root of x or of x - x_max.
-        let x_root = |target: f64| {
+        // x is monotone up to `stop`, so one bracket holds a root of x or of x - x_max, searched
+        // on the displacement since the start from the distance to go (exact near the stop a
+        // slide leaves from).
+        let x0 = self.x;
+        let x_root = |to_go: f64| {
             refine(
                 |s| {
-                    let r = g(s);
-                    (sgn * (target - r[0]), -sgn * r[1])
+                    work.set(work.get() + 1);
+                    let r = self.eval_displacement(&seg, s);
+                    (sgn * (to_go - r[0]), -sgn * r[1])
                 },
                 tau,
                 stop,
             )
+        };
+        // The gap to the end stop at tau, from the displacement.
+        let gap_at = |s: f64| {
+            if stroke {
+                gap0 - self.eval_displacement(&seg, s)[0]
+            } else {
+                f64::INFINITY
+            }
         };
         let end = if sgn < 0.0 && turn && at[0].abs() <= seg.grazing() {
             // The expansion ends with dPhi_dot = 0 at dPhi = 0 within [`GRAZING`] (dPhi is at its
@@ -193,10 +220,10 @@ impl Tool {
             // root of dPhi_dot locates well.
             SlideEnd::Stop(stop, at[1])
         } else if sgn < 0.0 && at[0] <= 0.0 {
-            let tr = x_root(0.0);
+            let tr = x_root(-x0);
             SlideEnd::Stop(tr, g(tr)[1])
-        } else if sgn > 0.0 && at[0] >= x_max {
-            let ts = x_root(x_max);
+        } else if sgn > 0.0 && gap_at(stop) <= 0.0 {
+            let ts = x_root(gap0);
             SlideEnd::Stop(ts, g(ts)[1])
         } else if turn {
             SlideEnd::Turn(stop, at)
@@ -214,11 +241,12 @@ impl Tool {
             if let Search::Root(tf) = first_root(n, 0, n_sgn, tau, until, self.cell, n(tau))
                 && tf < until
             {
-                let at = g(tf);
+                let (at, gap) = (g(tf), gap_at(tf));
                 self.tally(tau, tf, Piece::Slide(&seg));
                 self.t = self.t_in + tf;
                 self.x = at[0];
                 self.v = at[1];
+                self.gap = gap;
                 self.use_law(!self.law_c);
                 let state = if sgn > 0.0 {
                     ToolState::Compression
@@ -240,18 +268,22 @@ impl Tool {
                 }))
             }
             SlideEnd::Clear(at) => {
+                let gap = gap_at(tau_end);
                 self.tally(tau, tau_end, Piece::Slide(&seg));
                 self.x = at[0];
                 self.v = at[1];
+                self.gap = gap;
                 if !(self.x.is_finite() && self.v.is_finite()) {
                     return Err(SolveError::NonFiniteState { t: self.t_in + tau_end });
                 }
                 Ok(Some(tau_end))
             }
             SlideEnd::Turn(tt, at) => {
+                let gap = gap_at(tt);
                 self.tally(tau, tt, Piece::Slide(&seg));
                 self.t = self.t_in + tt;
                 self.x = at[0];
+                self.gap = gap;
                 self.v = 0.0;
                 if !self.x.is_finite() {
                     return Err(SolveError::NonFiniteState { t: self.t });

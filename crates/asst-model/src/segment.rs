@@ -8,8 +8,10 @@ use std::cell::OnceCell;
 /// Derivatives of x kept at the start of a segment for its Taylor series.
 const TAYLOR_TERMS: usize = 8;
 /// The Taylor series serves while (tau - tau_s) * omega_max stays below this; its truncation error
-/// there is below 1e-36 relative.
-const TAYLOR_REACH: f64 = 1e-4;
+/// there, (1e-2)^8 / 8! = 2.5e-21 of the motion's scale, is far below the closed form's rounding
+/// (some 1e-16 of the scale), so the series is the more exact of the two within reach: it places a
+/// small motion (short flights between bounces, small swings at a stop) to its own rounding.
+const TAYLOR_REACH: f64 = 1e-2;
 
 /// An activated stretch: x(tau) = x_p(tau) + free response started at tau_s.
 ///
@@ -49,6 +51,24 @@ impl Tool {
     /// x, x', x'', x''' of a segment at tau.
     #[inline(always)]
     pub(crate) fn eval_segment(&self, seg: &Segment, tau: f64) -> [f64; 4] {
+        self.eval_segment_from(seg, tau, 0)
+    }
+
+    /// The displacement since the start x - x(tau_s), then x', x'', x''' of a segment at tau,
+    /// without the rounding of adding the start: near the end stop, where x is large and the
+    /// bounces small, ulp(x) would otherwise limit the location of the impacts.
+    pub(crate) fn eval_displacement(&self, seg: &Segment, tau: f64) -> [f64; 4] {
+        if tau - seg.tau_s < seg.reach {
+            return self.eval_segment_from(seg, tau, 1);
+        }
+        let mut r = self.eval_segment_from(seg, tau, 0);
+        r[0] -= seg.x0;
+        r
+    }
+
+    /// As [`Tool::eval_segment`]; the Taylor branch leaves out the first `skip` terms of x.
+    #[inline(always)]
+    fn eval_segment_from(&self, seg: &Segment, tau: f64, skip: usize) -> [f64; 4] {
         let s = tau - seg.tau_s;
         if s < seg.reach {
             // Horner for x and its first three derivatives from the scaled Taylor coefficients.
@@ -56,12 +76,16 @@ impl Tool {
             let mut out = [0.0; 4];
             for (order, o) in out.iter_mut().enumerate() {
                 let mut acc = 0.0;
-                for n in (order..TAYLOR_TERMS).rev() {
+                for n in (order.max(skip)..TAYLOR_TERMS).rev() {
                     let mut coef = c[n];
                     for j in 0..order {
                         coef *= (n - j) as f64;
                     }
                     acc = acc * s + coef;
+                }
+                // Horner from the first term kept, n0 = max(order, skip): times s^(n0 - order).
+                for _ in order..skip {
+                    acc *= s;
                 }
                 *o = acc;
             }

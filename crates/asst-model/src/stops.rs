@@ -31,6 +31,7 @@ impl Tool {
     pub(crate) fn return_stop(&mut self, tau: f64, tau_end: f64, v: f64) -> f64 {
         let e = self.p.e_return;
         self.x = 0.0;
+        self.gap = self.d.x_max;
         if e == 0.0 || v >= 0.0 {
             self.tally_impact(tau, v, 0.0);
             self.return_to_rest(self.t, v);
@@ -54,6 +55,7 @@ impl Tool {
     pub(crate) fn stroke_stop(&mut self, tau: f64, tau_end: f64, v: f64) -> f64 {
         let e = self.p.e_stroke;
         self.x = self.d.x_max;
+        self.gap = 0.0;
         if e == 0.0 || v <= 0.0 {
             self.tally_impact(tau, v, 0.0);
             self.v = 0.0;
@@ -141,6 +143,7 @@ impl Tool {
     /// if the torque is above the threshold.
     pub(crate) fn return_to_rest(&mut self, t: f64, dphi_dot: f64) {
         self.x = 0.0;
+        self.gap = self.d.x_max;
         self.push(
             t,
             EventKind::Return,
@@ -170,6 +173,7 @@ impl Tool {
             }
             self.active = true;
             self.x = 0.0;
+            self.gap = self.d.x_max;
             self.v = 0.0;
             let kind = if after_return {
                 EventKind::Reactivation

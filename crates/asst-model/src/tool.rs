@@ -103,6 +103,8 @@ pub struct Memory {
     pub v: f64,
     /// Held at a fixed dPhi > 0 with dPhi' = 0: a stick of the screw model, or riding the end stop.
     pub held: bool,
+    /// x_max - dPhi, carried exactly (infinite for an unlimited stroke).
+    pub gap: f64,
     /// The compression law (r_c) in force rather than the expansion law (r_e); the screw model's.
     pub law_c: bool,
     pub counts: EventCounts,
@@ -133,6 +135,9 @@ pub struct Tool {
     pub(crate) v: f64,
     /// Held with dPhi_dot = 0 at dPhi > 0 (a stick, or riding the end stop): `active` too.
     pub(crate) held: bool,
+    /// The gap to the end stop x_max - dPhi [rad], carried as its own number: near the stop x is
+    /// large and the bounces on it small, below ulp(x), so x alone could not place them.
+    pub(crate) gap: f64,
     /// The law in force is the compression law r_c (the screw model; see [`crate::law`]).
     pub(crate) law_c: bool,
     /// The other law (the screw model's; unused with the paper's, whose two laws are one).
@@ -181,6 +186,7 @@ impl Tool {
             x: 0.0,
             v: 0.0,
             held: false,
+            gap: d.x_max,
             law_c: true,
             alt,
             counts: EventCounts::default(),
@@ -204,6 +210,7 @@ impl Tool {
         tool.x = m.x;
         tool.v = m.v;
         tool.held = m.held && m.active;
+        tool.gap = m.gap;
         tool.use_law(m.law_c || !tool.d.screw);
         tool.counts = m.counts;
         tool.energy = m.energy;
@@ -219,6 +226,7 @@ impl Tool {
             x: self.x,
             v: self.v,
             held: self.held,
+            gap: self.gap,
             law_c: self.law_c,
             counts: self.counts,
             energy: self.energy,
@@ -364,7 +372,7 @@ impl Tool {
             self.return_stop(tau, tau, self.v);
             return;
         }
-        if self.x >= self.d.x_max && self.v > 0.0 {
+        if self.gap <= 0.0 && self.v > 0.0 {
             self.stroke_stop(tau, tau, self.v);
             return;
         }
