@@ -194,6 +194,32 @@ its lowest element and couples explicitly, stably, whatever that element's mass
 (see docs/coupling.md of the project).</li>
 </ul>
 
+<h3>Beyond the paper (parameters; defaults reproduce the paper)</h3>
+<ul>
+<li><code>friction_model</code> (Integer): 0 is the paper's single effective radius r_i (Eq 8); 1 is a
+power screw: r_c = r_s tan(theta + atan(mu)) while the torque drives the spline (compression),
+r_e = r_s tan(theta - atan(mu)) while the spring drives it back (expansion), each slide Eq (9) with
+its own radius. Between the two laws the spline <b>sticks</b>: with dPhi' = 0 the tool holds its
+stroke (state 2, lasting) while the torque it passes lies between r_e and r_c times the axial load
+on the spline, and slips at the edge (events <code>stick</code>, <code>slip</code>; a change of sign of
+the axial load swaps the flanks, event <code>flank</code>). From rest it activates only above
+r_c (P + M_b g - W_b - M_b U_t''). T_e, T_i and T_a are shown with the radius of the law in force.
+The calculated parameters <code>r_c</code> and <code>r_e</code> give both radii.</li>
+<li><code>stroke</code> [m] (0: unlimited): at dU = stroke the spline meets its end stop, an impact
+with restitution <code>e_stroke</code>; with e_stroke = 0 the tool rides the stop (state 2) while the
+load holds it there.</li>
+<li><code>e_return</code>: restitution at the return stop dU = 0 (0: the paper's plastic stop). Bounces
+that would go on forever in finite time end at rest at their accumulation point, computed.</li>
+<li><code>energy</code> (Integer): 1 integrates the energy outputs <code>W_top</code>, <code>W_bit</code>,
+<code>W_g</code>, <code>dE_stored</code>, <code>D_friction</code>, <code>D_damper</code>,
+<code>D_impact</code> (all 0 otherwise), with W_top + W_bit + W_g = dE_stored + D_friction + D_damper +
+D_impact to rounding. With the screw model D_friction never decreases; with the paper's it does in
+compression (r_i &lt; alpha: friction that does work).</li>
+</ul>
+<p>The Integer outputs <code>n_sticks</code>, <code>n_stroke_ends</code>, <code>n_bounces</code> and
+<code>n_flanks</code> count the new events. The derivation and a study of the regimes are in the
+project's docs/physics.md.</p>
+
 <h3>Capabilities</h3>
 <p>Variable communication step size, input interpolation, FMU state get/set and serialization,
 several instances per process. Parameters are fixed: they can be set until the end of

@@ -383,3 +383,52 @@ fn the_new_events_do_not_depend_on_the_step() {
         assert!(seen.contains(&kind), "no {kind}");
     }
 }
+
+/// The bit pushed up harder than the pre-load and the lower part's weight push down
+/// (W_b > P + M_b g): at rest the stop cannot hold the spline's load, the tool activates at once
+/// and, while the load on the spline is negative, the other flank carries it: compression runs
+/// under r_e. The spring's growing force turns the load positive, a flank event, and compression
+/// goes on under r_c. At every sample of a slide the torque the spline passes is T = r L with the
+/// r of its flank (T from Eq 7 as T_top, L = F_A + M_b g - W_b - M_b U_b'' from Eq 6), and the
+/// spline never does work.
+#[test]
+fn a_negative_load_on_the_spline_moves_it_to_the_other_flank() {
+    let mut p = screw(table2_by_hand());
+    p.P = 1e4;
+    p.energy = 1.0;
+    let (r_c, r_e) = radii(&p);
+    let alpha = p.r_s * p.theta.tan();
+    let (w_b, t_b) = (1.4e5, 1e3);
+    assert!(w_b > p.P + p.M_b * p.g);
+    let mut tool = Tool::new(p, 0.0, constant_inputs(0.0, 3.0, w_b, t_b)).unwrap();
+    let mut checked = [0, 0];
+    let mut friction = 0.0;
+    for i in 1..=400 {
+        tool.advance_to(i as f64 * 1e-3).unwrap();
+        let o = tool.outputs();
+        assert!(o.energy.D_friction >= friction - 1e-12, "friction did work at {}", o.t);
+        friction = o.energy.D_friction;
+        if o.dPhi_dot == 0.0 {
+            continue;
+        }
+        let f_a = p.P + p.K_b * o.dU + p.D_b * o.dU_dot;
+        let load = f_a - o.F_top; // F_top = M_b U_b'' - M_b g + W_b
+        let r = if o.dPhi_dot * load > 0.0 { r_c } else { r_e };
+        assert!(
+            (o.T_top - r * load).abs() <= 1e-9 * (o.T_top.abs() + r * load.abs()),
+            "t = {}: T = {} vs r L = {} (L = {load})",
+            o.t,
+            o.T_top,
+            r * load
+        );
+        checked[(load > 0.0) as usize] += 1;
+    }
+    let ev = tool.events();
+    assert_eq!((ev[0].kind, ev[0].t), (EventKind::Activation, 0.0));
+    let flank = ev.iter().find(|e| e.kind == EventKind::Flank).expect("a flank event");
+    assert!(checked[0] > 0 && checked[1] > 0, "both flanks sampled: {checked:?}");
+    // At the flank the load on the spline is zero: N = I_b L0 + M_b alpha T0 = 0 by hand.
+    let l0 = p.P + p.K_b * alpha * flank.dPhi + p.D_b * alpha * flank.dPhi_dot + p.M_b * p.g - w_b;
+    let n = p.I_b * l0 + p.M_b * alpha * t_b;
+    assert!(n.abs() <= 1e-9 * p.M_b * alpha * t_b, "N = {n} at the flank");
+}

@@ -3,6 +3,7 @@
 //! ```text
 //! asst list
 //! asst run figure7 --out out/ [--dt 0.001] [--t-end 5] [--set NAME=VALUE ...] [--no-plots]
+//! asst study --out out/
 //! ```
 //!
 //! Every argument is checked before anything is written; a bad one gets a one-line error on
@@ -11,6 +12,7 @@
 
 mod plot;
 mod run;
+mod study;
 
 use std::fs;
 use std::io::BufWriter;
@@ -51,7 +53,8 @@ enum Cmd {
         /// End time [s] (default: the scenario's, 5 s).
         #[arg(long, value_parser = positive, allow_hyphen_values = true)]
         t_end: Option<f64>,
-        /// Override a parameter (M_b I_b K_b D_b theta P r_s mu g) or the loading
+        /// Override a parameter (M_b I_b K_b D_b theta P r_s mu g friction_model stroke e_stroke
+        /// e_return energy; energy=1 adds the energy columns and a balance line) or the loading
         /// (Omega_t V_t W_0 W_1 T_0 T_1 omega: Phi_t = Omega_t t, U_t = V_t t,
         /// W_b = W_0 + W_1 sin(omega t), T_b = T_0 + T_1 sin(omega t)). Repeatable.
         #[arg(long = "set", value_name = "NAME=VALUE", value_parser = set_arg)]
@@ -59,6 +62,14 @@ enum Cmd {
         /// Write only the CSV and the events, no PNG.
         #[arg(long)]
         no_plots: bool,
+    },
+    /// The Section 4 loading under the screw friction model: the regimes over a grid of P and mu
+    /// (DIR/study_regimes.csv and .png) and both models side by side (DIR/study_compare.csv);
+    /// prints the tables (docs/physics.md).
+    Study {
+        /// Output directory (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
     },
 }
 
@@ -130,7 +141,8 @@ fn write_outputs(dir: &Path, result: &RunResult, plots: bool) -> Result<Vec<Path
         move |e| format!("cannot write {}: {e}", p.display())
     }
     let outcome = (|| {
-        run::write_csv(create(&files[0].tmp)?, &result.rows).map_err(io(&files[0].dest))?;
+        let energy = result.spec.scenario.params.energy == 1.0;
+        run::write_csv(create(&files[0].tmp)?, &result.rows, energy).map_err(io(&files[0].dest))?;
         run::write_events_json(create(&files[1].tmp)?, &result.events).map_err(io(&files[1].dest))?;
         if plots {
             let png = plot::figure_png(result).map_err(|e| format!("cannot plot {}: {e}", files[2].dest.display()))?;
@@ -152,6 +164,28 @@ fn write_outputs(dir: &Path, result: &RunResult, plots: bool) -> Result<Vec<Path
     }
 }
 
+/// `asst study`: the tables on stdout, the files into `out`.
+fn run_study(out: &Path) -> Result<(), String> {
+    let text = |e: Box<dyn std::error::Error>| e.to_string();
+    let (ps, mus, map) = study::regime_map().map_err(text)?;
+    let (csv, md) = study::map_tables(&ps, &mus, &map);
+    let png = study::map_png(&ps, &mus, &map).map_err(text)?;
+    let (compare_csv, compare_md) = study::compare().map_err(text)?;
+    fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    for (name, bytes) in [
+        ("study_regimes.csv", csv.as_bytes()),
+        ("study_regimes.png", &png[..]),
+        ("study_compare.csv", compare_csv.as_bytes()),
+    ] {
+        let path = out.join(name);
+        fs::write(&path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        println!("wrote {}", path.display());
+    }
+    println!("\nRegimes (. never activates, L locks, R ratchets, O oscillates, C cycles):\n\n{md}");
+    println!("Both models, t = 10-20 s:\n\n{compare_md}");
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -168,6 +202,10 @@ fn main() -> ExitCode {
         Err(e) => return fail(2, &e.to_string()),
     };
     match cli.cmd {
+        Cmd::Study { out } => match run_study(&out) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => fail(1, &e),
+        },
         Cmd::List => {
             list();
             ExitCode::SUCCESS
@@ -201,6 +239,20 @@ fn main() -> ExitCode {
                         spec.time(spec.n),
                         result.events.len()
                     );
+                    if let Some(o) = result.rows.last().filter(|_| spec.scenario.params.energy == 1.0) {
+                        let e = &o.energy;
+                        println!(
+                            "energy over the run [J]: W_top {:.6e}, W_bit {:.6e}, W_g {:.6e} = dE_stored {:.6e} + D_friction {:.6e} + D_damper {:.6e} + D_impact {:.6e} (residual {:.1e})",
+                            e.W_top,
+                            e.W_bit,
+                            e.W_g,
+                            o.dE_stored,
+                            e.D_friction,
+                            e.D_damper,
+                            e.D_impact,
+                            o.energy_residual()
+                        );
+                    }
                     for f in files {
                         println!("wrote {}", f.display());
                     }

@@ -18,7 +18,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{FontStyle, register_font};
 
 const FONT: &[u8] = include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/fonts/DejaVuSans.ttf"));
-const FAMILY: &str = "sans-serif";
+pub(crate) const FAMILY: &str = "sans-serif";
 
 const WIDTH: u32 = 1800;
 const HEIGHT: u32 = 1080;
@@ -55,10 +55,10 @@ fn letter(s: ToolState) -> &'static str {
     }
 }
 
-type Res<T> = Result<T, Box<dyn std::error::Error>>;
+pub(crate) type Res<T> = Result<T, Box<dyn std::error::Error>>;
 
 /// Registers the embedded font once per process.
-fn font() -> Res<()> {
+pub(crate) fn font() -> Res<()> {
     static OK: OnceLock<bool> = OnceLock::new();
     if *OK.get_or_init(|| register_font(FAMILY, FontStyle::Normal, FONT).is_ok()) {
         Ok(())
@@ -330,14 +330,19 @@ fn portrait(
 pub fn figure_png(result: &RunResult) -> Res<Vec<u8>> {
     let mut rgb = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
     draw(&mut rgb, result)?;
+    encode_png(&rgb, WIDTH, HEIGHT)
+}
+
+/// An RGB buffer of width x height as PNG bytes.
+pub(crate) fn encode_png(rgb: &[u8], width: u32, height: u32) -> Res<Vec<u8>> {
     let mut png_bytes = Vec::new();
-    let mut enc = png::Encoder::new(&mut png_bytes, WIDTH, HEIGHT);
+    let mut enc = png::Encoder::new(&mut png_bytes, width, height);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
     enc.set_compression(png::Compression::Default);
     enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
     let mut w = enc.write_header()?;
-    w.write_image_data(&rgb)?;
+    w.write_image_data(rgb)?;
     w.finish()?;
     Ok(png_bytes)
 }

@@ -11,10 +11,14 @@ use asst_model::{
     Event, HarmonicLoading, Loading, Outputs, ParamError, Params, SCENARIOS, Scenario, SolveError, Tool, scenario,
 };
 
-/// The CSV header: the names of [`Outputs::COLUMNS`], then `state`.
-pub fn csv_header() -> String {
+/// The CSV header: the names of [`Outputs::COLUMNS`], then `state`, then with `energy` the
+/// names of [`Outputs::ENERGY_COLUMNS`].
+pub fn csv_header(energy: bool) -> String {
     let mut names: Vec<&str> = Outputs::COLUMNS.iter().map(|(name, _)| *name).collect();
     names.push("state");
+    if energy {
+        names.extend(Outputs::ENERGY_COLUMNS.iter().map(|(name, _)| *name));
+    }
     names.join(",")
 }
 
@@ -243,9 +247,10 @@ fn num(out: &mut String, v: f64) {
 /// Writes the CSV: [`csv_header`], then one row per output step, the columns of
 /// [`Outputs::COLUMNS`] as floats with 17 significant digits and the state as its integer code
 /// (0 non-activated, 1 compression, 2 transient equilibrium, 3 expansion).
-pub fn write_csv<W: Write>(mut w: W, rows: &[Outputs]) -> io::Result<()> {
+/// With `energy`, the energy columns follow.
+pub fn write_csv<W: Write>(mut w: W, rows: &[Outputs], energy: bool) -> io::Result<()> {
     let mut line = String::with_capacity(400);
-    writeln!(w, "{}", csv_header())?;
+    writeln!(w, "{}", csv_header(energy))?;
     for o in rows {
         line.clear();
         for (k, (_, column)) in Outputs::COLUMNS.iter().enumerate() {
@@ -254,7 +259,14 @@ pub fn write_csv<W: Write>(mut w: W, rows: &[Outputs]) -> io::Result<()> {
             }
             num(&mut line, column(o));
         }
-        let _ = writeln!(line, ",{}", o.state.code());
+        let _ = write!(line, ",{}", o.state.code());
+        if energy {
+            for (_, column) in &Outputs::ENERGY_COLUMNS {
+                line.push(',');
+                num(&mut line, column(o));
+            }
+        }
+        line.push('\n');
         w.write_all(line.as_bytes())?;
     }
     w.flush()

@@ -164,17 +164,19 @@ impl Tool {
     /// Activated and sliding (Eq 16) under the law in force: looks for the next turn, and before
     /// it for a stop and (the screw model) a change of flank.
     fn slide(&mut self, tau: f64, tau_end: f64, work: &Cell<u64>) -> Result<Option<f64>, SolveError> {
+        let (mut start, mut sgn) = self.slide_start(tau);
+        if self.d.screw {
+            // The law must be the one of the load's flank: L = N / (I_b + r M_b alpha) while
+            // sliding. At a crossing out of a held state it is by construction; after a level-
+            // triggered start (new inputs, t = 0, an impulse) T0 = r L0 need not hold, and only
+            // the sign of N decides.
+            let law_c = Tool::law_for(sgn, self.flank_sign(tau, start));
+            if law_c != self.law_c {
+                self.use_law(law_c);
+                (start, sgn) = self.slide_start(tau);
+            }
+        }
         let seg = self.segment(tau);
-        // x, dPhi_dot, and from Eq (14) and its derivative the relative acceleration and jerk,
-        // evaluated directly so that rounding in the closed form cannot flip their signs.
-        let [f, df, _] = self.forcing.eval(tau);
-        let acc = dynamics::dPhi_ddot(&self.d, f, self.x, self.v);
-        let jerk = dynamics::dPhi_ddot(&self.d, df, self.v, acc);
-        let start = [self.x, self.v, acc, jerk];
-        let sgn = match sign_after(&start[1..]) {
-            0.0 => 1.0,
-            s => s,
-        };
         if sgn < 0.0 && self.x <= 0.0 {
             return Ok(Some(self.return_stop(tau, tau_end, self.v)));
         }
@@ -292,6 +294,21 @@ impl Tool {
                 Ok(Some(tt))
             }
         }
+    }
+
+    /// x, dPhi_dot, and from Eq (14) and its derivative the relative acceleration and jerk under
+    /// the law in force, evaluated directly so that rounding in the closed form cannot flip their
+    /// signs; and the direction of the motion just after tau (+1 when undecided).
+    fn slide_start(&self, tau: f64) -> ([f64; 4], f64) {
+        let [f, df, _] = self.forcing.eval(tau);
+        let acc = dynamics::dPhi_ddot(&self.d, f, self.x, self.v);
+        let jerk = dynamics::dPhi_ddot(&self.d, df, self.v, acc);
+        let start = [self.x, self.v, acc, jerk];
+        let sgn = match sign_after(&start[1..]) {
+            0.0 => 1.0,
+            s => s,
+        };
+        (start, sgn)
     }
 
     /// dPhi_dot = 0 at dPhi > 0 after a slide in direction `sgn`: the tool reverses, or with the

@@ -89,6 +89,26 @@ impl Outputs {
     ];
 }
 
+impl Outputs {
+    /// The energy columns of a time history with `energy` = 1 (docs/physics.md, "Energy"): the
+    /// work done on the tool and where it went since the start [J].
+    pub const ENERGY_COLUMNS: [Column; 7] = [
+        ("W_top", |o| o.energy.W_top),
+        ("W_bit", |o| o.energy.W_bit),
+        ("W_g", |o| o.energy.W_g),
+        ("dE_stored", |o| o.dE_stored),
+        ("D_friction", |o| o.energy.D_friction),
+        ("D_damper", |o| o.energy.D_damper),
+        ("D_impact", |o| o.energy.D_impact),
+    ];
+
+    /// W_top + W_bit + W_g - dE_stored - D_friction - D_damper - D_impact: zero to rounding.
+    pub fn energy_residual(&self) -> f64 {
+        let e = &self.energy;
+        e.W_top + e.W_bit + e.W_g - self.dE_stored - e.D_friction - e.D_damper - e.D_impact
+    }
+}
+
 /// The interface inertia [J_tt, J_tu, J_ut, J_uu] of the tool seen from its top: the loads it
 /// passes up grow by J times the top's accelerations (Phi_t'', U_t'').
 ///

@@ -124,17 +124,38 @@ pub struct EventCounts {
 }
 
 impl EventCounts {
+    /// Counts one event (saturating: a restored state may hold any count).
     pub fn record(&mut self, kind: EventKind) {
         match kind {
-            EventKind::Activation => self.activations += 1,
-            EventKind::Turn => self.turns += 1,
-            EventKind::Return => self.returns += 1,
-            EventKind::Reactivation => self.reactivations += 1,
-            EventKind::Stick => self.sticks += 1,
-            EventKind::Slip => self.slips += 1,
-            EventKind::Flank => self.flanks += 1,
-            EventKind::StrokeEnd => self.stroke_ends += 1,
-            EventKind::Bounce => self.bounces += 1,
+            EventKind::Activation => self.activations = self.activations.saturating_add(1),
+            EventKind::Turn => self.turns = self.turns.saturating_add(1),
+            EventKind::Return => self.returns = self.returns.saturating_add(1),
+            EventKind::Reactivation => self.reactivations = self.reactivations.saturating_add(1),
+            EventKind::Stick => self.sticks = self.sticks.saturating_add(1),
+            EventKind::Slip => self.slips = self.slips.saturating_add(1),
+            EventKind::Flank => self.flanks = self.flanks.saturating_add(1),
+            EventKind::StrokeEnd => self.stroke_ends = self.stroke_ends.saturating_add(1),
+            EventKind::Bounce => self.bounces = self.bounces.saturating_add(1),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A restored FMU state may carry any count (fuzz finding of issue 12, deserialize_state):
+    /// counting on saturates instead of overflowing.
+    #[test]
+    fn counts_saturate() {
+        let mut c = EventCounts {
+            activations: u64::MAX,
+            bounces: u64::MAX,
+            ..EventCounts::default()
+        };
+        c.record(EventKind::Activation);
+        c.record(EventKind::Bounce);
+        c.record(EventKind::Turn);
+        assert_eq!((c.activations, c.bounces, c.turns), (u64::MAX, u64::MAX, 1));
     }
 }
