@@ -29,57 +29,55 @@ impl Tool {
     /// dPhi reached 0 while expanding at speed `v` < 0, at tau.
     /// Returns the time after it (later than tau at the end of a bounce sequence).
     pub(crate) fn return_stop(&mut self, tau: f64, tau_end: f64, v: f64) -> f64 {
-        let e = self.p.e_return;
         self.x = 0.0;
         self.gap = self.d.x_max;
-        if e == 0.0 || v >= 0.0 {
+        if self.p.e_return == 0.0 || v >= 0.0 {
             self.tally_impact(tau, v, 0.0);
             self.return_to_rest(self.t, v);
             return tau;
         }
-        let v_after = -e * v;
-        self.tally_impact(tau, v, v_after);
-        self.v = v_after;
-        self.push(
-            self.t,
-            EventKind::Bounce,
-            ToolState::Expansion,
-            ToolState::Compression,
-            v,
-        );
-        self.after_bounce(tau, tau_end, 1.0)
+        self.bounce(tau, tau_end, v, 1.0)
     }
 
     /// dPhi reached the end stop x_max while compressing at speed `v` > 0, at tau.
     /// Returns the time after it (later than tau at the end of a bounce sequence).
     pub(crate) fn stroke_stop(&mut self, tau: f64, tau_end: f64, v: f64) -> f64 {
-        let e = self.p.e_stroke;
         self.x = self.d.x_max;
         self.gap = 0.0;
-        if e == 0.0 || v <= 0.0 {
+        if self.p.e_stroke == 0.0 || v <= 0.0 {
             self.tally_impact(tau, v, 0.0);
             self.v = 0.0;
             self.held = true;
-            self.push(
-                self.t,
-                EventKind::StrokeEnd,
-                ToolState::Compression,
-                ToolState::TransientEquilibrium,
-                v,
-            );
+            let (from, to) = (ToolState::Compression, ToolState::TransientEquilibrium);
+            self.push(self.t, EventKind::StrokeEnd, from, to, v);
             return tau;
         }
+        self.bounce(tau, tau_end, v, -1.0)
+    }
+
+    /// The elastic part of an impact at speed `v`: dPhi' becomes -e v, away from the stop in
+    /// direction `away` (+1 off the return stop, -1 off the end stop).
+    fn bounce(&mut self, tau: f64, tau_end: f64, v: f64, away: f64) -> f64 {
+        let (e, kind, from, to) = if away > 0.0 {
+            (
+                self.p.e_return,
+                EventKind::Bounce,
+                ToolState::Expansion,
+                ToolState::Compression,
+            )
+        } else {
+            (
+                self.p.e_stroke,
+                EventKind::StrokeEnd,
+                ToolState::Compression,
+                ToolState::Expansion,
+            )
+        };
         let v_after = -e * v;
         self.tally_impact(tau, v, v_after);
         self.v = v_after;
-        self.push(
-            self.t,
-            EventKind::StrokeEnd,
-            ToolState::Compression,
-            ToolState::Expansion,
-            v,
-        );
-        self.after_bounce(tau, tau_end, -1.0)
+        self.push(self.t, kind, from, to, v);
+        self.after_bounce(tau, tau_end, away)
     }
 
     /// After a bounce away from a stop in direction `away` (+1 from the return stop, -1 from the
