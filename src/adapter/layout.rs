@@ -139,6 +139,20 @@ fn read_tool(r: &mut StateReader<'_>, p: Params) -> Result<Option<Box<Tool>>, St
         return Ok(None);
     }
     let m = read_memory(r)?;
+    // The deflection within the stops, and the gap to the end stop carried with it: x_max - dPhi
+    // to the rounding of dPhi (infinite for an unlimited stroke).
+    let x_max = checked_derived(&p)?.x_max;
+    let gap_ok = if x_max.is_finite() {
+        m.gap.is_finite() && (0.0..=x_max).contains(&m.gap) && (m.gap - (x_max - m.x)).abs() <= 1e-9 * x_max
+    } else {
+        m.gap == f64::INFINITY
+    };
+    if !(m.x >= 0.0 && m.x <= x_max * (1.0 + 1e-12) && gap_ok) {
+        return Err(format!(
+            "FMU state: dPhi = {} and the gap to the end stop {} do not fit the stroke (dPhi in [0, {x_max}], gap = {x_max} - dPhi)",
+            m.x, m.gap
+        ));
+    }
     Tool::restore(p, &m).map(|t| Some(Box::new(t))).map_err(param_error)
 }
 
