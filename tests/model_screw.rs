@@ -432,3 +432,25 @@ fn a_negative_load_on_the_spline_moves_it_to_the_other_flank() {
     let n = p.I_b * l0 + p.M_b * alpha * t_b;
     assert!(n.abs() <= 1e-9 * p.M_b * alpha * t_b, "N = {n} at the flank");
 }
+
+/// An end stop exactly at the equilibrium of constant loads (x_max = G / k): the tool arrives,
+/// and the drive at the stop is zero to rounding. It rides the stop for good instead of
+/// chattering between leaving and coming back without time passing (the solver's event bound
+/// would refuse the step).
+#[test]
+fn an_end_stop_at_the_equilibrium_is_ridden_without_chatter() {
+    let mut p = table2_by_hand();
+    let h = hand(&p);
+    let w_b = 8e4;
+    let g = 4000.0;
+    p.stroke = g / h.k * h.alpha;
+    let mut tool = Tool::new(p, 0.0, constant_inputs(0.0, 3.0, w_b, h.T_a - h.r_i * w_b + g)).unwrap();
+    for i in 1..=2000 {
+        tool.advance_to(i as f64 * 1e-3).unwrap();
+    }
+    let kinds: Vec<EventKind> = tool.events().iter().map(|e| e.kind).collect();
+    assert_eq!(kinds[..2], [EventKind::Activation, EventKind::StrokeEnd]);
+    // Nothing but rounding-level slips and returns to the stop, if any, and the tool on the stop.
+    assert!(kinds.len() <= 4, "{:?}", tool.events());
+    assert_eq!(tool.state(), ToolState::TransientEquilibrium);
+}

@@ -121,18 +121,24 @@ impl Tool {
             self.tally(tau, tau_end, Piece::Held(x));
             return None;
         };
-        // The law of the slide: the one whose drive crossed zero. A drive that reaches zero and
+        // The law of the slide: the one whose drive crossed zero. A drive that only touches zero
+        // and turns back holds the tool, and the search goes on past it. One that reaches zero and
         // stays there to the second order (a load balanced exactly, as at an end stop where the
-        // spring's force equals the load) holds the tool: leaving would chatter without end.
+        // spring's force equals the load) holds it to the end of the step: leaving would chatter
+        // between sliding and stopping without time passing.
         let (lo, hi, own_lower) = band(t_exit);
-        let strict = if compress {
-            sign_after(&lo[..3]) > 0.0
+        let edge = if compress {
+            sign_after(&lo[..3])
         } else {
-            sign_after(&hi[..3]) < 0.0
+            -sign_after(&hi[..3])
         };
-        if !strict {
+        if edge == 0.0 {
             self.tally(tau, tau_end, Piece::Held(x));
             return None;
+        }
+        if edge < 0.0 {
+            self.tally(tau, t_exit, Piece::Held(x));
+            return Some(t_exit);
         }
         let law_c = if compress == own_lower { self.law_c } else { !self.law_c };
         self.tally(tau, t_exit, Piece::Held(x));
