@@ -91,6 +91,11 @@ impl Forcing {
 
     /// F and its first N - 1 derivatives at tau.
     pub fn derivatives<const N: usize>(&self, tau: f64) -> [f64; N] {
+        self.derivatives_with(tau, &SinCosMemo::default())
+    }
+
+    /// As [`Forcing::derivatives`], with sines and cosines taken from (and kept in) `memo`.
+    pub fn derivatives_with<const N: usize>(&self, tau: f64, memo: &SinCosMemo) -> [f64; N] {
         let mut out = [0.0; N];
         let [f0, f1, f2] = self.poly;
         let poly = [f0 + tau * (f1 + 0.5 * tau * f2), f1 + tau * f2, f2];
@@ -98,7 +103,7 @@ impl Forcing {
             *o = p;
         }
         for h in self.harmonics() {
-            let [v, dv, ..] = h.eval(tau);
+            let [v, dv, ..] = h.eval_with(tau, memo);
             let (mut even, mut odd) = (v, dv);
             for n in (0..N).step_by(2) {
                 out[n] += even;

@@ -110,6 +110,7 @@ impl Tool {
         self.energy
     }
 
+    #[inline(always)]
     pub(crate) fn accounting(&self) -> bool {
         self.p.energy == 1.0
     }
@@ -142,11 +143,17 @@ impl Tool {
         self.energy.W_top -= (p.I_b * omega_t + p.M_b * a * v_t) * (v_after - v);
     }
 
-    /// Integrates the powers over (tau_a, tau_b) of one piece of motion.
+    /// Integrates the powers over (tau_a, tau_b) of one piece of motion (nothing without
+    /// accounting: the test is inlined into the solver, the work is not).
+    #[inline(always)]
     pub(crate) fn tally(&mut self, tau_a: f64, tau_b: f64, piece: Piece<'_>) {
-        if !self.accounting() || tau_b <= tau_a {
-            return;
+        if self.accounting() && tau_b > tau_a {
+            self.integrate(tau_a, tau_b, piece);
         }
+    }
+
+    #[inline(never)]
+    fn integrate(&mut self, tau_a: f64, tau_b: f64, piece: Piece<'_>) {
         let n = ((tau_b - tau_a) / self.cell).ceil().max(1.0);
         let h = (tau_b - tau_a) / n;
         let mut sum = [0.0; 6];

@@ -28,8 +28,10 @@ pub(crate) struct Segment {
     pub(crate) v0: f64,
     /// The size of the terms the closed form adds up: the scale of the deflection.
     pub(crate) scale: f64,
-    /// x^(n)(tau_s) / n!, computed the first time an evaluation falls within reach.
-    pub(crate) taylor: OnceCell<[f64; TAYLOR_TERMS]>,
+    /// The Taylor coefficients of x and of its first three derivatives: row k holds
+    /// x^(n)(tau_s) / n! times n (n - 1) ... (n - k + 1), the coefficient of s^(n - k) in x^(k);
+    /// computed the first time an evaluation falls within reach.
+    pub(crate) taylor: OnceCell<[[f64; TAYLOR_TERMS]; 4]>,
     pub(crate) reach: f64,
 }
 
@@ -72,15 +74,11 @@ impl Tool {
         let s = tau - seg.tau_s;
         if s < seg.reach {
             // Horner for x and its first three derivatives from the scaled Taylor coefficients.
-            let c = seg.taylor.get_or_init(|| self.taylor(seg));
+            let rows = seg.taylor.get_or_init(|| self.taylor(seg));
             let mut out = [0.0; 4];
-            for (order, o) in out.iter_mut().enumerate() {
+            for (order, (o, row)) in out.iter_mut().zip(rows).enumerate() {
                 let mut acc = 0.0;
-                for n in (order.max(skip)..TAYLOR_TERMS).rev() {
-                    let mut coef = c[n];
-                    for j in 0..order {
-                        coef *= (n - j) as f64;
-                    }
+                for &coef in row[order.max(skip)..].iter().rev() {
                     acc = acc * s + coef;
                 }
                 // Horner from the first term kept, n0 = max(order, skip): times s^(n0 - order).
@@ -117,9 +115,9 @@ impl Tool {
         }
     }
 
-    /// x^(n)(tau_s) / n! for a segment: x^(n+2) = (F^(n) - c x^(n+1) - k x^(n)) / M_eq.
-    fn taylor(&self, seg: &Segment) -> [f64; TAYLOR_TERMS] {
-        let f = self.forcing.derivatives::<TAYLOR_TERMS>(seg.tau_s);
+    /// The rows of [`Segment::taylor`] from x^(n)(tau_s) / n!, x^(n+2) = (F^(n) - c x^(n+1) - k x^(n)) / M_eq.
+    fn taylor(&self, seg: &Segment) -> [[f64; TAYLOR_TERMS]; 4] {
+        let f = self.forcing.derivatives_with::<TAYLOR_TERMS>(seg.tau_s, &self.trig);
         let mut d = [0.0; TAYLOR_TERMS];
         d[0] = seg.x0;
         d[1] = seg.v0;
@@ -133,7 +131,17 @@ impl Tool {
             }
             *dn /= fact;
         }
-        d
+        let mut rows = [[0.0; TAYLOR_TERMS]; 4];
+        for (order, row) in rows.iter_mut().enumerate() {
+            for n in order..TAYLOR_TERMS {
+                let mut coef = d[n];
+                for j in 0..order {
+                    coef *= (n - j) as f64;
+                }
+                row[n] = coef;
+            }
+        }
+        rows
     }
 }
 
