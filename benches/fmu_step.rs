@@ -4,6 +4,9 @@
 //! Real and four Integer outputs read).
 //!
 //! `cargo bench --bench fmu_step` (or pass the path of another build as the first argument).
+//! With `--runs N` it only runs the full host step, N times the 5000 steps of Figure 7 with no
+//! clock read, for an instruction count: scripts/bench-step.sh takes
+//! (`--runs 3` - `--runs 1`) / 10000 under callgrind.
 
 use std::ffi::{CString, c_char, c_int, c_uint, c_void};
 use std::time::Instant;
@@ -123,6 +126,41 @@ fn main() {
             i.T_b.eval(0.0)[0],
         ]
     };
+    let runs: Option<usize> = {
+        let args: Vec<String> = std::env::args().collect();
+        args.iter()
+            .position(|a| a == "--runs")
+            .and_then(|i| args.get(i + 1))
+            .and_then(|r| r.parse().ok())
+    };
+    if let Some(runs) = runs {
+        let samples: Vec<[f64; 4]> = (0..n).map(|i| sample(i as f64 * dt)).collect();
+        for _ in 0..runs {
+            // SAFETY: FMI 2.0 calling sequence on our own instance.
+            unsafe {
+                let c = instantiate(c"bench".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
+                assert!(!c.is_null());
+                setup(c, 0, 0.0, 0.0, 1, sc.t_end);
+                enter(c);
+                let omega = [vr("omega_t_start")];
+                set_real(c, omega.as_ptr(), 1, &std::f64::consts::PI);
+                exit(c);
+                let (mut out, mut iout) = ([0.0; 10], [0; 4]);
+                for (i, s) in samples.iter().enumerate() {
+                    for k in 0..4 {
+                        set_real(c, &inputs[k], 1, &s[k]);
+                    }
+                    assert_eq!(do_step(c, i as f64 * dt, dt, 1), 0);
+                    get_real(c, reals.as_ptr(), 10, out.as_mut_ptr());
+                    get_int(c, ints.as_ptr(), 4, iout.as_mut_ptr());
+                }
+                std::hint::black_box((&out, &iout));
+                free(c);
+            }
+        }
+        println!("{runs} runs of {n} host steps");
+        return;
+    }
     let mut step_only = Vec::new();
     let mut full = Vec::new();
     for rep in 0..5 {
