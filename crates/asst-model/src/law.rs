@@ -60,11 +60,14 @@ impl Tool {
         if self.law_c == compression {
             return;
         }
-        std::mem::swap(&mut self.d, &mut self.alt.d);
-        std::mem::swap(&mut self.free, &mut self.alt.free);
-        std::mem::swap(&mut self.forcing, &mut self.alt.forcing);
-        std::mem::swap(&mut self.part, &mut self.alt.part);
-        std::mem::swap(&mut self.trig_free, &mut self.alt.trig_free);
+        // The paper's model holds no second law: its two are one.
+        if let Some(alt) = self.alt.as_deref_mut() {
+            std::mem::swap(&mut self.d, &mut alt.d);
+            std::mem::swap(&mut self.free, &mut alt.free);
+            std::mem::swap(&mut self.forcing, &mut alt.forcing);
+            std::mem::swap(&mut self.part, &mut alt.part);
+            std::mem::swap(&mut self.trig_free, &mut alt.trig_free);
+        }
         self.law_c = compression;
     }
 
@@ -80,10 +83,10 @@ impl Tool {
     pub(crate) fn drives_held(&self, tau: f64, x: f64) -> ([f64; 3], [f64; 3]) {
         let held = |f: [f64; 3], k: f64| [f[0] - k * x, f[1], f[2]];
         let own = held(self.forcing.eval_with(tau, &self.trig), self.d.k);
-        if !self.d.screw {
-            return (own, own);
+        match self.alt.as_deref() {
+            Some(alt) => (own, held(alt.forcing.eval_with(tau, &self.trig), alt.d.k)),
+            None => (own, own),
         }
-        (own, held(self.alt.forcing.eval_with(tau, &self.trig), self.alt.d.k))
     }
 
     /// N = I_b L0 + M_b alpha T0 (the sign of the load on the spline) and its first two rates at

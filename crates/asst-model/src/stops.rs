@@ -94,7 +94,7 @@ impl Tool {
             let (g, m) = if c == self.law_c {
                 (own[0], self.d.M_eq)
             } else {
-                (alt[0], self.alt.d.M_eq)
+                (alt[0], self.alt.as_ref().map_or(self.d.M_eq, |a| a.d.M_eq))
             };
             g / m
         };

@@ -140,8 +140,9 @@ pub struct Tool {
     pub(crate) gap: f64,
     /// The law in force is the compression law r_c (the screw model; see [`crate::law`]).
     pub(crate) law_c: bool,
-    /// The other law (the screw model's; unused with the paper's, whose two laws are one).
-    pub(crate) alt: Law,
+    /// The other law: the screw model's, boxed; none with the paper's, whose two laws are one
+    /// (so that a copy of the tool, which the FMU makes for a read, stays small).
+    pub(crate) alt: Option<Box<Law>>,
     pub(crate) counts: EventCounts,
     pub(crate) events: Vec<Event>,
     pub(crate) energy: Energy,
@@ -169,7 +170,7 @@ impl Tool {
         let paper = p.validate()?;
         // At rest and compressing the tool follows the compression law; the expansion law waits.
         let d = paper.law(&p, paper.r_c);
-        let alt = Law::new(paper.law(&p, paper.r_e));
+        let alt = paper.screw.then(|| Box::new(Law::new(paper.law(&p, paper.r_e))));
         let free = Free::new(&d);
         let mut tool = Tool {
             p,
@@ -282,18 +283,18 @@ impl Tool {
             self.omega_max = (self.free.sigma + self.free.root)
                 .max(self.d.omega_n)
                 .max(fastest_forcing);
-            if self.d.screw {
+            if let Some(alt) = self.alt.as_deref() {
                 // Cells and rates that serve both laws.
-                let other = &self.alt.free;
-                period = period.min(other.period(&self.alt.d));
-                self.omega_max = self.omega_max.max(other.sigma + other.root).max(self.alt.d.omega_n);
+                let other = &alt.free;
+                period = period.min(other.period(&alt.d));
+                self.omega_max = self.omega_max.max(other.sigma + other.root).max(alt.d.omega_n);
             }
             self.cell = period / CELLS_PER_PERIOD;
         }
         self.part.update(&self.d, &self.forcing);
-        if self.d.screw {
-            self.alt.forcing.rebuild(&self.p, &self.alt.d, &inputs);
-            self.alt.part.update(&self.alt.d, &self.alt.forcing);
+        if let Some(alt) = self.alt.as_deref_mut() {
+            alt.forcing.rebuild(&self.p, &alt.d, &inputs);
+            alt.part.update(&alt.d, &alt.forcing);
         }
     }
 
