@@ -126,6 +126,18 @@ fn main() {
             i.T_b.eval(0.0)[0],
         ]
     };
+    // An instance through initialization, the top turning at pi rad/s from the start.
+    // SAFETY: FMI 2.0 calling sequence on our own instance.
+    let open = || unsafe {
+        let c = instantiate(c"bench".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
+        assert!(!c.is_null());
+        setup(c, 0, 0.0, 0.0, 1, sc.t_end);
+        enter(c);
+        let omega = [vr("omega_t_start")];
+        set_real(c, omega.as_ptr(), 1, &std::f64::consts::PI);
+        exit(c);
+        c
+    };
     let runs: Option<usize> = {
         let args: Vec<String> = std::env::args().collect();
         args.iter()
@@ -138,13 +150,7 @@ fn main() {
         for _ in 0..runs {
             // SAFETY: FMI 2.0 calling sequence on our own instance.
             unsafe {
-                let c = instantiate(c"bench".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
-                assert!(!c.is_null());
-                setup(c, 0, 0.0, 0.0, 1, sc.t_end);
-                enter(c);
-                let omega = [vr("omega_t_start")];
-                set_real(c, omega.as_ptr(), 1, &std::f64::consts::PI);
-                exit(c);
+                let c = open();
                 let (mut out, mut iout) = ([0.0; 10], [0; 4]);
                 for (i, s) in samples.iter().enumerate() {
                     for k in 0..4 {
@@ -167,13 +173,7 @@ fn main() {
         for with_io in [false, true] {
             // SAFETY: FMI 2.0 calling sequence on our own instance.
             unsafe {
-                let c = instantiate(c"bench".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
-                assert!(!c.is_null());
-                setup(c, 0, 0.0, 0.0, 1, sc.t_end);
-                enter(c);
-                let omega = [vr("omega_t_start")];
-                set_real(c, omega.as_ptr(), 1, &std::f64::consts::PI);
-                exit(c);
+                let c = open();
                 let mut out = [0.0; 10];
                 let mut iout = [0; 4];
                 let samples: Vec<[f64; 4]> = (0..n).map(|i| sample(i as f64 * dt)).collect();

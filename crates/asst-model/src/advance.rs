@@ -5,6 +5,7 @@
 
 use crate::dynamics;
 use crate::energy::Piece;
+use crate::law::own_is_lower;
 use crate::roots::{Search, first_root, refine, sign_after};
 use crate::state::{EventKind, ToolState};
 use crate::tool::{MAX_CELLS_PER_ADVANCE, MAX_EVALUATIONS_PER_ADVANCE, MAX_EVENTS_PER_ADVANCE, SolveError, Tool};
@@ -84,7 +85,7 @@ impl Tool {
         let band = |s: f64| {
             work.set(work.get() + 1);
             let (own, alt) = self.drives_held(s, x);
-            let own_lower = sign_after(&[own[0] - alt[0], own[1] - alt[1], own[2] - alt[2]]) <= 0.0;
+            let own_lower = own_is_lower(&own, &alt);
             let q = |g: [f64; 3]| [g[0], g[1], g[2], 0.0];
             if own_lower {
                 (q(own), q(alt), true)
@@ -140,12 +141,9 @@ impl Tool {
             self.tally(tau, t_exit, Piece::Held(x));
             return Some(t_exit);
         }
-        let law_c = if compress == own_lower { self.law_c } else { !self.law_c };
         self.tally(tau, t_exit, Piece::Held(x));
         self.t = self.t_in + t_exit;
-        if self.d.screw {
-            self.use_law(law_c);
-        }
+        self.use_law_of_drive(compress, own_lower);
         let (kind, from) = if self.active {
             (EventKind::Slip, ToolState::TransientEquilibrium)
         } else {
@@ -340,8 +338,7 @@ impl Tool {
             // Out of the band: the slide reverses, into compression under the law of the lower
             // drive, into expansion under that of the higher (as from a stick).
             let compress = s_own > 0.0;
-            let own_lower = own[0] <= alt[0];
-            self.use_law(if compress == own_lower { self.law_c } else { !self.law_c });
+            self.use_law_of_drive(compress, own_is_lower(&own, &alt));
             let to = if compress {
                 ToolState::Compression
             } else {

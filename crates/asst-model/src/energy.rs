@@ -48,18 +48,6 @@ pub struct Energy {
     pub E_start: f64,
 }
 
-impl Energy {
-    /// The balance W_top + W_bit + W_g - (E_kin + E_spring - E_start) - dissipated, given the
-    /// stored energy now: zero to rounding.
-    pub fn residual(&self, stored_now: f64) -> f64 {
-        self.W_top + self.W_bit + self.W_g
-            - (stored_now - self.E_start)
-            - self.D_friction
-            - self.D_damper
-            - self.D_impact
-    }
-}
-
 /// Nodes and weights of 8-point Gauss-Legendre quadrature on [0, 1].
 const GL8: [(f64, f64); 8] = {
     const X: [f64; 4] = [
@@ -98,7 +86,7 @@ impl Tool {
         self.stored_energy_with(omega_t, v_t, self.x, self.v)
     }
 
-    fn stored_energy_with(&self, omega_t: f64, v_t: f64, x: f64, v: f64) -> f64 {
+    pub(crate) fn stored_energy_with(&self, omega_t: f64, v_t: f64, x: f64, v: f64) -> f64 {
         let (p, a) = (&self.p, self.d.alpha);
         let (omega_b, v_b) = (omega_t - v, v_t - a * v);
         let du = a * x;

@@ -46,12 +46,19 @@ impl Law {
     }
 }
 
-/// A signal's value and its first four derivatives at tau (the polynomial part is quadratic).
-fn derivatives(s: &Signal, tau: f64) -> [f64; 5] {
-    let [v, d1, d2] = s.eval(tau);
-    let h = s.harmonic.eval(tau);
+/// A signal's value and its first four derivatives at tau (the polynomial part is quadratic),
+/// sines and cosines from `memo` (the harmonic's second evaluation is a hit).
+fn derivatives(s: &Signal, tau: f64, memo: &SinCosMemo) -> [f64; 5] {
+    let [v, d1, d2] = s.eval_with(tau, memo);
+    let h = s.harmonic.eval_with(tau, memo);
     let w2 = s.harmonic.omega * s.harmonic.omega;
     [v, d1, d2, h[3], -w2 * h[2]]
+}
+
+/// Whether the first of two drives [G, G', G''] is the lower just after the instant: by value,
+/// then by rate (the laws' drives are equal where the load on the spline is zero).
+pub(crate) fn own_is_lower(own: &[f64; 3], alt: &[f64; 3]) -> bool {
+    sign_after(&[own[0] - alt[0], own[1] - alt[1], own[2] - alt[2]]) <= 0.0
 }
 
 impl Tool {
@@ -69,6 +76,16 @@ impl Tool {
             std::mem::swap(&mut self.trig_free, &mut alt.trig_free);
         }
         self.law_c = compression;
+    }
+
+    /// With the screw model, puts in force the law of the lower drive (`lower`) or of the higher
+    /// one, `own_lower` saying whether the law in force has the lower: a slide out of a held
+    /// state compresses under the law whose drive crossed zero upwards (the lower) and expands
+    /// under the one that crossed it downwards (the higher).
+    pub(crate) fn use_law_of_drive(&mut self, lower: bool, own_lower: bool) {
+        if self.d.screw {
+            self.use_law(if lower == own_lower { self.law_c } else { !self.law_c });
+        }
     }
 
     /// The law of a slide in direction `sgn` (+1 compression, -1 expansion) under a load of sign
@@ -95,8 +112,9 @@ impl Tool {
         let p = &self.p;
         let a = self.d.alpha;
         let u = &self.inputs;
-        let (phi_t, u_t) = (derivatives(&u.Phi_t, tau), derivatives(&u.U_t, tau));
-        let (w_b, t_b) = (u.W_b.eval(tau), u.T_b.eval(tau));
+        let m = &self.trig;
+        let (phi_t, u_t) = (derivatives(&u.Phi_t, tau, m), derivatives(&u.U_t, tau, m));
+        let (w_b, t_b) = (u.W_b.eval_with(tau, m), u.T_b.eval_with(tau, m));
         let l0 = [
             p.P + p.K_b * a * x[0] + p.D_b * a * x[1] + p.M_b * p.g - w_b[0] - p.M_b * u_t[2],
             p.K_b * a * x[1] + p.D_b * a * x[2] - w_b[1] - p.M_b * u_t[3],

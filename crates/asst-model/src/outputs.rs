@@ -208,7 +208,7 @@ impl Tool {
             state: self.state_with(acc),
             energy: self.energy,
             dE_stored: if self.accounting() {
-                self.stored_energy() - self.energy.E_start
+                self.stored_energy_with(omega_t, v_t, x, v) - self.energy.E_start
             } else {
                 0.0
             },

@@ -16,6 +16,7 @@
 //! tool is put at rest on the stop at t + T: the accumulation point, computed, whatever the step.
 
 use crate::energy::Piece;
+use crate::law::own_is_lower;
 use crate::roots::sign_after;
 use crate::state::{EventKind, ToolState};
 use crate::tool::Tool;
@@ -77,13 +78,13 @@ impl Tool {
         self.tally_impact(tau, v, v_after);
         self.v = v_after;
         self.push(self.t, kind, from, to, v);
-        self.after_bounce(tau, tau_end, away)
+        self.after_bounce(tau, tau_end, away, e)
     }
 
     /// After a bounce away from a stop in direction `away` (+1 from the return stop, -1 from the
-    /// end stop) at speed self.v: the law of the flight, and the sequence's accumulation point when
-    /// the rest of it is short enough (module documentation).
-    fn after_bounce(&mut self, tau: f64, tau_end: f64, away: f64) -> f64 {
+    /// end stop) with restitution `e`, at speed self.v: the law of the flight, and the sequence's
+    /// accumulation point when the rest of it is short enough (module documentation).
+    fn after_bounce(&mut self, tau: f64, tau_end: f64, away: f64, e: f64) -> f64 {
         let x = self.x;
         let probe = [x, self.v, 0.0, 0.0];
         let n_sign = self.flank_sign(tau, probe);
@@ -107,7 +108,6 @@ impl Tool {
             return tau;
         }
         let (a_away, a_back) = (a_away.abs(), a_back.abs());
-        let e = if away > 0.0 { self.p.e_return } else { self.p.e_stroke };
         let q = e * (a_back / a_away).sqrt();
         let speed = self.v.abs();
         let first = speed / a_away + speed / (a_away * a_back).sqrt();
@@ -165,10 +165,7 @@ impl Tool {
         let tau = self.t - self.t_in;
         let (own, alt) = self.drives_held(tau, 0.0);
         if sign_after(&own) > 0.0 && sign_after(&alt) > 0.0 {
-            if self.d.screw {
-                let own_lower = own[0] <= alt[0];
-                self.use_law(if own_lower { self.law_c } else { !self.law_c });
-            }
+            self.use_law_of_drive(true, own_is_lower(&own, &alt));
             self.active = true;
             self.x = 0.0;
             self.gap = self.d.x_max;
