@@ -4,6 +4,9 @@
 //! asst list
 //! asst run figure7 --out out/ [--dt 0.001] [--t-end 5] [--set NAME=VALUE ...] [--no-plots]
 //! asst study --out out/
+//! asst sweep [figure7] --out DIR --grid P=2e4:1.5e5:64 --grid K_b=9.5e5:9.5e6:64:log [--map max_stroke]
+//! asst sweep [figure7] --out DIR --random mu=0.1:0.3 --samples 100000 --seed 1
+//! asst map DIR --metric max_stroke [--x P --y K_b] [--mark P=5e4,1e5]
 //! ```
 //!
 //! Every argument is checked before anything is written; a bad one gets a one-line error on
@@ -13,6 +16,7 @@
 mod plot;
 mod run;
 mod study;
+mod sweep;
 
 use std::fs;
 use std::io::BufWriter;
@@ -20,6 +24,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use crate::run::{LOADING_NAMES, RunResult, RunSpec};
+use crate::sweep::map::{MapSpec, is_log_axis, map_png};
+use crate::sweep::{Outcome, Plan, Request};
 use asst_model::{Params, SCENARIOS};
 use clap::{Parser, Subcommand};
 
@@ -70,6 +76,75 @@ enum Cmd {
         /// Output directory (created if missing).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
+    },
+    /// A parameter study: every point of a grid or random design run on all cores and measured
+    /// (events, time in each state, largest stroke, peak T_i, dissipation) into DIR/sweep.csv;
+    /// Ctrl-C keeps what finished and the same command resumes (docs/sweeps.md).
+    Sweep {
+        /// Scenario the points start from (see `asst list`).
+        #[arg(default_value = "figure7")]
+        scenario: String,
+        /// Output directory: sweep.json (the plan), sweep.csv (one row per point).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// A grid axis: N values from LO to HI, evenly or (`:log`) evenly in log. Repeatable: the
+        /// grid is their product, the first varying slowest.
+        #[arg(long = "grid", value_name = "NAME=LO:HI:N[:log]")]
+        grid: Vec<String>,
+        /// A random axis: uniform in [LO, HI) or (`:log`) in log; needs --samples. Repeatable.
+        #[arg(long = "random", value_name = "NAME=LO:HI[:log]")]
+        random: Vec<String>,
+        /// Random draws (per grid point when both are given).
+        #[arg(long)]
+        samples: Option<u64>,
+        /// Seed of the random draws.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// A fixed override for every point, as in `asst run`. Repeatable.
+        #[arg(long = "set", value_name = "NAME=VALUE", value_parser = set_arg)]
+        set: Vec<(String, f64)>,
+        /// Output step [s] of each run (the step at which peak_T_i is sampled).
+        #[arg(long, default_value_t = 1e-3, value_parser = positive, allow_hyphen_values = true)]
+        dt: f64,
+        /// End time of each run [s] (default: the scenario's, 5 s).
+        #[arg(long, value_parser = positive, allow_hyphen_values = true)]
+        t_end: Option<f64>,
+        /// Threads (default: all cores).
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+        threads: Option<u16>,
+        /// Run only the points A <= index < B (one chunk of a distributed sweep).
+        #[arg(long, value_name = "A:B")]
+        indices: Option<String>,
+        /// Check the design and print the plan (sweep.json) without running anything.
+        #[arg(long)]
+        dry_run: bool,
+        /// When done, also write DIR/map_METRIC.png over the first two swept parameters.
+        #[arg(long, value_name = "METRIC")]
+        map: Option<String>,
+        /// Values to mark on the map, NAME=V1,V2,... Repeatable.
+        #[arg(long = "mark", value_name = "NAME=V1,V2")]
+        mark: Vec<String>,
+    },
+    /// A metric of a finished sweep as a PNG: a heat map over two swept parameters, points for a
+    /// random design, a line over one (DIR/map_METRIC.png).
+    Map {
+        /// The sweep's output directory.
+        dir: PathBuf,
+        /// The column to colour by, e.g. max_stroke, t_activated, D_total.
+        #[arg(long)]
+        metric: String,
+        /// The parameter across (default: the first swept).
+        #[arg(long)]
+        x: Option<String>,
+        /// The parameter up (default: the second swept, if any).
+        #[arg(long)]
+        y: Option<String>,
+        /// Values to mark, NAME=V1,V2,... Repeatable.
+        #[arg(long = "mark", value_name = "NAME=V1,V2")]
+        mark: Vec<String>,
+        /// The PNG to write (default DIR/map_METRIC.png).
+        #[arg(long)]
+        png: Option<PathBuf>,
     },
 }
 
@@ -186,6 +261,74 @@ fn run_study(out: &Path) -> Result<(), String> {
     Ok(())
 }
 
+/// Parses the `--mark NAME=V1,V2,...` options.
+fn parse_marks(texts: &[String]) -> Result<Vec<(String, Vec<f64>)>, String> {
+    texts
+        .iter()
+        .map(|t| {
+            let (name, values) = t
+                .split_once('=')
+                .ok_or_else(|| format!("--mark '{t}' is not of the form NAME=V1,V2,..."))?;
+            let values = values
+                .split(',')
+                .map(|v| run::parse_number(name, v).map_err(|e| format!("--mark: {e}")))
+                .collect::<Result<Vec<f64>, String>>()?;
+            Ok((name.trim().to_string(), values))
+        })
+        .collect()
+}
+
+/// Writes the map of `metric` for the sweep in `dir`; x and y default to its first two swept
+/// parameters.
+fn write_map(
+    dir: &Path,
+    metric: &str,
+    x: Option<String>,
+    y: Option<String>,
+    marks: Vec<(String, Vec<f64>)>,
+    png: Option<PathBuf>,
+) -> Result<PathBuf, String> {
+    let read = |name: &str| {
+        let path = dir.join(name);
+        fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+    };
+    let (csv, manifest) = (read("sweep.csv")?, read("sweep.json")?);
+    let swept: Vec<String> = csv
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .skip(1)
+        .take_while(|c| *c != sweep::metrics::COLUMNS[0])
+        .map(str::to_string)
+        .collect();
+    let x = x
+        .or_else(|| swept.first().cloned())
+        .ok_or("the sweep has no swept parameter")?;
+    let y = y.or_else(|| swept.iter().find(|s| **s != x).cloned());
+    let scenario = manifest
+        .split("\"scenario\": \"")
+        .nth(1)
+        .and_then(|s| s.split('"').next())
+        .unwrap_or("sweep");
+    let spec = MapSpec {
+        metric: metric.to_string(),
+        log_x: is_log_axis(&manifest, &x),
+        log_y: y.as_deref().is_some_and(|y| is_log_axis(&manifest, y)),
+        title: format!(
+            "{scenario}: {metric}{}",
+            if y.is_some() { " (mean per cell)" } else { "" }
+        ),
+        x,
+        y,
+        marks,
+    };
+    let bytes = map_png(&csv, &spec).map_err(|e| e.to_string())?;
+    let path = png.unwrap_or_else(|| dir.join(format!("map_{metric}.png")));
+    sweep::write_atomically(&path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    Ok(path)
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -202,6 +345,103 @@ fn main() -> ExitCode {
         Err(e) => return fail(2, &e.to_string()),
     };
     match cli.cmd {
+        Cmd::Sweep {
+            scenario,
+            out,
+            grid,
+            random,
+            samples,
+            seed,
+            set,
+            dt,
+            t_end,
+            threads,
+            indices,
+            dry_run,
+            map,
+            mark,
+        } => {
+            let request = Request {
+                scenario,
+                dt,
+                t_end,
+                sets: set,
+                grid,
+                random,
+                samples,
+                seed,
+                indices,
+            };
+            let plan = match Plan::new(&request) {
+                Ok(plan) => plan,
+                Err(e) => return fail(2, &e),
+            };
+            let marks = match parse_marks(&mark) {
+                Ok(m) => m,
+                Err(e) => return fail(2, &e),
+            };
+            if let Some(m) = map.as_deref().filter(|m| !sweep::metrics::COLUMNS.contains(m)) {
+                let known = sweep::metrics::COLUMNS.join(", ");
+                return fail(2, &format!("--map: unknown metric '{m}' (known: {known})"));
+            }
+            if dry_run {
+                print!("{}", plan.manifest);
+                return ExitCode::SUCCESS;
+            }
+            if out.exists() && !out.is_dir() {
+                return fail(2, &format!("--out {} exists and is not a directory", out.display()));
+            }
+            let start = std::time::Instant::now();
+            let threads = threads.map(usize::from);
+            match sweep::run(&plan, &out, threads) {
+                Err(e) => fail(1, &e),
+                Ok(Outcome::Interrupted { done }) => {
+                    eprintln!(
+                        "interrupted: {done} of {} points kept in {}; the same command resumes",
+                        plan.len(),
+                        out.join(sweep::PARTIAL).display()
+                    );
+                    ExitCode::from(130)
+                }
+                Ok(Outcome::Complete { ran }) => {
+                    let s = sweep::seconds(start);
+                    let cores = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+                    println!(
+                        "sweep: {} points, {ran} run now in {s:.2} s ({:.0} runs/s on {cores} threads)",
+                        plan.len(),
+                        ran as f64 / s.max(1e-9)
+                    );
+                    println!("wrote {}", out.join("sweep.csv").display());
+                    if let Some(metric) = map {
+                        match write_map(&out, &metric, None, None, marks, None) {
+                            Ok(path) => println!("wrote {}", path.display()),
+                            Err(e) => return fail(1, &e),
+                        }
+                    }
+                    ExitCode::SUCCESS
+                }
+            }
+        }
+        Cmd::Map {
+            dir,
+            metric,
+            x,
+            y,
+            mark,
+            png,
+        } => {
+            let marks = match parse_marks(&mark) {
+                Ok(m) => m,
+                Err(e) => return fail(2, &e),
+            };
+            match write_map(&dir, &metric, x, y, marks, png) {
+                Ok(path) => {
+                    println!("wrote {}", path.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(1, &e),
+            }
+        }
         Cmd::Study { out } => match run_study(&out) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => fail(1, &e),

@@ -1,0 +1,410 @@
+//! `asst sweep`: a parameter study of any scenario over a grid or a seeded random design
+//! ([`design`]), each point run and measured ([`metrics`]) on all cores, into DIR/sweep.csv
+//! (issue 11, docs/sweeps.md).
+//!
+//! * The design and every point are checked before any run starts; a bad one is an error naming
+//!   the option, the parameter and the value.
+//! * DIR/sweep.json is the plan (scenario, overrides, axes, indices, columns). Rows are appended to
+//!   DIR/sweep.partial.csv batch by batch, so Ctrl-C keeps what finished, and a rerun with the
+//!   same plan and output resumes; a different plan in the same DIR is refused.
+//! * Row i is a function of i alone, and DIR/sweep.csv is sorted by index: the file is the same,
+//!   byte for byte, whatever the number of threads, the interruptions, or the split into chunks
+//!   (`--indices A:B`, which the Dask entry point python/asst_sweep.py uses).
+
+pub mod design;
+pub mod map;
+pub mod metrics;
+
+use std::fs::{self, File, OpenOptions};
+use std::io::{BufRead, BufReader, BufWriter, IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use crate::run::{RunError, RunSpec};
+use design::{Axis, Design, parse_axis};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+
+/// What `asst sweep` was asked, before it is checked.
+#[derive(Clone, Debug, Default)]
+pub struct Request {
+    pub scenario: String,
+    pub dt: f64,
+    pub t_end: Option<f64>,
+    pub sets: Vec<(String, f64)>,
+    pub grid: Vec<String>,
+    pub random: Vec<String>,
+    pub samples: Option<u64>,
+    pub seed: u64,
+    /// `A:B`: only the points A <= i < B.
+    pub indices: Option<String>,
+}
+
+/// A checked sweep: the design, the fixed overrides and the range of points to run.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    scenario: String,
+    dt: f64,
+    t_end: Option<f64>,
+    /// `energy = 1` (for the dissipation), then the user's `--set`s in order.
+    sets: Vec<(String, f64)>,
+    pub design: Design,
+    /// The points run: `first..end`.
+    pub first: u64,
+    pub end: u64,
+    /// The CSV header and the plan as DIR/sweep.json holds it.
+    pub header: String,
+    pub manifest: String,
+}
+
+/// Rows of a run that stopped early; the rest are in DIR/sweep.partial.csv.
+pub const PARTIAL: &str = "sweep.partial.csv";
+
+impl Plan {
+    /// Checks the request whole, including every point in its range (`Params::validate` and the
+    /// loading), so that no run starts on a design that would fail part way.
+    pub fn new(r: &Request) -> Result<Self, String> {
+        let axes = |option, texts: &[String]| -> Result<Vec<Axis>, String> {
+            texts
+                .iter()
+                .map(|t| parse_axis(option, t).map_err(|e| e.to_string()))
+                .collect()
+        };
+        let fixed: Vec<&str> = r.sets.iter().map(|(k, _)| k.as_str()).collect();
+        let design = Design::new(
+            axes("--grid", &r.grid)?,
+            axes("--random", &r.random)?,
+            r.samples,
+            r.seed,
+            &fixed,
+        )
+        .map_err(|e| e.to_string())?;
+        let (first, end) = match &r.indices {
+            None => (0, design.len()),
+            Some(text) => parse_indices(text, design.len())?,
+        };
+        let mut sets = vec![("energy".to_string(), 1.0)];
+        sets.extend(r.sets.iter().cloned());
+        let mut plan = Self {
+            scenario: r.scenario.clone(),
+            dt: r.dt,
+            t_end: r.t_end,
+            sets,
+            design,
+            first,
+            end,
+            header: String::new(),
+            manifest: String::new(),
+        };
+        // The first bad point, in index order whatever the threads.
+        let bad = (first..end)
+            .into_par_iter()
+            .map(|i| plan.spec(i).err().map(|e| (i, e)))
+            .find_first(Option::is_some)
+            .flatten();
+        if let Some((i, e)) = bad {
+            return Err(format!("point {i} ({}): {e}", plan.describe(i)));
+        }
+        let base = plan.spec(first).map_err(|e| e.to_string())?;
+        let names: Vec<&str> = plan.design.names().collect();
+        plan.header = format!("index,{},{},status", names.join(","), metrics::COLUMNS.join(","));
+        let sets: Vec<String> = r.sets.iter().map(|(k, v)| format!("[\"{k}\", {v:e}]")).collect();
+        plan.manifest = format!(
+            "{{\n  \"asst_sweep\": 1,\n  \"scenario\": \"{}\",\n  \"t_end\": {:e},\n  \"dt\": {:e},\n  \"set\": [{}],\n  {},\n  \"points\": {},\n  \"indices\": [{first}, {end}],\n  \"columns\": \"{}\"\n}}\n",
+            plan.scenario,
+            base.time(base.n),
+            plan.dt,
+            sets.join(", "),
+            plan.design.json(),
+            plan.design.len(),
+            plan.header
+        );
+        Ok(plan)
+    }
+
+    /// The run of point i: the scenario with the fixed overrides, then the point's values.
+    fn spec(&self, i: u64) -> Result<RunSpec, RunError> {
+        let mut sets = self.sets.clone();
+        sets.extend(self.design.names().map(str::to_string).zip(self.design.point(i)));
+        RunSpec::new(&self.scenario, self.dt, self.t_end, &sets)
+    }
+
+    fn describe(&self, i: u64) -> String {
+        let values = self.design.point(i);
+        let pairs: Vec<String> = self
+            .design
+            .names()
+            .zip(values)
+            .map(|(k, v)| format!("{k} = {v:e}"))
+            .collect();
+        pairs.join(", ")
+    }
+
+    /// Number of points in the range.
+    pub fn len(&self) -> u64 {
+        self.end - self.first
+    }
+
+    /// Runs point i and formats its CSV row (with the newline). A run the solver stops is a row
+    /// with empty metrics and the reason as its status.
+    pub fn row(&self, i: u64) -> String {
+        let mut line = format!("{i}");
+        for v in self.design.point(i) {
+            line.push_str(&format!(",{v:e}"));
+        }
+        match self.spec(i).and_then(|s| metrics::measure(&s)) {
+            Ok(m) => {
+                m.write(&mut line);
+                line.push_str(",ok\n");
+            }
+            Err(e) => {
+                line.push_str(&",".repeat(metrics::COLUMNS.len()));
+                line.push_str(&format!(",\"error: {}\"\n", e.to_string().replace('"', "\"\"")));
+            }
+        }
+        line
+    }
+}
+
+/// Parses `A:B` with A < B <= len.
+fn parse_indices(text: &str, len: u64) -> Result<(u64, u64), String> {
+    let bad = || format!("--indices '{text}' is invalid: allowed A:B with 0 <= A < B <= {len} (the design's points)");
+    let (a, b) = text.split_once(':').ok_or_else(bad)?;
+    let (a, b): (u64, u64) = (
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    );
+    if a < b && b <= len { Ok((a, b)) } else { Err(bad()) }
+}
+
+/// Set by Ctrl-C: no new run starts, the finished ones are kept.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Installs the Ctrl-C handler once per process; a second Ctrl-C exits at once (the rows of
+/// finished batches are on disk already).
+fn catch_interrupt() {
+    static ONCE: OnceLock<()> = OnceLock::new();
+    ONCE.get_or_init(|| {
+        let _ = ctrlc::set_handler(|| {
+            if INTERRUPTED.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+        });
+    });
+}
+
+/// How a sweep ended.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// All points are in DIR/sweep.csv; `ran` of them in this call.
+    Complete { ran: u64 },
+    /// Stopped by Ctrl-C with `done` of the points on disk.
+    Interrupted { done: u64 },
+}
+
+/// Runs the plan into `dir` on `threads` threads (all cores for `None`), resuming what a
+/// previous call with the same plan left.
+pub fn run(plan: &Plan, dir: &Path, threads: Option<usize>) -> Result<Outcome, String> {
+    let final_csv = dir.join("sweep.csv");
+    let manifest = dir.join("sweep.json");
+    let partial = dir.join(PARTIAL);
+    let io = |p: &Path| {
+        let p = p.to_path_buf();
+        move |e: std::io::Error| format!("cannot write {}: {e}", p.display())
+    };
+    fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    match fs::read_to_string(&manifest) {
+        Ok(old) if old != plan.manifest => {
+            return Err(format!(
+                "{} holds another sweep (its sweep.json differs): choose another --out or remove it",
+                dir.display()
+            ));
+        }
+        Ok(_) if final_csv.exists() => return Ok(Outcome::Complete { ran: 0 }),
+        Ok(_) => {}
+        Err(_) => {
+            // A new sweep: no rows of another plan may be resumed.
+            if partial.exists() || final_csv.exists() {
+                return Err(format!(
+                    "{} holds sweep results without their sweep.json: choose another --out or remove them",
+                    dir.display()
+                ));
+            }
+            write_atomically(&manifest, plan.manifest.as_bytes()).map_err(io(&manifest))?;
+        }
+    }
+    let (mut done, mut sorted) = resume(plan, &partial)?;
+    let mut out = BufWriter::new(
+        OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&partial)
+            .map_err(io(&partial))?,
+    );
+    if done.count == 0 && fs::metadata(&partial).map(|m| m.len() == 0).unwrap_or(true) {
+        writeln!(out, "{}", plan.header).map_err(io(&partial))?;
+    }
+    let todo: Vec<u64> = (plan.first..plan.end).filter(|&i| !done.has(i - plan.first)).collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| format!("cannot start the threads: {e}"))?;
+    let progress = progress_bar(todo.len() as u64);
+    catch_interrupt();
+    let batch = 64 * pool.current_num_threads();
+    let mut ran = 0;
+    for chunk in todo.chunks(batch) {
+        let rows: Vec<Option<String>> = pool.install(|| {
+            chunk
+                .par_iter()
+                .map(|&i| {
+                    if INTERRUPTED.load(Ordering::SeqCst) {
+                        return None;
+                    }
+                    let row = plan.row(i);
+                    progress.inc(1);
+                    Some(row)
+                })
+                .collect()
+        });
+        for (&i, row) in chunk.iter().zip(&rows) {
+            if let Some(row) = row {
+                out.write_all(row.as_bytes()).map_err(io(&partial))?;
+                sorted &= done.last.is_none_or(|l| i > l);
+                done.add(i - plan.first, i);
+                ran += 1;
+            } else {
+                sorted = false;
+            }
+        }
+        out.flush().map_err(io(&partial))?;
+        if INTERRUPTED.load(Ordering::SeqCst) {
+            progress.abandon();
+            return Ok(Outcome::Interrupted { done: done.count });
+        }
+    }
+    progress.finish_and_clear();
+    drop(out);
+    if sorted {
+        fs::rename(&partial, &final_csv).map_err(io(&final_csv))?;
+    } else {
+        sort_into(&partial, &final_csv)?;
+    }
+    Ok(Outcome::Complete { ran })
+}
+
+/// The points already on disk, by offset from the first.
+struct Done {
+    bits: Vec<u64>,
+    count: u64,
+    last: Option<u64>,
+}
+
+impl Done {
+    fn has(&self, k: u64) -> bool {
+        self.bits[(k / 64) as usize] >> (k % 64) & 1 == 1
+    }
+    fn add(&mut self, k: u64, i: u64) {
+        self.bits[(k / 64) as usize] |= 1 << (k % 64);
+        self.count += 1;
+        self.last = Some(i);
+    }
+}
+
+/// Reads DIR/sweep.partial.csv: the indices of its complete rows, and whether they are in order.
+/// A row cut short by a second Ctrl-C or a crash is cut off the file.
+fn resume(plan: &Plan, partial: &Path) -> Result<(Done, bool), String> {
+    let mut done = Done {
+        bits: vec![0; plan.len().div_ceil(64) as usize],
+        count: 0,
+        last: None,
+    };
+    let Ok(file) = File::open(partial) else {
+        return Ok((done, true));
+    };
+    let bad = |what: &str| format!("{}: {what}; remove it to start the sweep again", partial.display());
+    let mut reader = BufReader::new(file);
+    let (mut line, mut complete, mut sorted) = (String::new(), 0u64, true);
+    while reader.read_line(&mut line).map_err(|e| bad(&e.to_string()))? > 0 {
+        if !line.ends_with('\n') {
+            break;
+        }
+        if complete == 0 {
+            if line.trim_end() != plan.header {
+                return Err(bad("its header is not this sweep's"));
+            }
+        } else {
+            let i: u64 = line
+                .split(',')
+                .next()
+                .and_then(|s| s.parse().ok())
+                .filter(|i| (plan.first..plan.end).contains(i))
+                .ok_or_else(|| bad(&format!("line {} has no index of this sweep", complete + 1)))?;
+            if done.has(i - plan.first) {
+                return Err(bad(&format!("point {i} is in it twice")));
+            }
+            sorted &= done.last.is_none_or(|l| i > l);
+            done.add(i - plan.first, i);
+        }
+        complete += line.len() as u64;
+        line.clear();
+    }
+    let file = OpenOptions::new()
+        .write(true)
+        .open(partial)
+        .map_err(|e| bad(&e.to_string()))?;
+    file.set_len(complete).map_err(|e| bad(&e.to_string()))?;
+    Ok((done, sorted))
+}
+
+/// Writes the rows of `partial` sorted by index into `dest`, then removes `partial`.
+fn sort_into(partial: &Path, dest: &Path) -> Result<(), String> {
+    let text = fs::read_to_string(partial).map_err(|e| format!("cannot read {}: {e}", partial.display()))?;
+    let mut lines = text.lines();
+    let header = lines.next().unwrap_or_default();
+    let mut rows: Vec<(u64, &str)> = lines
+        .map(|l| (l.split(',').next().and_then(|s| s.parse().ok()).unwrap_or(u64::MAX), l))
+        .collect();
+    rows.sort_unstable_by_key(|r| r.0);
+    let mut out = String::with_capacity(text.len());
+    out.push_str(header);
+    out.push('\n');
+    for (_, l) in rows {
+        out.push_str(l);
+        out.push('\n');
+    }
+    write_atomically(dest, out.as_bytes()).map_err(|e| format!("cannot write {}: {e}", dest.display()))?;
+    fs::remove_file(partial).map_err(|e| format!("cannot remove {}: {e}", partial.display()))
+}
+
+/// Writes under a temporary name in the same directory, then renames into place.
+pub fn write_atomically(dest: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let name = dest
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp: PathBuf = dest.with_file_name(format!(".asst-tmp-{}-{name}", std::process::id()));
+    fs::write(&tmp, bytes)?;
+    fs::rename(&tmp, dest)
+}
+
+/// A bar with the rate and the time left on a terminal; nothing when stderr is not one.
+fn progress_bar(len: u64) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {per_sec}, {elapsed} elapsed, ETA {eta}")
+    {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// Seconds since `start`, for the summary line.
+pub fn seconds(start: Instant) -> f64 {
+    start.elapsed().as_secs_f64()
+}
