@@ -1,0 +1,199 @@
+"""Sweeps beyond one machine (issue 11): the design of `asst sweep`, split into chunks of point
+indices, each chunk run on a Dask distributed worker by the same `asst sweep` code
+(`asst sweep ... --indices A:B --threads 1`), and merged into DIR/sweep.csv and DIR/sweep.json,
+byte for byte the files a local `asst sweep` writes.
+
+    PYTHONPATH=python python -m asst_sweep [figure7] --out DIR --scheduler tcp://HOST:8786 \\
+        --grid P=2e4:1.5e5:64 --grid K_b=9.5e5:9.5e6:64:log [--chunk 512] [--asst PATH]
+
+and the same as a function: `sweep(["--grid", "P=2e4:1.5e5:64", ...], out, client)`.
+
+* The plan is checked first, locally (`asst sweep --dry-run`): a bad design is refused by name
+  before any chunk is sent.
+* Each finished chunk is kept in DIR/chunks/ at once, so a rerun with the same arguments and
+  output sends only the chunks still missing.
+* A worker lost mid-run: the scheduler reruns its chunks elsewhere. A chunk is a pure function
+  of its range, keyed by it, and kept once, so nothing is counted twice; the merge checks that
+  every index is present exactly once.
+* The workers need Python with `distributed` and the `asst` binary at the path `--asst` gives
+  (a shared file system, or the same install on every node); this module is shipped to them by
+  value, so they need no copy of it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import pathlib
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+class SweepError(RuntimeError):
+    """`asst sweep` refused the design, or a chunk failed; the message is asst's own."""
+
+
+def default_asst() -> str:
+    """$ASST_BIN, else the release build of this tree, else the debug one."""
+    if os.environ.get("ASST_BIN"):
+        return os.environ["ASST_BIN"]
+    for profile in ("release", "debug"):
+        path = ROOT / "target" / profile / "asst"
+        if path.is_file():
+            return str(path)
+    raise SweepError("no asst binary: build it (cargo build --release -p asst-cli) or set ASST_BIN")
+
+
+def plan(asst: str, args: list[str]) -> str:
+    """The plan (sweep.json) of the design, checked whole by `asst sweep --dry-run`."""
+    if any(a == "--indices" or a.startswith("--indices=") for a in args):
+        raise SweepError("--indices is the entry point's own: it splits the whole design into chunks")
+    if any(a in ("--out", "--threads", "--map") or a.startswith(("--out=", "--threads=", "--map=")) for a in args):
+        raise SweepError("pass --out as `out`; --threads and --map do not apply to a distributed sweep")
+    with tempfile.TemporaryDirectory() as tmp:
+        done = subprocess.run(
+            [asst, "sweep", *args, "--out", str(pathlib.Path(tmp) / "plan"), "--dry-run"],
+            capture_output=True,
+            text=True,
+        )
+    if done.returncode != 0:
+        raise SweepError(done.stderr.strip())
+    return done.stdout
+
+
+def run_chunk(asst: str, args: list[str], first: int, end: int) -> str:
+    """Runs points first <= i < end with `asst sweep` on one thread; the text of their sweep.csv."""
+    with tempfile.TemporaryDirectory(prefix="asst-sweep-") as tmp:
+        out = pathlib.Path(tmp) / "chunk"
+        done = subprocess.run(
+            [asst, "sweep", *args, "--out", str(out), "--indices", f"{first}:{end}", "--threads", "1"],
+            capture_output=True,
+            text=True,
+        )
+        if done.returncode != 0:
+            raise SweepError(f"chunk {first}:{end}: {done.stderr.strip()}")
+        return (out / "sweep.csv").read_text()
+
+
+def _write(path: pathlib.Path, text: str):
+    tmp = path.with_name(f".tmp-{os.getpid()}-{path.name}")
+    tmp.write_text(text)
+    tmp.replace(path)
+
+
+def sweep(args: list[str], out, client, chunk: int = 512, asst: str | None = None, on_chunk=None) -> pathlib.Path:
+    """Runs the design of `asst sweep ARGS` on the Dask `client` (a `distributed.Client`, or a
+    scheduler address) in chunks of `chunk` points; writes OUT/sweep.csv and OUT/sweep.json.
+    `on_chunk(done, total)` is called after each chunk is kept. Returns OUT/sweep.csv."""
+    import cloudpickle
+    from distributed import Client, as_completed
+
+    if chunk < 1:
+        raise SweepError(f"chunk = {chunk} is invalid: allowed an integer >= 1")
+    asst = asst or default_asst()
+    out = pathlib.Path(out)
+    manifest = plan(asst, args)
+    points = json.loads(manifest)["points"]
+    final, kept = out / "sweep.csv", out / "chunks"
+    out.mkdir(parents=True, exist_ok=True)
+    if (out / "sweep.json").exists():
+        if (out / "sweep.json").read_text() != manifest:
+            raise SweepError(f"{out} holds another sweep (its sweep.json differs): choose another out or remove it")
+        if final.exists():
+            return final
+    elif final.exists() or kept.exists():
+        raise SweepError(f"{out} holds sweep results without their sweep.json: choose another out or remove them")
+    _write(out / "sweep.json", manifest)
+    kept.mkdir(exist_ok=True)
+    ranges = [(a, min(a + chunk, points)) for a in range(0, points, chunk)]
+    name = lambda r: kept / f"{r[0]}-{r[1]}.csv"  # noqa: E731
+    missing = [r for r in ranges if not name(r).exists()]
+    own = not isinstance(client, Client)
+    if own:
+        client = Client(client)
+    try:
+        # The workers get this module by value: they need `distributed`, not this file.
+        cloudpickle.register_pickle_by_value(sys.modules[__name__])
+        tag = hashlib.sha256(manifest.encode()).hexdigest()[:16]
+        futures = [
+            client.submit(run_chunk, asst, args, a, b, key=f"asst-sweep-{tag}-{a}-{b}", pure=False) for a, b in missing
+        ]
+        by_key = {f.key: r for f, r in zip(futures, missing)}
+        done = len(ranges) - len(missing)
+        for future in as_completed(futures):
+            r = by_key[future.key]
+            if not name(r).exists():  # kept once, whatever happens to the worker afterwards
+                _write(name(r), future.result())
+                done += 1
+            future.release()
+            if on_chunk:
+                on_chunk(done, len(ranges))
+    finally:
+        if own:
+            client.close()
+    merge(kept, ranges, final, points)
+    for r in ranges:
+        name(r).unlink()
+    kept.rmdir()
+    return final
+
+
+def merge(kept: pathlib.Path, ranges, final: pathlib.Path, points: int):
+    """Concatenates the chunks in index order into `final`, checking that every index 0..points
+    is there exactly once."""
+    header, rows = None, []
+    for a, b in ranges:
+        lines = (kept / f"{a}-{b}.csv").read_text().splitlines()
+        if header is None:
+            header = lines[0]
+        elif lines[0] != header:
+            raise SweepError(f"chunk {a}:{b} has another header")
+        indices = [int(line.split(",", 1)[0]) for line in lines[1:]]
+        if indices != list(range(a, b)):
+            raise SweepError(f"chunk {a}:{b} holds the indices {indices[:3]}... instead of {a}..{b - 1}")
+        rows.extend(lines[1:])
+    if len(rows) != points:
+        raise SweepError(f"{len(rows)} rows merged for {points} points")
+    _write(final, "\n".join([header, *rows]) + "\n")
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="python -m asst_sweep",
+        allow_abbrev=False,
+        description="asst sweep on a Dask cluster: every other argument is asst sweep's (see asst sweep --help)",
+    )
+    parser.add_argument("--out", required=True, type=pathlib.Path, help="output directory")
+    where = parser.add_mutually_exclusive_group(required=True)
+    where.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://10.0.0.1:8786")
+    where.add_argument("--local", type=int, metavar="N", help="start a LocalCluster of N single-thread workers")
+    parser.add_argument("--chunk", type=int, default=512, help="points per chunk (default 512)")
+    parser.add_argument("--asst", help="path of the asst binary on the workers (default $ASST_BIN or target/*/asst)")
+    ours, rest = parser.parse_known_args(argv)
+    start = time.perf_counter()
+    try:
+        plan(ours.asst or default_asst(), rest)  # refused before a cluster starts
+        if ours.local is not None:
+            from distributed import LocalCluster
+
+            with LocalCluster(n_workers=ours.local, threads_per_worker=1, dashboard_address=":0") as cluster:
+                path = sweep(rest, ours.out, cluster.scheduler_address, ours.chunk, ours.asst)
+        else:
+            path = sweep(rest, ours.out, ours.scheduler, ours.chunk, ours.asst)
+    except SweepError as e:
+        message = str(e)
+        print(message if message.startswith("error:") else f"error: {message}", file=sys.stderr)
+        return 2
+    rows = sum(1 for _ in path.open()) - 1
+    print(f"sweep: {rows} points in {time.perf_counter() - start:.2f} s on Dask; wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

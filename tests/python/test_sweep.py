@@ -1,0 +1,126 @@
+"""The distributed sweep (issue 11, python/asst_sweep.py) on a dask.distributed LocalCluster of
+two workers: the merged files are byte for byte the local `asst sweep`'s, also when a worker is
+killed mid-run, and a bad design is refused before any chunk is sent."""
+
+import os
+import signal
+import subprocess
+import sys
+
+import distributed
+import pytest
+
+import asst_sweep
+from conftest import ROOT, asst_cli
+
+DESIGN = ["--t-end", "0.5", "--grid", "P=2e4:1.5e5:6", "--random", "mu=0.1:0.3", "--samples", "20", "--seed", "5"]
+
+
+@pytest.fixture(scope="module")
+def client():
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
+    ) as cluster, distributed.Client(cluster) as c:
+        yield c
+
+
+@pytest.fixture(scope="module")
+def local(tmp_path_factory):
+    """The same design run locally by `asst sweep`: (sweep.csv, sweep.json) as bytes."""
+    out = tmp_path_factory.mktemp("local") / "sweep"
+    subprocess.run(asst_cli() + ["sweep", *DESIGN, "--out", str(out)], check=True, timeout=600)
+    return (out / "sweep.csv").read_bytes(), (out / "sweep.json").read_bytes()
+
+
+def test_the_merged_files_are_the_local_run(client, local, tmp_path):
+    out = tmp_path / "dask"
+    seen = []
+    path = asst_sweep.sweep(DESIGN, out, client, chunk=7, asst=asst_cli()[0], on_chunk=lambda d, n: seen.append((d, n)))
+    assert path.read_bytes() == local[0]
+    assert (out / "sweep.json").read_bytes() == local[1]
+    assert seen[-1] == (18, 18) and len(seen) == 18  # 120 points in chunks of 7
+    assert not (out / "chunks").exists()
+    # Done is done: a rerun sends nothing and changes nothing.
+    again = asst_sweep.sweep(DESIGN, out, client, chunk=7, asst=asst_cli()[0], on_chunk=lambda d, n: 1 / 0)
+    assert again.read_bytes() == local[0]
+
+
+def test_a_worker_killed_mid_run_loses_nothing_and_counts_nothing_twice(client, local, tmp_path):
+    out = tmp_path / "dask"
+    pids = client.run(os.getpid)
+    killed = []
+
+    def kill_one(done, total):
+        if not killed:
+            victim = sorted(pids.values())[0]
+            os.kill(victim, signal.SIGKILL)
+            killed.append((victim, done, total))
+
+    path = asst_sweep.sweep(DESIGN, out, client, chunk=3, asst=asst_cli()[0], on_chunk=kill_one)
+    victim, done, total = killed[0]
+    assert done < total, "the worker was killed after the last chunk"
+    with pytest.raises(ProcessLookupError):
+        os.kill(victim, 0)
+    # The nanny replaced the worker, the scheduler reran its chunks: the file is whole and equal.
+    assert path.read_bytes() == local[0]
+    indices = [int(line.split(",", 1)[0]) for line in path.read_text().splitlines()[1:]]
+    assert indices == list(range(120))
+
+    def rerun_chunks(dask_scheduler):
+        starts = {}
+        for key, _, finish, *_ in dask_scheduler.transition_log:
+            if str(key).startswith("asst-sweep-") and finish == "processing":
+                starts[key] = starts.get(key, 0) + 1
+        return sorted(k for k, n in starts.items() if n > 1)
+
+    rerun = client.run_on_scheduler(rerun_chunks)
+    assert rerun, "no chunk was in flight on the killed worker"
+    client.wait_for_workers(2, timeout=60)
+
+
+def test_a_kept_chunk_is_not_run_again(client, local, tmp_path):
+    """A rerun after a stop sends only the chunks still missing (here: all but the first two)."""
+    out = tmp_path / "dask"
+    out.mkdir()
+    (out / "sweep.json").write_text(asst_sweep.plan(asst_cli()[0], DESIGN))
+    (out / "chunks").mkdir()
+    for a, b in [(0, 50), (50, 100)]:
+        (out / "chunks" / f"{a}-{b}.csv").write_text(asst_sweep.run_chunk(asst_cli()[0], DESIGN, a, b))
+    seen = []
+    path = asst_sweep.sweep(DESIGN, out, client, chunk=50, asst=asst_cli()[0], on_chunk=lambda d, n: seen.append(d))
+    assert seen == [3]
+    assert path.read_bytes() == local[0]
+
+
+def test_bad_designs_are_refused_before_any_chunk(client, tmp_path):
+    for args, says in [
+        (["--grid", "P=2e4:1e4:3"], "--grid P: LO = 20000 > HI = 10000"),
+        (["--grid", "Q=1:2:3"], "unknown parameter 'Q'"),
+        (["--grid", "P=1e4:2e4:2", "--indices", "0:1"], "--indices is the entry point's own"),
+    ]:
+        with pytest.raises(asst_sweep.SweepError, match=says.replace("(", r"\(")):
+            asst_sweep.sweep(args, tmp_path / "never", client, asst=asst_cli()[0])
+        assert not (tmp_path / "never").exists()
+
+
+def test_the_command_line_runs_on_a_local_cluster(local, tmp_path):
+    out = tmp_path / "cli"
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "python"), ASST_BIN=asst_cli()[0])
+    done = subprocess.run(
+        [sys.executable, "-m", "asst_sweep", *DESIGN, "--out", str(out), "--local", "2", "--chunk", "40"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=600,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "sweep: 120 points" in done.stdout
+    assert (out / "sweep.csv").read_bytes() == local[0]
+    bad = subprocess.run(
+        [sys.executable, "-m", "asst_sweep", "--grid", "X=1:2:2", "--out", str(out / "x"), "--local", "1"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=600,
+    )
+    assert bad.returncode == 2 and bad.stderr.startswith("error: --grid: unknown parameter 'X'"), bad.stderr
