@@ -319,6 +319,9 @@ fn write_map(
             "{scenario}: {metric}{}",
             if y.is_some() { " (mean per cell)" } else { "" }
         ),
+        x_label: sweep::label(&x),
+        y_label: y.as_deref().map(sweep::label).unwrap_or_default(),
+        metric_label: sweep::label(metric),
         x,
         y,
         marks,

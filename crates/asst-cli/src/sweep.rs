@@ -22,9 +22,9 @@ use std::sync::OnceLock;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use crate::run::{RunError, RunSpec};
+use crate::run::{LOADING_NAMES, RunError, RunSpec};
 use design::{Axis, Design, parse_axis};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use rayon::prelude::*;
 
 /// What `asst sweep` was asked, before it is checked.
@@ -396,12 +396,31 @@ fn progress_bar(len: u64) -> ProgressBar {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
-    if let Ok(style) =
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {per_sec}, {elapsed} elapsed, ETA {eta}")
-    {
-        bar.set_style(style);
+    if let Ok(style) = ProgressStyle::with_template("{bar:30} {pos}/{len} runs, {rate}, ETA {eta}") {
+        bar.set_style(
+            style.with_key("rate", |s: &ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.0}/s", s.per_sec());
+            }),
+        );
     }
     bar
+}
+
+/// A swept parameter or a metric with its unit, as an axis says it: `K_b [N/m]`, `sticks`.
+pub fn label(name: &str) -> String {
+    const LOADING_UNITS: [&str; LOADING_NAMES.len()] = ["rad/s", "m/s", "N", "N", "N.m", "N.m", "rad/s"];
+    let unit = asst_model::PARAMETERS
+        .iter()
+        .find(|p| p.name == name)
+        .map(|p| p.unit)
+        .or_else(|| LOADING_NAMES.iter().position(|n| *n == name).map(|k| LOADING_UNITS[k]))
+        .or_else(|| metrics::unit(name))
+        .unwrap_or("");
+    if unit.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name} [{unit}]")
+    }
 }
 
 /// Seconds since `start`, for the summary line.

@@ -29,6 +29,20 @@ fn ok(out: &Output) {
     );
 }
 
+/// The two files are the same, byte for byte; else the first line that differs.
+fn same_file(a: &Path, b: &Path) {
+    let (x, y) = (fs::read_to_string(a).unwrap(), fs::read_to_string(b).unwrap());
+    if let Some((k, (l, m))) = x.lines().zip(y.lines()).enumerate().find(|(_, (l, m))| l != m) {
+        panic!(
+            "{} and {} differ at line {}:\n{l}\n{m}",
+            a.display(),
+            b.display(),
+            k + 1
+        );
+    }
+    assert_eq!(x.len(), y.len(), "{} and {} differ in length", a.display(), b.display());
+}
+
 const GRID: [&str; 4] = ["--grid", "P=2e4:1.5e5:5", "--grid", "K_b=9.5e5:9.5e6:4:log"];
 const RANDOM: [&str; 8] = [
     "--random",
@@ -50,7 +64,7 @@ fn the_file_is_the_same_on_one_thread_and_on_two_and_in_chunks() {
         ok(&sweep(&one, &[design, &["--threads", "1"]].concat()));
         ok(&sweep(&two, &[design, &["--threads", "2"]].concat()));
         let csv = fs::read_to_string(one.join("sweep.csv")).unwrap();
-        assert_eq!(csv, fs::read_to_string(two.join("sweep.csv")).unwrap(), "{name}");
+        same_file(&one.join("sweep.csv"), &two.join("sweep.csv"));
         assert_eq!(
             fs::read(one.join("sweep.json")).unwrap(),
             fs::read(two.join("sweep.json")).unwrap()
@@ -78,7 +92,7 @@ fn the_file_is_the_same_on_one_thread_and_on_two_and_in_chunks() {
                 joined.push('\n');
             }
         }
-        assert_eq!(joined, csv, "{name}: chunks");
+        assert!(joined == csv, "{name}: the chunks differ from the whole");
     }
 }
 
@@ -186,10 +200,7 @@ fn an_interrupted_sweep_keeps_its_rows_and_the_same_command_resumes() {
     let said = String::from_utf8_lossy(&resumed.stdout);
     assert!(said.contains(&format!("600 points, {} run now", 600 - kept)), "{said}");
     ok(&sweep(&whole, &design));
-    assert_eq!(
-        fs::read_to_string(cut.join("sweep.csv")).unwrap(),
-        fs::read_to_string(whole.join("sweep.csv")).unwrap()
-    );
+    same_file(&cut.join("sweep.csv"), &whole.join("sweep.csv"));
     assert!(!partial.exists());
     // Done is done; another plan in the same place is refused.
     let again = sweep(&cut, &design);
@@ -273,4 +284,30 @@ fn a_map_is_drawn_for_a_grid_a_random_design_and_one_axis() {
     }
     let out = asst(&["map", grid.to_str().unwrap(), "--metric", "nothing"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("no column 'nothing'"));
+}
+
+/// The edge of "never activates" on a P axis is the quasi-static threshold, by hand: at rest the
+/// tool activates when T_b > r_i (P + M_b g - W_b) (Eq 13 with T_e = T_b, the top not
+/// accelerating); the loading of Section 4.1 peaks in phase at T_0 + T_1 = 9e3 N m and
+/// W_0 + W_1 = 9e4 N, so the threshold is P* = 9e3 / r_i + 9e4 - M_b g, whatever K_b.
+#[test]
+fn the_edge_of_activation_is_the_quasi_static_threshold() {
+    let r_i: f64 = 0.081 * (1.0 - 0.19) / (1.0 + 0.19);
+    let threshold = 9e3 / r_i + 9e4 - 1.11e4 * 9.81;
+    assert!((threshold - 144_346.3).abs() < 0.1, "{threshold}");
+    let tmp = tempfile::tempdir().unwrap();
+    ok(&sweep(
+        tmp.path(),
+        &["--grid", "P=1.4e5:1.48e5:17", "--grid", "K_b=9.5e5:9.5e6:2:log"],
+    ));
+    let csv = fs::read_to_string(tmp.path().join("sweep.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (p, activations) = (col("P"), col("activations"));
+    for row in csv.lines().skip(1) {
+        let f: Vec<&str> = row.split(',').collect();
+        let (p, n): (f64, u64) = (f[p].parse().unwrap(), f[activations].parse().unwrap());
+        // The grid steps by 500 N; the nearest point is 154 N above the threshold.
+        assert_eq!(n > 0, p < threshold, "P = {p}: {n} activations");
+    }
 }

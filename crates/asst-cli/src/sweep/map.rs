@@ -20,6 +20,10 @@ pub struct MapSpec {
     /// Values marked by lines on the axis of that name (and circles where two cross).
     pub marks: Vec<(String, Vec<f64>)>,
     pub title: String,
+    /// The axes' and the colour bar's words (the names with their units).
+    pub x_label: String,
+    pub y_label: String,
+    pub metric_label: String,
 }
 
 /// The (x, y, mean metric) of each cell, from the rows of sweep.csv whose status is ok.
@@ -141,12 +145,16 @@ pub fn map_png(csv: &str, spec: &MapSpec) -> Res<Vec<u8>> {
             .x_label_area_size(50)
             .y_label_area_size(90)
             .build_cartesian_2d(x_range, y_range)?;
-        let y_desc = spec.y.clone().unwrap_or_else(|| spec.metric.clone());
+        let y_desc = if spec.y.is_some() {
+            &spec.y_label
+        } else {
+            &spec.metric_label
+        };
         let (log_x, log_y) = (spec.log_x, spec.log_y && spec.y.is_some());
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_desc(format!("{}{}", spec.x, if log_x { " (log)" } else { "" }))
+            .x_desc(format!("{}{}", spec.x_label, if log_x { " (log)" } else { "" }))
             .y_desc(format!("{y_desc}{}", if log_y { " (log)" } else { "" }))
             .x_label_formatter(&|v| label(*v, log_x))
             .y_label_formatter(&|v| label(*v, log_y))
@@ -202,7 +210,7 @@ pub fn map_png(csv: &str, spec: &MapSpec) -> Res<Vec<u8>> {
                 .margin_right(70)
                 .y_label_area_size(0)
                 .right_y_label_area_size(60)
-                .caption(&spec.metric, (FAMILY, 15))
+                .caption(&spec.metric_label, (FAMILY, 15))
                 .build_cartesian_2d(0.0..1.0, vmin..vmax.max(vmin + 1e-300))?;
             scale
                 .configure_mesh()

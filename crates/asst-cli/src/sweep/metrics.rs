@@ -35,6 +35,18 @@ pub const COLUMNS: [&str; 19] = [
     "D_total",
 ];
 
+/// The unit of a metric column (FMI notation, "" for a count).
+pub fn unit(name: &str) -> Option<&'static str> {
+    COLUMNS.iter().position(|c| *c == name).map(|k| match COLUMNS[k] {
+        n if n.starts_with("t_") => "s",
+        "max_dPhi" => "rad",
+        "max_stroke" => "m",
+        "peak_T_i" => "N.m",
+        n if n.starts_with("D_") => "J",
+        _ => "",
+    })
+}
+
 /// The metrics of one run.
 #[allow(non_snake_case)]
 #[derive(Clone, Debug, PartialEq)]
