@@ -89,11 +89,11 @@ impl ToolFmu {
     /// The inputs over the step starting at t, after a step that left the tool `end` (`None`
     /// before the first step).
     pub(super) fn signals(&self, t: f64, end: Option<&Tool>) -> Inputs {
-        let own = end.map(|tool| tool.inputs_now());
+        let own = end.map(|tool| tool.top_velocity());
         let load = |i: usize| Signal::quadratic(self.u[i], self.du[i][0].unwrap_or(0.0), self.du[i][1].unwrap_or(0.0));
         Inputs {
-            Phi_t: self.top_signal(PHI_T, t, own.map(|o| o.Phi_t.eval(0.0)[1]), self.omega_t_start),
-            U_t: self.top_signal(U_T, t, own.map(|o| o.U_t.eval(0.0)[1]), self.v_t_start),
+            Phi_t: self.top_signal(PHI_T, t, own.map(|o| o[0]), self.omega_t_start),
+            U_t: self.top_signal(U_T, t, own.map(|o| o[1]), self.v_t_start),
             W_b: load(W_B),
             T_b: load(T_B),
         }

@@ -162,10 +162,10 @@ fn read_tool(r: &mut StateReader<'_>, p: Params) -> Result<Option<Box<Tool>>, St
 fn flags(held: &Held) -> ([bool; 4], Option<&Tool>, Option<&Tool>) {
     match held {
         Held::Unmade => ([false, false, true, false], None, None),
-        Held::Made { tool, .. } => ([false, true, false, false], Some(tool), None),
-        Held::Stepped { tool, .. } => ([true, false, false, false], Some(tool), None),
+        Held::Made { tool } => ([false, true, false, false], Some(tool), None),
+        Held::Stepped { tool } => ([true, false, false, false], Some(tool), None),
         Held::Set { end } => ([true, false, true, true], Some(end), None),
-        Held::Applied { end, tool, .. } => ([true, true, false, true], Some(tool), Some(end)),
+        Held::Applied { end, tool } => ([true, true, false, true], Some(tool), Some(end)),
     }
 }
 
@@ -173,19 +173,18 @@ fn flags(held: &Held) -> ([bool; 4], Option<&Tool>, Option<&Tool>) {
 fn held(flags: [bool; 4], tool: Option<Box<Tool>>, base: Option<Box<Tool>>) -> Option<Held> {
     let [started, applied, stale, _] = flags;
     Some(match (started, tool) {
-        (false, Some(tool)) if applied && !stale => Held::Made { tool, out: None },
+        (false, Some(tool)) if applied && !stale => Held::Made { tool },
         (false, _) => Held::Unmade,
         (true, None) => return None,
         (true, Some(tool)) => match (applied, stale, base) {
-            (false, false, _) => Held::Stepped { tool, out: None },
+            (false, false, _) => Held::Stepped { tool },
             (false, true, _) => Held::Set { end: tool },
-            (true, false, Some(end)) => Held::Applied { end, tool, out: None },
+            (true, false, Some(end)) => Held::Applied { end, tool },
             // Inputs applied without a saved start: a step that failed part-way (the instance is
             // in error); reads show the tool as it is.
             (true, false, None) => Held::Applied {
                 end: tool.clone(),
                 tool,
-                out: None,
             },
             (true, true, end) => Held::Set {
                 end: end.unwrap_or(tool),

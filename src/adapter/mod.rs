@@ -6,8 +6,9 @@
 //! * `layout`: the ASST's part of a serialized FMU state.
 //!
 //! What the adapter holds between calls is one `Held`: a set moves it to a variant without an
-//! applied tool, a read applies the inputs once and caches the outputs, a step starts from the
-//! variant it finds and ends in `Held::Stepped`.
+//! applied tool, a read applies the inputs once, a step starts from the variant it finds and ends
+//! in `Held::Stepped`. What reads show of the held tool is a `View`, computed once per state of
+//! it (a step computes it to check its outputs): a read is an index into it.
 
 mod input;
 mod layout;
@@ -26,30 +27,46 @@ pub const GUID: &str = env!("FMI2_GUID");
 /// far beyond any drilling load, and where products in the solution start to lose all digits).
 pub const MAX_MAGNITUDE: f64 = 1e12;
 
-/// The tool the adapter holds at the current communication point, and what of it is cached.
-/// The tools are boxed so that a change of variant moves a pointer, not a kilobyte: a step
-/// reuses its box from set to step to set, and only a copy (the inputs applied for a read)
-/// allocates.
+/// The tool the adapter holds at the current communication point. The tools are boxed so that a
+/// change of variant moves a pointer, not a kilobyte: a step reuses its box from set to step to
+/// set, and only a copy (the inputs applied for a read) allocates.
 #[derive(Clone, Debug)]
 enum Held {
     /// Before the first step, with no tool made under the inputs and parameters as they are now.
     Unmade,
-    /// Before the first step: the tool at rest at the start under the inputs as set, and its
-    /// outputs once read.
-    Made { tool: Box<Tool>, out: Option<Outputs> },
-    /// After a step, nothing set since: the tool as the step left it, and its outputs (those the
-    /// step checked). Reads show the end of the step; the next step applies the inputs to it.
-    Stepped { tool: Box<Tool>, out: Option<Outputs> },
+    /// Before the first step: the tool at rest at the start under the inputs as set.
+    Made { tool: Box<Tool> },
+    /// After a step, nothing set since: the tool as the step left it. Reads show the end of the
+    /// step; the next step applies the inputs to it.
+    Stepped { tool: Box<Tool> },
     /// After a step, inputs set since: the tool as the step left it. A read applies the inputs to
     /// a copy ([`Held::Applied`]); a step applies them to it.
     Set { end: Box<Tool> },
     /// After a step, the inputs applied for a read: the tool as the step left it (a further set
-    /// applies again from it), the tool with the inputs, and its outputs once read.
-    Applied {
-        end: Box<Tool>,
-        tool: Box<Tool>,
-        out: Option<Outputs>,
-    },
+    /// applies again from it) and the tool with the inputs.
+    Applied { end: Box<Tool>, tool: Box<Tool> },
+}
+
+/// What reads show of the readable tool: its outputs and the values of the output table.
+#[derive(Clone, Debug)]
+struct View {
+    out: Outputs,
+    reals: [f64; REAL_OUTPUTS.len()],
+    ints: [i32; INT_OUTPUTS.len()],
+}
+
+impl View {
+    /// The view of `tool` with outputs `out`; the means over the last step, or before the first
+    /// step the loads at the start.
+    fn of(tool: &Tool, out: Outputs, means: Option<[f64; 2]>) -> Self {
+        let means = means.unwrap_or([out.T_top, out.F_top]);
+        let counts = tool.counts();
+        Self {
+            reals: std::array::from_fn(|k| (REAL_OUTPUTS[k].get)(&out, &means)),
+            ints: std::array::from_fn(|k| i32::try_from((INT_OUTPUTS[k].get)(out.state, &counts)).unwrap_or(i32::MAX)),
+            out,
+        }
+    }
 }
 
 /// The ASST FMU model: parameters, the input samples and derivatives set by the master, and the
@@ -70,6 +87,8 @@ pub struct ToolFmu {
     /// `None` until initialization ends (then the instantaneous values stand in).
     means: Option<[f64; 2]>,
     held: Held,
+    /// The view of the readable tool; `None` whenever the held tool or what it shows changes.
+    view: Option<View>,
 }
 
 fn param_error(e: impl fmt::Display) -> String {
@@ -86,11 +105,15 @@ fn unknown(var: &Variable) -> String {
     format!("{} is not handled by this model", var.name)
 }
 
+/// The position in `rows` (sorted by value reference, without gaps) of the row for `var`.
+fn index<T>(rows: &'static [T], var: &Variable, vr_of: fn(&T) -> u32) -> Option<usize> {
+    let k = var.vr.checked_sub(vr_of(rows.first()?))? as usize;
+    rows.get(k).filter(|r| vr_of(r) == var.vr).map(|_| k)
+}
+
 /// The row of `rows` (sorted by value reference, without gaps) for `var`.
 fn row<T>(rows: &'static [T], var: &Variable, vr_of: fn(&T) -> u32) -> Option<&'static T> {
-    let first = vr_of(rows.first()?);
-    rows.get(var.vr.checked_sub(first)? as usize)
-        .filter(|r| vr_of(r) == var.vr)
+    index(rows, var, vr_of).map(|k| &rows[k])
 }
 
 impl ToolFmu {
@@ -115,50 +138,59 @@ impl ToolFmu {
     }
 
     /// Makes the held tool readable (made, or with the inputs applied to a copy of the end of the
-    /// step) and returns it with its cached outputs.
-    fn readable(&mut self) -> Result<(&Tool, &mut Option<Outputs>), String> {
+    /// step) and returns it.
+    fn readable(&mut self) -> Result<&Tool, String> {
         // Held is large (up to two tools): it is changed in place, and moved only on the two
         // transitions, never on a read that finds it readable.
         match &self.held {
             Held::Unmade => {
                 let tool = self.make()?;
-                self.held = Held::Made { tool, out: None };
+                self.held = Held::Made { tool };
             }
             Held::Set { end } => {
                 let mut tool = end.clone();
                 self.apply(&mut tool, true)?;
                 if let Held::Set { end } = std::mem::replace(&mut self.held, Held::Unmade) {
-                    self.held = Held::Applied { end, tool, out: None };
+                    self.held = Held::Applied { end, tool };
                 }
             }
             Held::Made { .. } | Held::Stepped { .. } | Held::Applied { .. } => {}
         }
-        match &mut self.held {
-            Held::Made { tool, out } | Held::Stepped { tool, out } | Held::Applied { tool, out, .. } => Ok((tool, out)),
+        match &self.held {
+            Held::Made { tool } | Held::Stepped { tool } | Held::Applied { tool, .. } => Ok(tool),
             Held::Unmade | Held::Set { .. } => Err("no tool (inconsistent adapter state)".into()),
         }
     }
 
-    /// The tool with the inputs as set, for reading outputs.
-    fn current(&mut self) -> Result<&Tool, String> {
-        self.readable().map(|(tool, _)| tool)
+    /// What reads show of [`ToolFmu::readable`], computed once per state of the tool.
+    #[inline]
+    fn view(&mut self) -> Result<&View, String> {
+        if self.view.is_none() {
+            self.make_view()?;
+        }
+        self.view
+            .as_ref()
+            .ok_or_else(|| "no view (inconsistent adapter state)".into())
     }
 
-    /// The outputs of [`ToolFmu::current`], computed once per state of the tool.
-    fn outputs(&mut self) -> Result<&Outputs, String> {
-        let (tool, out) = self.readable()?;
-        Ok(out.get_or_insert_with(|| tool.outputs()))
+    #[cold]
+    fn make_view(&mut self) -> Result<(), String> {
+        let means = self.means;
+        let tool = self.readable()?;
+        self.view = Some(View::of(tool, tool.outputs(), means));
+        Ok(())
     }
 
     /// The tool a step from t starts with: the held one with the inputs as set applied.
     fn stepping(&mut self) -> Result<Box<Tool>, String> {
+        self.view = None;
         match std::mem::replace(&mut self.held, Held::Unmade) {
             Held::Unmade => self.make(),
             Held::Made { tool, .. } | Held::Applied { tool, .. } => Ok(tool),
-            Held::Stepped { mut tool, out } => match self.apply(&mut tool, false) {
+            Held::Stepped { mut tool } => match self.apply(&mut tool, false) {
                 Ok(()) => Ok(tool),
                 Err(e) => {
-                    self.held = Held::Stepped { tool, out };
+                    self.held = Held::Stepped { tool };
                     Err(e)
                 }
             },
@@ -175,21 +207,21 @@ impl ToolFmu {
 
     /// The held tool after a step that failed part-way: reads show it as it is.
     fn failed(&mut self, tool: Box<Tool>, started: bool) {
+        self.view = None;
         self.held = if started {
             Held::Applied {
                 end: tool.clone(),
                 tool,
-                out: None,
             }
         } else {
-            Held::Made { tool, out: None }
+            Held::Made { tool }
         };
     }
 
     /// Something was set: nothing applied is valid any more.
     fn after_set(&mut self) {
-        // Sets after the first since a step or a read find nothing to drop: leave Held in place
-        // (moving it costs a quarter of the set).
+        self.view = None;
+        // Sets after the first since a step or a read find nothing to drop: leave Held in place.
         if matches!(self.held, Held::Unmade | Held::Set { .. }) {
             return;
         }
@@ -235,6 +267,7 @@ impl FmuModel for ToolFmu {
             prev: None,
             means: None,
             held: Held::Unmade,
+            view: None,
         }
     }
 
@@ -288,8 +321,9 @@ impl FmuModel for ToolFmu {
     fn exit_initialization(&mut self) -> Result<(), String> {
         checked_derived(&self.params)?;
         // Before the first step the means are the loads at the start, fixed from now on.
-        let o = self.outputs()?;
+        let o = &self.view()?.out;
         self.means = Some([o.T_top, o.F_top]);
+        self.view = None;
         Ok(())
     }
 
@@ -312,10 +346,8 @@ impl FmuModel for ToolFmu {
             }
             _ => {}
         }
-        let means = self.means;
-        let o = self.outputs()?;
-        let out = row(&REAL_OUTPUTS, var, |r| r.var.vr).ok_or_else(|| unknown(var))?;
-        Ok((out.get)(o, &means.unwrap_or([o.T_top, o.F_top])))
+        let k = index(&REAL_OUTPUTS, var, |r| r.var.vr).ok_or_else(|| unknown(var))?;
+        Ok(self.view()?.reals[k])
     }
 
     fn get_integer(&mut self, var: &Variable) -> Result<i32, String> {
@@ -325,10 +357,33 @@ impl FmuModel for ToolFmu {
             let v = self.params.get(var.name).ok_or_else(|| unknown(var))?;
             return Ok(v as i32);
         }
-        let state = self.outputs()?.state;
-        let counts = self.current()?.counts();
-        let out = row(&INT_OUTPUTS, var, |r| r.var.vr).ok_or_else(|| unknown(var))?;
-        Ok(i32::try_from((out.get)(state, &counts)).unwrap_or(i32::MAX))
+        let k = index(&INT_OUTPUTS, var, |r| r.var.vr).ok_or_else(|| unknown(var))?;
+        Ok(self.view()?.ints[k])
+    }
+
+    fn get_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> bool {
+        // The Real outputs, by their offset in the table.
+        let first = REAL_OUTPUTS[0].var.vr;
+        let Ok(view) = self.view() else { return false };
+        for (&vr, slot) in vrs.iter().zip(out) {
+            match view.reals.get(vr.wrapping_sub(first) as usize) {
+                Some(&v) if v.is_finite() => *slot = v,
+                _ => return false,
+            }
+        }
+        true
+    }
+
+    fn get_integers(&mut self, vrs: &[u32], out: &mut [i32]) -> bool {
+        let first = INT_OUTPUTS[0].var.vr;
+        let Ok(view) = self.view() else { return false };
+        for (&vr, slot) in vrs.iter().zip(out) {
+            match view.ints.get(vr.wrapping_sub(first) as usize) {
+                Some(&v) => *slot = v,
+                None => return false,
+            }
+        }
+        true
     }
 
     fn output_derivative(&mut self, var: &Variable, _order: i32) -> Result<f64, String> {
@@ -336,13 +391,14 @@ impl FmuModel for ToolFmu {
         let rate = row(&REAL_OUTPUTS, var, |r| r.var.vr)
             .and_then(|r| r.rate)
             .ok_or_else(|| format!("the derivative of {} is not provided", var.name))?;
-        let tool = self.current()?;
-        Ok(rate(&tool.outputs(), tool.derived(), &tool.inputs_now()))
+        let out = self.view()?.out;
+        let tool = self.readable()?;
+        Ok(rate(&out, tool.derived(), &tool.inputs_now()))
     }
 
     fn time(&self) -> Option<f64> {
         Some(match &self.held {
-            Held::Stepped { tool, .. } | Held::Applied { tool, .. } | Held::Set { end: tool } => tool.time(),
+            Held::Stepped { tool } | Held::Applied { tool, .. } | Held::Set { end: tool } => tool.time(),
             Held::Unmade | Held::Made { .. } => self.t0,
         })
     }
@@ -371,7 +427,8 @@ impl FmuModel for ToolFmu {
         // every Real output of the table, and the model's own rates of T_top and F_top (the other
         // derivatives are sums of these values and of the input derivatives, which the layer
         // checks when they are asked for).
-        let values = REAL_OUTPUTS.iter().map(|r| (r.var.name, "", (r.get)(&o, &means)));
+        let view = View::of(&tool, o, Some(means));
+        let values = REAL_OUTPUTS.iter().zip(view.reals).map(|(r, v)| (r.var.name, "", v));
         let rates = [("T_top", "'", o.T_top_rate), ("F_top", "'", o.F_top_rate)];
         if let Some((name, prime, v)) = values.chain(rates).find(|(_, _, v)| !v.is_finite()) {
             let u = self.u;
@@ -389,15 +446,14 @@ impl FmuModel for ToolFmu {
         });
         self.du = [[None; 2]; 4];
         // The outputs just checked are those a following fmi2GetReal reads: keep them.
-        self.held = Held::Stepped { tool, out: Some(o) };
+        self.held = Held::Stepped { tool };
+        self.view = Some(view);
         Ok(())
     }
 
     fn drain_events(&mut self, sink: &mut dyn FnMut(&dyn fmt::Display)) {
-        if let Held::Made { tool, .. }
-        | Held::Stepped { tool, .. }
-        | Held::Set { end: tool }
-        | Held::Applied { tool, .. } = &mut self.held
+        if let Held::Made { tool } | Held::Stepped { tool } | Held::Set { end: tool } | Held::Applied { tool, .. } =
+            &mut self.held
         {
             // One line per event, category logEvents (the model's own format).
             for e in tool.drain_events() {

@@ -141,10 +141,17 @@ impl Tool {
     /// The lower part's angular and axial velocity at the current time, [omega_b, v_b]: the
     /// values of [`Tool::outputs`], without building the rest.
     pub fn bit_velocity(&self) -> [f64; 2] {
-        let tau = self.t - self.t_in;
-        let omega_t = signal_at(&self.inputs.Phi_t, tau)[1];
-        let v_t = signal_at(&self.inputs.U_t, tau)[1];
+        let [omega_t, v_t] = self.top_velocity();
         [omega_t - self.v, v_t - self.d.alpha * self.v]
+    }
+
+    /// The top's velocities [Phi_t', U_t'] at the current time, under the inputs in force.
+    pub fn top_velocity(&self) -> [f64; 2] {
+        let tau = self.t - self.t_in;
+        [
+            signal_at(&self.inputs.Phi_t, tau)[1],
+            signal_at(&self.inputs.U_t, tau)[1],
+        ]
     }
 
     /// All outputs at the current time.

@@ -261,6 +261,10 @@ impl Tool {
 
     /// The inputs currently in force, anchored at the current time.
     pub fn inputs_now(&self) -> Inputs {
+        if self.t == self.t_in {
+            // Anchored now already (as just after set_inputs): the inputs as given.
+            return self.inputs;
+        }
         self.inputs.shifted(self.t - self.t_in)
     }
 

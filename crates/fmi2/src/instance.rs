@@ -225,6 +225,9 @@ impl<M: FmuModel> Instance<M> {
         const F: &str = "fmi2GetReal";
         self.allow(F, allowed::GET)?;
         let (vrs, out) = self.both(F, vrs, out)?;
+        if self.model.get_reals(vrs, out) {
+            return Ok(());
+        }
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let var = self.var(F, vr, VarType::Real)?;
             match self.model.get_real(var) {
@@ -240,6 +243,9 @@ impl<M: FmuModel> Instance<M> {
         const F: &str = "fmi2GetInteger";
         self.allow(F, allowed::GET)?;
         let (vrs, out) = self.both(F, vrs, out)?;
+        if self.model.get_integers(vrs, out) {
+            return Ok(());
+        }
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let var = self.var(F, vr, VarType::Integer)?;
             match self.model.get_integer(var) {

@@ -30,6 +30,18 @@ pub trait FmuModel: Clone + Send + Sized + 'static {
     fn exit_initialization(&mut self) -> Result<(), String>;
     fn get_real(&mut self, var: &Variable) -> Result<f64, String>;
     fn get_integer(&mut self, var: &Variable) -> Result<i32, String>;
+    /// Reads the values of `vrs` at once, where the model can do it without a lookup per value
+    /// (its outputs after a step). The layer has checked the instance's state; the model writes
+    /// only finite values of its own Real variables and returns `false`, having written anything,
+    /// for any other value reference or value: the layer then reads value by value, and says what
+    /// is wrong.
+    fn get_reals(&mut self, _vrs: &[u32], _out: &mut [f64]) -> bool {
+        false
+    }
+    /// As [`FmuModel::get_reals`], for Integer variables.
+    fn get_integers(&mut self, _vrs: &[u32], _out: &mut [i32]) -> bool {
+        false
+    }
     /// The `order`-th time derivative of a Real output at the current time; the layer asks only
     /// for orders 1 to the model's `max_output_derivative_order`.
     fn output_derivative(&mut self, var: &Variable, order: i32) -> Result<f64, String>;
