@@ -6,7 +6,8 @@
 //! `cargo bench --bench fmu_step` (or pass the path of another build as the first argument).
 //! With `--runs N` it only runs the full host step, N times the 5000 steps of Figure 7 with no
 //! clock read, for an instruction count: scripts/bench-step.sh takes
-//! (`--runs 3` - `--runs 1`) / 10000 under callgrind.
+//! (`--runs 3` - `--runs 1`) / 10000 under callgrind. With `--blocks N` it times N runs of the
+//! full host step as blocks (one clock read per 5000 steps) and prints the median ns per step.
 
 use std::ffi::{CString, c_char, c_int, c_uint, c_void};
 use std::time::Instant;
@@ -165,6 +166,43 @@ fn main() {
             }
         }
         println!("{runs} runs of {n} host steps");
+        return;
+    }
+    let blocks: Option<usize> = {
+        let args: Vec<String> = std::env::args().collect();
+        args.iter()
+            .position(|a| a == "--blocks")
+            .and_then(|i| args.get(i + 1))
+            .and_then(|r| r.parse().ok())
+    };
+    if let Some(blocks) = blocks {
+        // The full host step timed by blocks of 5000 steps, one clock read per block: the
+        // median block, in ns per step (scripts/bench-step.sh interleaves rounds of these).
+        let samples: Vec<[f64; 4]> = (0..n).map(|i| sample(i as f64 * dt)).collect();
+        let mut per_step = Vec::with_capacity(blocks);
+        for _ in 0..blocks {
+            // SAFETY: FMI 2.0 calling sequence on our own instance.
+            unsafe {
+                let c = open();
+                let (mut out, mut iout) = ([0.0; 10], [0; 4]);
+                let t0 = Instant::now();
+                for (i, s) in samples.iter().enumerate() {
+                    for k in 0..4 {
+                        set_real(c, &inputs[k], 1, &s[k]);
+                    }
+                    assert_eq!(do_step(c, i as f64 * dt, dt, 1), 0);
+                    get_real(c, reals.as_ptr(), 10, out.as_mut_ptr());
+                    get_int(c, ints.as_ptr(), 4, iout.as_mut_ptr());
+                }
+                per_step.push(t0.elapsed().as_nanos() as f64 / n as f64);
+                std::hint::black_box((&out, &iout));
+                free(c);
+            }
+        }
+        println!(
+            "host step by blocks: {:.1} ns per step (median of {blocks} blocks of {n} steps)",
+            median(per_step)
+        );
         return;
     }
     let mut step_only = Vec::new();

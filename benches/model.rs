@@ -15,7 +15,7 @@
 
 use std::hint::black_box;
 
-use asst_model::{EventKind, HarmonicLoading, Loading, Params, Tool, drive, scenario};
+use asst_model::{EventKind, HarmonicLoading, Inputs, Loading, Params, Tool, drive, scenario};
 
 /// Output (communication) step of the benchmark [s].
 const DT_OUT: f64 = 1e-3;
@@ -399,21 +399,56 @@ fn section_table(b: &Bench) {
     }
 }
 
-/// Only the exact solver's loop, for a profiler: `profile [scenario] [reps]`.
+/// Only the exact solver's loop, for a profiler: `profile [scenario] [reps] [NAME=VALUE ...]
+/// [dt=DT] [pre=1]`, the parameters of Table 2 overridden, the output step DT (default 1 ms) and
+/// with `pre=1` the loading evaluated before the runs, so that the loop is the model's alone;
+/// prints the time per step, the events per run and the steps per run (scripts/bench-step.sh).
 fn profile(args: &[String]) {
     let name = args.first().map(String::as_str).unwrap_or("figure7");
     let reps: usize = args.get(1).and_then(|r| r.parse().ok()).unwrap_or(20);
-    let s = scenario(name).unwrap_or_else(|| panic!("unknown scenario {name}"));
-    let n = n_out(s.t_end);
+    let mut s = scenario(name).unwrap_or_else(|| panic!("unknown scenario {name}"));
+    let mut dt = DT_OUT;
+    let mut loading_before = false;
+    for set in args.iter().skip(2) {
+        let (k, v) = set.split_once('=').expect("NAME=VALUE");
+        let v: f64 = v.parse().expect("a number");
+        if k == "dt" {
+            dt = v;
+        } else if k == "pre" {
+            loading_before = v != 0.0;
+        } else {
+            s.params.set(k, v).unwrap_or_else(|| panic!("unknown parameter {k}"));
+        }
+    }
+    let n = (s.t_end / dt).round() as usize;
     let mut trace = Trace::default();
+    // With pre=1 the loading is evaluated before the runs: the loop is the model's alone.
+    let inputs: Vec<Inputs> = if loading_before {
+        (0..=n).map(|i| s.loading.inputs_at(i as f64 * dt)).collect()
+    } else {
+        Vec::new()
+    };
     let a = cpu_seconds();
     for _ in 0..reps {
-        run_tool(s.params, &s.loading, n, DT_OUT, &mut trace);
+        if loading_before {
+            trace.clear();
+            let mut tool = Tool::new(s.params, 0.0, inputs[0]).expect("valid parameters");
+            for (i, u) in inputs.iter().enumerate().skip(1) {
+                tool.advance_to(i as f64 * dt).expect("advance");
+                tool.set_inputs(*u, false).expect("finite inputs");
+                trace.phi_b.push(black_box(tool.outputs()).Phi_b);
+            }
+            trace
+                .events
+                .extend(tool.events().iter().map(|e| (e.t, Class::of(e.kind))));
+        } else {
+            run_tool(s.params, &s.loading, n, dt, &mut trace);
+        }
     }
-    let dt = cpu_seconds() - a;
+    let cpu = cpu_seconds() - a;
     println!(
-        "profile {name}: {reps} runs, {:.1} ns per 1 ms step, {} events per run",
-        dt / (reps * n) as f64 * 1e9,
+        "profile {name}: {reps} runs, {:.1} ns per {dt} s step, {} events per run, {n} steps per run",
+        cpu / (reps * n) as f64 * 1e9,
         trace.events.len()
     );
 }

@@ -8,23 +8,27 @@
 # where it is more exact than the closed form; results move by rounding: events by at most
 # 1.2e-14 s, dPhi by 9.5e-14 rad, and the agreement with the Taylor reference
 # (tests/model_reference.rs) is the same or better in every scenario.
+# Updated (issue 10): the Taylor series is evaluated with its derivatives in one Horner pass (no
+# table of scaled rows); x is bit for bit the same, its derivatives move by rounding: every CSV
+# column by at most 2.6e-15 of its range (1.9e-15 through the FMU), events by at most 4.4e-16 s
+# (compared at 83236df, whose FMU CSV was still the one before).
 #   scripts/compare-outputs.sh          # builds what it needs; FMU part with --fmu
 set -euo pipefail
 cd "$(dirname "$0")/.."
 expected=$(cat <<'LIST'
-942939664540390cf6970c059914305228a5ca12c340d840aa41579382085e55  figure7.csv
-336fa2b8bd862ac1234196f92fdb2abaa5c594a88c1b7309c1242b339460567a  figure7_events.json
-31dbb620ca3c7b2127e6b6447f82350a0eda3f5e143536f5ad6211fa0d0a4966  figure8a.csv
-1aea63e254d059bb662d4deea6f1444e056121266804ff57d26c6ac524c3614e  figure8a_events.json
-942939664540390cf6970c059914305228a5ca12c340d840aa41579382085e55  figure8b.csv
-336fa2b8bd862ac1234196f92fdb2abaa5c594a88c1b7309c1242b339460567a  figure8b_events.json
-95db847d711e5e924eb7e192284cbc0f2fd0b18962e3deaf947bb93c582d7959  figure8c.csv
-22ff9230669ecf6c217b0352cee8e7b7ee7001f2094fd9701e1f2ca0580ac523  figure8c_events.json
-538597e6aee888a62150a653f83d65a5d8a48ac5fd8043235e59effc7c47acd7  figure9.csv
-5449ff569927cd76005ef3514aa64c776d196b67d17181004a874f128a8116d1  figure9_events.json
+7c9d490790c35bedce19939d90123ee7287d7535f306561b03b5ad9d79182ec9  figure7.csv
+9ceec51e1ed3e23fc7432420a81b9543bc3ade72ed3a9a37def19b544243945d  figure7_events.json
+2bd5141b7d62c4775ac76c57a4fc76d934c818913413a28b21df4fecee65f807  figure8a.csv
+11a654103b3f3419c5a5252e91481b5e14433ab7f99b3f2f9392a979ded63e4e  figure8a_events.json
+7c9d490790c35bedce19939d90123ee7287d7535f306561b03b5ad9d79182ec9  figure8b.csv
+9ceec51e1ed3e23fc7432420a81b9543bc3ade72ed3a9a37def19b544243945d  figure8b_events.json
+85f1eee7405de6ae0c16e835c3d8a4631938ddf9d4325a4f95ce899f5e7fb1f1  figure8c.csv
+8cc6224028238f1a3d1847207b06e10bb357894ae97af94222e11b11e3cd1b12  figure8c_events.json
+d131cce9d6e135d99605159d4fac3680744ee9bc66c273a00e2827ae484060ce  figure9.csv
+fd10a19bb07fb6f04f361f29744bb5173f28a360d74955db5db86f48ae9e9740  figure9_events.json
 LIST
 )
-fmu_expected="ef614d8df78f22ae0c6ac790b7244932908b7e53d1b735f8007115e50eda21a9  figure7_fmu.csv"
+fmu_expected="fdcb33d31432f282ed3ebbd0ddccc3ffda77ae4307d6cc812fb5b69dbd42b740  figure7_fmu.csv"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 cargo build --release --locked --quiet -p asst-cli --bin asst

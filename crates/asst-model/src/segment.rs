@@ -28,10 +28,9 @@ pub(crate) struct Segment {
     pub(crate) v0: f64,
     /// The size of the terms the closed form adds up: the scale of the deflection.
     pub(crate) scale: f64,
-    /// The Taylor coefficients of x and of its first three derivatives: row k holds
-    /// x^(n)(tau_s) / n! times n (n - 1) ... (n - k + 1), the coefficient of s^(n - k) in x^(k);
-    /// computed the first time an evaluation falls within reach.
-    pub(crate) taylor: OnceCell<[[f64; TAYLOR_TERMS]; 4]>,
+    /// The Taylor coefficients of x, x^(n)(tau_s) / n!; computed the first time an evaluation
+    /// falls within reach.
+    pub(crate) taylor: OnceCell<[f64; TAYLOR_TERMS]>,
     pub(crate) reach: f64,
 }
 
@@ -73,21 +72,17 @@ impl Tool {
     fn eval_segment_from(&self, seg: &Segment, tau: f64, skip: usize) -> [f64; 4] {
         let s = tau - seg.tau_s;
         if s < seg.reach {
-            // Horner for x and its first three derivatives from the scaled Taylor coefficients.
-            let rows = seg.taylor.get_or_init(|| self.taylor(seg));
-            let mut out = [0.0; 4];
-            for (order, (o, row)) in out.iter_mut().zip(rows).enumerate() {
-                let mut acc = 0.0;
-                for &coef in row[order.max(skip)..].iter().rev() {
-                    acc = acc * s + coef;
-                }
-                // Horner from the first term kept, n0 = max(order, skip): times s^(n0 - order).
-                for _ in order..skip {
-                    acc *= s;
-                }
-                *o = acc;
+            // Horner's scheme for the polynomial and its first three derivatives at once: p_k
+            // accumulates x^(k) / k!. The first `skip` coefficients count as zero.
+            let a = seg.taylor.get_or_init(|| self.taylor(seg));
+            let (mut p0, mut p1, mut p2, mut p3) = (a[TAYLOR_TERMS - 1], 0.0, 0.0, 0.0);
+            for (n, &coef) in a.iter().enumerate().take(TAYLOR_TERMS - 1).rev() {
+                p3 = p3 * s + p2;
+                p2 = p2 * s + p1;
+                p1 = p1 * s + p0;
+                p0 = p0 * s + if n < skip { 0.0 } else { coef };
             }
-            return out;
+            return [p0, p1, 2.0 * p2, 6.0 * p3];
         }
         let (ec, es) = self.free.basis_with(s, &self.trig_free);
         let y = seg.y0 * ec + seg.w * es;
@@ -115,8 +110,9 @@ impl Tool {
         }
     }
 
-    /// The rows of [`Segment::taylor`] from x^(n)(tau_s) / n!, x^(n+2) = (F^(n) - c x^(n+1) - k x^(n)) / M_eq.
-    fn taylor(&self, seg: &Segment) -> [[f64; TAYLOR_TERMS]; 4] {
+    /// The coefficients of [`Segment::taylor`], x^(n)(tau_s) / n!, from
+    /// x^(n+2) = (F^(n) - c x^(n+1) - k x^(n)) / M_eq (Eq 9 differentiated).
+    fn taylor(&self, seg: &Segment) -> [f64; TAYLOR_TERMS] {
         let f = self.forcing.derivatives_with::<TAYLOR_TERMS>(seg.tau_s, &self.trig);
         let mut d = [0.0; TAYLOR_TERMS];
         d[0] = seg.x0;
@@ -131,17 +127,7 @@ impl Tool {
             }
             *dn /= fact;
         }
-        let mut rows = [[0.0; TAYLOR_TERMS]; 4];
-        for (order, row) in rows.iter_mut().enumerate() {
-            for n in order..TAYLOR_TERMS {
-                let mut coef = d[n];
-                for j in 0..order {
-                    coef *= (n - j) as f64;
-                }
-                row[n] = coef;
-            }
-        }
-        rows
+        d
     }
 }
 

@@ -317,13 +317,14 @@ impl Tool {
         if !inputs.is_finite() {
             return Err(SolveError::NonFiniteInputs);
         }
-        let old = if impulse { self.inputs_now() } else { inputs };
+        // The top's velocities before: all an impulse needs of the old inputs.
+        let old = if impulse { self.top_velocity() } else { [0.0; 2] };
         let stored = if self.accounting() { self.stored_energy() } else { 0.0 };
         self.load_inputs(inputs);
         if impulse {
             let (omega_t, v_t) = (inputs.Phi_t.eval(0.0)[1], inputs.U_t.eval(0.0)[1]);
-            let d_omega = omega_t - old.Phi_t.eval(0.0)[1];
-            let d_vel = v_t - old.U_t.eval(0.0)[1];
+            let d_omega = omega_t - old[0];
+            let d_vel = v_t - old[1];
             let dv = (self.p.I_b * d_omega + self.d.r_i * self.p.M_b * d_vel) / self.d.M_eq;
             let speed = 1.0 + omega_t.abs() + v_t.abs() / self.d.alpha;
             if dv.abs() > IMPULSE_THRESHOLD * speed {
