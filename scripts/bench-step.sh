@@ -3,7 +3,8 @@
 # - instructions counted by callgrind (stable on a noisy machine) as (3 runs - 1 run) / 10000, so
 #   that start-up cancels, for the C exact-step prototype (../shared/anchors/exact_step.c), the
 #   model loop (benches/model.rs `profile`: set_inputs + advance_to + outputs and the loop's own
-#   loading) for Figure 7, the damped tool (D_b = 2e4) and Figure 9 (K_b = 9.5e6), and the native
+#   loading; with `pre=1` the loading evaluated before the loop, the model's step alone) for
+#   Figure 7, the damped tool (D_b = 2e4) and Figure 9 (K_b = 9.5e6), and the native
 #   C-ABI host step (benches/fmu_step.rs: four fmi2SetReal, fmi2DoStep, ten Real and four Integer
 #   outputs read), each with its ratio to the prototype;
 # - nanoseconds per step, min and median of ROUNDS interleaved rounds (C, model, host in turn), each
@@ -33,6 +34,7 @@ per_step() { # command with N in place of the run count
 }
 c=$(per_step target/bench-step/exact_step 1e-3 N)
 m=$(per_step "$model" profile figure7 N)
+mp=$(per_step "$model" profile figure7 N pre=1)
 md=$(per_step "$model" profile figure7 N D_b=2e4)
 m9=$(per_step "$model" profile figure9 N)
 h=$(per_step "$host" target/release/libasst.so --runs N)
@@ -58,6 +60,7 @@ echo "| what | instructions per step | ratio to C | ns per step, min / median of
 echo "| --- | --- | --- | --- |"
 row "C exact-step prototype (Figure 7 only)" "$c" "${c_ns[@]}"
 row "model loop, Figure 7 (set_inputs + advance_to + outputs, with the loop's loading)" "$m" "${m_ns[@]}"
+row "model step alone, Figure 7 (the loading evaluated before the loop: the target's measure)" "$mp"
 row "model loop, damped (D_b = 2e4)" "$md"
 row "model loop, Figure 9 (K_b = 9.5e6)" "$m9"
 row "native host step (4 fmi2SetReal, fmi2DoStep, 10 + 4 outputs)" "$h" "${h_ns[@]}"
