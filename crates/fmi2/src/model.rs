@@ -31,10 +31,10 @@ pub trait FmuModel: Clone + Send + Sized + 'static {
     fn get_real(&mut self, var: &Variable) -> Result<f64, String>;
     fn get_integer(&mut self, var: &Variable) -> Result<i32, String>;
     /// Reads the values of `vrs` at once, where the model can do it without a lookup per value
-    /// (its outputs after a step). The layer has checked the instance's state; the model writes
-    /// only finite values of its own Real variables and returns `false`, having written anything,
-    /// for any other value reference or value: the layer then reads value by value, and says what
-    /// is wrong.
+    /// (its outputs after a step). The layer has checked the instance's state. The model writes
+    /// only finite values of its own Real variables; at any other value reference or value it
+    /// returns `false`, and the layer reads value by value (overwriting what was written) and says
+    /// what is wrong. The default takes nothing.
     fn get_reals(&mut self, _vrs: &[u32], _out: &mut [f64]) -> bool {
         false
     }
