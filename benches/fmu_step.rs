@@ -139,66 +139,47 @@ fn main() {
         exit(c);
         c
     };
-    let runs: Option<usize> = {
+    // The value of option `name` (`--runs N`, `--blocks N`).
+    let option = |name: &str| -> Option<usize> {
         let args: Vec<String> = std::env::args().collect();
         args.iter()
-            .position(|a| a == "--runs")
+            .position(|a| a == name)
             .and_then(|i| args.get(i + 1))
             .and_then(|r| r.parse().ok())
     };
-    if let Some(runs) = runs {
-        let samples: Vec<[f64; 4]> = (0..n).map(|i| sample(i as f64 * dt)).collect();
-        for _ in 0..runs {
-            // SAFETY: FMI 2.0 calling sequence on our own instance.
-            unsafe {
-                let c = open();
-                let (mut out, mut iout) = ([0.0; 10], [0; 4]);
-                for (i, s) in samples.iter().enumerate() {
-                    for k in 0..4 {
-                        set_real(c, &inputs[k], 1, &s[k]);
-                    }
-                    assert_eq!(do_step(c, i as f64 * dt, dt, 1), 0);
-                    get_real(c, reals.as_ptr(), 10, out.as_mut_ptr());
-                    get_int(c, ints.as_ptr(), 4, iout.as_mut_ptr());
+    // One run of the full host step over the samples, one clock read for the whole; its seconds.
+    let host_run = |samples: &[[f64; 4]]| {
+        // SAFETY: FMI 2.0 calling sequence on our own instance.
+        unsafe {
+            let c = open();
+            let (mut out, mut iout) = ([0.0; 10], [0; 4]);
+            let t0 = Instant::now();
+            for (i, s) in samples.iter().enumerate() {
+                for k in 0..4 {
+                    set_real(c, &inputs[k], 1, &s[k]);
                 }
-                std::hint::black_box((&out, &iout));
-                free(c);
+                assert_eq!(do_step(c, i as f64 * dt, dt, 1), 0);
+                get_real(c, reals.as_ptr(), 10, out.as_mut_ptr());
+                get_int(c, ints.as_ptr(), 4, iout.as_mut_ptr());
             }
+            let seconds = t0.elapsed().as_secs_f64();
+            std::hint::black_box((&out, &iout));
+            free(c);
+            seconds
+        }
+    };
+    let samples: Vec<[f64; 4]> = (0..n).map(|i| sample(i as f64 * dt)).collect();
+    if let Some(runs) = option("--runs") {
+        for _ in 0..runs {
+            host_run(&samples);
         }
         println!("{runs} runs of {n} host steps");
         return;
     }
-    let blocks: Option<usize> = {
-        let args: Vec<String> = std::env::args().collect();
-        args.iter()
-            .position(|a| a == "--blocks")
-            .and_then(|i| args.get(i + 1))
-            .and_then(|r| r.parse().ok())
-    };
-    if let Some(blocks) = blocks {
-        // The full host step timed by blocks of 5000 steps, one clock read per block: the
-        // median block, in ns per step (scripts/bench-step.sh interleaves rounds of these).
-        let samples: Vec<[f64; 4]> = (0..n).map(|i| sample(i as f64 * dt)).collect();
-        let mut per_step = Vec::with_capacity(blocks);
-        for _ in 0..blocks {
-            // SAFETY: FMI 2.0 calling sequence on our own instance.
-            unsafe {
-                let c = open();
-                let (mut out, mut iout) = ([0.0; 10], [0; 4]);
-                let t0 = Instant::now();
-                for (i, s) in samples.iter().enumerate() {
-                    for k in 0..4 {
-                        set_real(c, &inputs[k], 1, &s[k]);
-                    }
-                    assert_eq!(do_step(c, i as f64 * dt, dt, 1), 0);
-                    get_real(c, reals.as_ptr(), 10, out.as_mut_ptr());
-                    get_int(c, ints.as_ptr(), 4, iout.as_mut_ptr());
-                }
-                per_step.push(t0.elapsed().as_nanos() as f64 / n as f64);
-                std::hint::black_box((&out, &iout));
-                free(c);
-            }
-        }
+    if let Some(blocks) = option("--blocks") {
+        // The full host step timed by blocks of 5000 steps: the median block, in ns per step
+        // (scripts/bench-step.sh interleaves rounds of these).
+        let per_step: Vec<f64> = (0..blocks).map(|_| host_run(&samples) * 1e9 / n as f64).collect();
         println!(
             "host step by blocks: {:.1} ns per step (median of {blocks} blocks of {n} steps)",
             median(per_step)

@@ -29,6 +29,7 @@ import fmpy.simulation as sim  # noqa: E402
 from fmpy.fmi2 import FMU2Slave  # noqa: E402
 
 from asst_fmu import SCENARIOS, paper_start_values  # noqa: E402
+from docs_section import write_section  # noqa: E402
 
 H = 1e-3
 OUTPUTS = ["Phi_b", "U_b", "omega_b", "v_b", "dPhi", "dU", "T_e", "T_i", "state"]
@@ -192,14 +193,7 @@ def main():
             ]
         )
         path = pathlib.Path(args.write)
-        text = path.read_text() if path.exists() else "# Benchmarks\n\n"
-        start = text.find("## FMPy end to end")
-        if start >= 0:
-            end = text.find("\n## ", start + 1)
-            text = text[:start] + section + (text[end + 1 :] if end >= 0 else "")
-        else:
-            text = text.rstrip("\n") + "\n\n" + section
-        path.write_text(text)
+        write_section(path, "## FMPy end to end", section)
         print(f"wrote {path}")
 
 

@@ -22,6 +22,7 @@ import time
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import asst_sweep  # noqa: E402
+from docs_section import write_section  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -133,14 +134,7 @@ def main(argv=None) -> int:
             ]
         )
         path = pathlib.Path(args.write)
-        text = path.read_text()
-        start = text.find("## Sweeps (python/bench_sweep.py)")
-        if start >= 0:
-            end = text.find("\n## ", start + 1)
-            text = text[:start] + section + (text[end + 1 :] if end >= 0 else "")
-        else:
-            text = text.rstrip("\n") + "\n\n" + section
-        path.write_text(text)
+        write_section(path, "## Sweeps (python/bench_sweep.py)", section)
         print(f"wrote {path}")
     return 0
 
