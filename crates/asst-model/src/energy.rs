@@ -22,7 +22,10 @@
 //!
 //! The powers are integrated by 8-point Gauss-Legendre quadrature on pieces of at most one
 //! root-search cell (1/16 of the shortest period in play) between events, where the motion is
-//! analytic: the rule errs by less than (pi/16)^16 / 16! relative, far below rounding.
+//! analytic: the rule errs by less than (pi/16)^16 / 16! relative, far below rounding. A piece
+//! short against the motion, 2 omega_max h <= 0.1 (a step of a driving loop), takes 4 points: the
+//! n-point rule errs by (n!)^4 / ((2n + 1) ((2n)!)^3) (omega h)^(2n) relative, 5.6e-10 (0.1)^8 =
+//! 5.6e-18 for n = 4 (the powers are products of two motions, hence the 2 omega_max).
 
 use crate::inputs::Signal;
 use crate::segment::Segment;
@@ -71,6 +74,23 @@ const GL8: [(f64, f64); 8] = {
     }
     out
 };
+
+/// Nodes and weights of 4-point Gauss-Legendre quadrature on [0, 1].
+const GL4: [(f64, f64); 4] = {
+    const X: [f64; 2] = [0.339_981_043_584_856_3, 0.861_136_311_594_052_6];
+    const W: [f64; 2] = [0.652_145_154_862_546_1, 0.347_854_845_137_453_9];
+    let mut out = [(0.0, 0.0); 4];
+    let mut i = 0;
+    while i < 2 {
+        out[2 * i] = (0.5 - 0.5 * X[i], 0.5 * W[i]);
+        out[2 * i + 1] = (0.5 + 0.5 * X[i], 0.5 * W[i]);
+        i += 1;
+    }
+    out
+};
+
+/// The largest 2 omega_max h for which a piece takes [`GL4`] (see the module documentation).
+const GL4_REACH: f64 = 0.1;
 
 /// The motion over a piece: sliding on a segment, or held at a fixed dPhi.
 pub(crate) enum Piece<'a> {
@@ -144,10 +164,15 @@ impl Tool {
     fn integrate(&mut self, tau_a: f64, tau_b: f64, piece: Piece<'_>) {
         let n = ((tau_b - tau_a) / self.cell).ceil().max(1.0);
         let h = (tau_b - tau_a) / n;
+        let rule: &[(f64, f64)] = if 2.0 * self.omega_max * h <= GL4_REACH {
+            &GL4
+        } else {
+            &GL8
+        };
         let mut sum = [0.0; 6];
         for i in 0..n as usize {
             let a = tau_a + i as f64 * h;
-            for (s, w) in GL8 {
+            for &(s, w) in rule {
                 let tau = a + s * h;
                 let x = match piece {
                     Piece::Slide(seg) => self.eval_segment(seg, tau),
