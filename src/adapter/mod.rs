@@ -67,6 +67,22 @@ impl View {
             out,
         }
     }
+
+    /// The first value of the table or of the rates of T_top and F_top that is not finite, with
+    /// its name and a prime for a rate.
+    fn not_finite(&self) -> Option<(&'static str, &'static str, f64)> {
+        let rates = [self.out.T_top_rate, self.out.F_top_rate];
+        // v - v is 0 for a finite v and NaN otherwise: one sum tests them all.
+        #[allow(clippy::eq_op)]
+        let sum: f64 = self.reals.iter().chain(&rates).map(|v| v - v).sum();
+        if sum == 0.0 {
+            return None;
+        }
+        let values = REAL_OUTPUTS.iter().zip(self.reals).map(|(r, v)| (r.var.name, "", v));
+        values
+            .chain([("T_top", "'", rates[0]), ("F_top", "'", rates[1])])
+            .find(|(_, _, v)| !v.is_finite())
+    }
 }
 
 /// The ASST FMU model: parameters, the input samples and derivatives set by the master, and the
@@ -428,9 +444,7 @@ impl FmuModel for ToolFmu {
         // derivatives are sums of these values and of the input derivatives, which the layer
         // checks when they are asked for).
         let view = View::of(&tool, o, Some(means));
-        let values = REAL_OUTPUTS.iter().zip(view.reals).map(|(r, v)| (r.var.name, "", v));
-        let rates = [("T_top", "'", o.T_top_rate), ("F_top", "'", o.F_top_rate)];
-        if let Some((name, prime, v)) = values.chain(rates).find(|(_, _, v)| !v.is_finite()) {
+        if let Some((name, prime, v)) = view.not_finite() {
             let u = self.u;
             self.failed(tool, started);
             return Err(format!(
@@ -468,5 +482,27 @@ impl FmuModel for ToolFmu {
 
     fn read_state(r: &mut StateReader<'_>) -> Result<Self, String> {
         layout::read(r)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_value_that_is_not_finite_is_named() {
+        let tool = Tool::new(Params::table2(), 0.0, asst_model::Inputs::default()).unwrap();
+        let view = View::of(&tool, tool.outputs(), None);
+        assert_eq!(view.not_finite(), None);
+        for (k, bad) in [(0, f64::NAN), (7, f64::INFINITY), (24, f64::NEG_INFINITY)] {
+            let mut v = view.clone();
+            v.reals[k] = bad;
+            let (name, prime, value) = v.not_finite().unwrap();
+            assert_eq!((name, prime), (REAL_OUTPUTS[k].var.name, ""));
+            assert!(value.is_nan() == bad.is_nan() && (bad.is_nan() || value == bad));
+        }
+        let mut v = view.clone();
+        v.out.F_top_rate = f64::NAN;
+        assert_eq!(v.not_finite().map(|(n, p, _)| (n, p)), Some(("F_top", "'")));
     }
 }
