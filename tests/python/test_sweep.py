@@ -51,12 +51,15 @@ def test_a_worker_killed_mid_run_loses_nothing_and_counts_nothing_twice(client, 
     killed = []
 
     def kill_one(done, total):
-        if not killed:
-            victim = sorted(pids.values())[0]
+        # A worker with a chunk in flight (the scheduler's view), killed as a machine dies.
+        busy = [w for w, keys in client.processing().items() if keys and w in pids]
+        if not killed and busy:
+            victim = pids[busy[0]]
             os.kill(victim, signal.SIGKILL)
             killed.append((victim, done, total))
 
     path = asst_sweep.sweep(DESIGN, out, client, chunk=3, asst=asst_cli()[0], on_chunk=kill_one)
+    assert killed, "no worker was ever busy when a chunk came back"
     victim, done, total = killed[0]
     assert done < total, "the worker was killed after the last chunk"
     with pytest.raises(ProcessLookupError):
