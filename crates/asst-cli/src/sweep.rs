@@ -246,16 +246,20 @@ pub fn run(plan: &Plan, dir: &Path, threads: Option<usize>) -> Result<Outcome, S
     if done.count == 0 && fs::metadata(&partial).map(|m| m.len() == 0).unwrap_or(true) {
         writeln!(out, "{}", plan.header).map_err(io(&partial))?;
     }
-    let todo: Vec<u64> = (plan.first..plan.end).filter(|&i| !done.has(i - plan.first)).collect();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()
         .map_err(|e| format!("cannot start the threads: {e}"))?;
-    let progress = progress_bar(todo.len() as u64);
+    let progress = progress_bar(plan.len() - done.count);
     catch_interrupt();
-    let batch = 64 * pool.current_num_threads();
+    let batch = 64 * pool.current_num_threads() as u64;
     let mut ran = 0;
-    for chunk in todo.chunks(batch) {
+    // The points not done, a batch of indices at a time (no list of all: a design may hold 1e8).
+    let mut next = plan.first;
+    while next < plan.end {
+        let upto = (next + batch).min(plan.end);
+        let chunk: Vec<u64> = (next..upto).filter(|&i| !done.has(i - plan.first)).collect();
+        next = upto;
         let rows: Vec<Option<String>> = pool.install(|| {
             chunk
                 .par_iter()
