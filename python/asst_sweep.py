@@ -91,25 +91,34 @@ def sweep(args: list[str], out, client, chunk: int = 512, asst: str | None = Non
     """Runs the design of `asst sweep ARGS` on the Dask `client` (a `distributed.Client`, or a
     scheduler address) in chunks of `chunk` points; writes OUT/sweep.csv and OUT/sweep.json.
     `on_chunk(done, total)` is called after each chunk is kept. Returns OUT/sweep.csv."""
+    asst = asst or default_asst()
+    manifest = plan(asst, args)
+    points = json.loads(manifest)["points"]
+    return run_chunks(
+        pathlib.Path(out), "sweep", manifest, points, chunk, client, lambda a, b: (run_chunk, asst, args, a, b), on_chunk
+    )
+
+
+def run_chunks(out: pathlib.Path, stem: str, manifest: str, points: int, chunk: int, client, task, on_chunk=None):
+    """The chunked run behind [`sweep`] and the coupled sweeps (python/coupled_sweep.py): OUT/STEM.json
+    holds the plan (`manifest`); `task(a, b)` gives the function and arguments that return the CSV
+    text of points a..b; each chunk is kept in OUT/chunks/ as it arrives, a rerun sends only the
+    missing ones, and the merge into OUT/STEM.csv checks every index is there once."""
     import cloudpickle
     from distributed import Client, as_completed
 
     if chunk < 1:
         raise SweepError(f"chunk = {chunk} is invalid: allowed an integer >= 1")
-    asst = asst or default_asst()
-    out = pathlib.Path(out)
-    manifest = plan(asst, args)
-    points = json.loads(manifest)["points"]
-    final, kept = out / "sweep.csv", out / "chunks"
+    final, kept, plan_file = out / f"{stem}.csv", out / "chunks", out / f"{stem}.json"
     out.mkdir(parents=True, exist_ok=True)
-    if (out / "sweep.json").exists():
-        if (out / "sweep.json").read_text() != manifest:
-            raise SweepError(f"{out} holds another sweep (its sweep.json differs): choose another out or remove it")
+    if plan_file.exists():
+        if plan_file.read_text() != manifest:
+            raise SweepError(f"{out} holds another sweep (its {plan_file.name} differs): choose another out or remove it")
         if final.exists():
             return final
     elif final.exists() or kept.exists():
-        raise SweepError(f"{out} holds sweep results without their sweep.json: choose another out or remove them")
-    _write(out / "sweep.json", manifest)
+        raise SweepError(f"{out} holds sweep results without their {plan_file.name}: choose another out or remove them")
+    _write(plan_file, manifest)
     kept.mkdir(exist_ok=True)
     ranges = [(a, min(a + chunk, points)) for a in range(0, points, chunk)]
     name = lambda r: kept / f"{r[0]}-{r[1]}.csv"  # noqa: E731
@@ -122,7 +131,7 @@ def sweep(args: list[str], out, client, chunk: int = 512, asst: str | None = Non
         cloudpickle.register_pickle_by_value(sys.modules[__name__])
         tag = hashlib.sha256(manifest.encode()).hexdigest()[:16]
         futures = [
-            client.submit(run_chunk, asst, args, a, b, key=f"asst-sweep-{tag}-{a}-{b}", pure=False) for a, b in missing
+            client.submit(*task(a, b), key=f"asst-{stem}-{tag}-{a}-{b}", pure=False) for a, b in missing
         ]
         by_key = {f.key: r for f, r in zip(futures, missing)}
         done = len(ranges) - len(missing)
@@ -167,25 +176,43 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m asst_sweep",
         allow_abbrev=False,
-        description="asst sweep on a Dask cluster: every other argument is asst sweep's (see asst sweep --help)",
+        description="asst sweep on a Dask cluster: every other argument is asst sweep's (see asst sweep --help); "
+        "with --coupled CASE, a sweep of the coupled system (python/coupled_sweep.py)",
     )
     parser.add_argument("--out", required=True, type=pathlib.Path, help="output directory")
     where = parser.add_mutually_exclusive_group(required=True)
     where.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://10.0.0.1:8786")
     where.add_argument("--local", type=int, metavar="N", help="start a LocalCluster of N single-thread workers")
-    parser.add_argument("--chunk", type=int, default=512, help="points per chunk (default 512)")
+    parser.add_argument("--chunk", type=int, help="points per chunk (default 512; 4 with --coupled)")
     parser.add_argument("--asst", help="path of the asst binary on the workers (default $ASST_BIN or target/*/asst)")
+    parser.add_argument("--coupled", metavar="CASE", help="sweep this case of python/drilling_system.py")
     ours, rest = parser.parse_known_args(argv)
     start = time.perf_counter()
     try:
-        plan(ours.asst or default_asst(), rest)  # refused before a cluster starts
+        asst = ours.asst or default_asst()
+        if ours.coupled:
+            import coupled_sweep
+
+            design_args, fixed, fmu_dir = coupled_sweep.parse(rest)
+            coupled_sweep.design(asst, design_args)  # refused before a cluster starts
+
+            def run(client):
+                return coupled_sweep.sweep(
+                    ours.coupled, design_args, ours.out, client, fixed, ours.chunk or 4, asst, fmu_dir
+                )
+        else:
+            plan(asst, rest)  # refused before a cluster starts
+
+            def run(client):
+                return sweep(rest, ours.out, client, ours.chunk or 512, asst)
+
         if ours.local is not None:
             from distributed import LocalCluster
 
             with LocalCluster(n_workers=ours.local, threads_per_worker=1, dashboard_address=":0") as cluster:
-                path = sweep(rest, ours.out, cluster.scheduler_address, ours.chunk, ours.asst)
+                path = run(cluster.scheduler_address)
         else:
-            path = sweep(rest, ours.out, ours.scheduler, ours.chunk, ours.asst)
+            path = run(ours.scheduler)
     except SweepError as e:
         message = str(e)
         print(message if message.startswith("error:") else f"error: {message}", file=sys.stderr)

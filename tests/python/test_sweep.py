@@ -3,6 +3,7 @@ two workers: the merged files are byte for byte the local `asst sweep`'s, also w
 killed mid-run, and a bad design is refused before any chunk is sent."""
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -127,3 +128,43 @@ def test_the_command_line_runs_on_a_local_cluster(local, tmp_path):
         timeout=600,
     )
     assert bad.returncode == 2 and bad.stderr.startswith("error: --grid: unknown parameter 'X'"), bad.stderr
+
+
+def test_a_coupled_sweep_is_the_coupled_runs_point_by_point(client, tmp_path):
+    """python/coupled_sweep.py: each row is the stick-slip measures of the coupled system's own
+    master run at that point (drilling_system.run_fmpy, the real FMUs through FMPy), the case
+    built here by hand. Over 20 s the tool with P = 40 kN activates during the bit's breakaways
+    (docs/coupling.md) and the rigid one (P = 1e9 N) never does: the swept value reaches the FMU."""
+    from dataclasses import replace
+
+    import coupled_sweep
+    import drilling_system as ds
+
+    design = ["--grid", "tool.P=4e4:1e9:2", "--grid", "omega_td=2:2:1"]
+    path = coupled_sweep.sweep("pendulum", design, tmp_path / "c", client, {"t_end": 20.0}, chunk=1, asst=asst_cli()[0])
+    lines = path.read_text().splitlines()
+    assert lines[0] == "index,tool.P,omega_td," + ",".join(coupled_sweep.METRICS) + ",status"
+    assert [line.split(",")[:3] for line in lines[1:]] == [["0", "40000.0", "2.0"], ["1", "1000000000.0", "2.0"]]
+    base = ds.CASES["pendulum"]
+    for line in lines[1:]:
+        f = line.split(",")
+        case = replace(base, tool={**base.tool, "P": float(f[1])}, omega_td=float(f[2]), t_end=20.0)
+        m = ds.metrics(ds.run_fmpy(case, "gauss-seidel"))
+        assert f[3:-1] == [repr(m[k]) for k in coupled_sweep.METRICS] and f[-1] == "ok", line
+    activated = [float(line.split(",")[3 + coupled_sweep.METRICS.index("time_activated")]) for line in lines[1:]]
+    assert activated[0] > 0.0 and activated[1] == 0.0, activated
+
+
+def test_a_coupled_sweep_refuses_unknown_names_and_fractional_integers(client, tmp_path):
+    import coupled_sweep
+
+    for design, fixed, says in [
+        (["--grid", "tool.Q=1:2:2"], {}, "unknown name 'tool.Q'"),
+        (["--grid", "pipe.P=1:2:2"], {}, "unknown name 'pipe.P'"),
+        (["--random", "string.N=2:30", "--samples", "3"], {}, "string.N = "),
+        (["--grid", "tool.P=4e4:5e4:2"], {"string.N": 2.5}, "--set string.N = 2.5"),
+        (["--grid", "tool.P=5e4:4e4:2"], {}, "--grid tool.P: LO = 50000 > HI = 40000"),
+    ]:
+        with pytest.raises(asst_sweep.SweepError, match=re.escape(says)):
+            coupled_sweep.sweep("pendulum", design, tmp_path / "never", client, fixed, asst=asst_cli()[0])
+        assert not (tmp_path / "never").exists()

@@ -7,6 +7,7 @@
 //! asst sweep [figure7] --out DIR --grid P=2e4:1.5e5:64 --grid K_b=9.5e5:9.5e6:64:log [--map max_stroke]
 //! asst sweep [figure7] --out DIR --random mu=0.1:0.3 --samples 100000 --seed 1
 //! asst map DIR --metric max_stroke [--x P --y K_b] [--mark P=5e4,1e5]
+//! asst design --grid tool.P=2e4:8e4:8 --random rock.W_ob=4e4:6e4 --samples 10   # points as CSV
 //! ```
 //!
 //! Every argument is checked before anything is written; a bad one gets a one-line error on
@@ -124,6 +125,25 @@ enum Cmd {
         /// Values to mark on the map, NAME=V1,V2,... Repeatable.
         #[arg(long = "mark", value_name = "NAME=V1,V2")]
         mark: Vec<String>,
+    },
+    /// The points of a design as CSV on stdout (index, then the values), with any names: for
+    /// another program to run them, as python/asst_sweep.py does for the coupled system.
+    Design {
+        /// A grid axis, as in `asst sweep`. Repeatable.
+        #[arg(long = "grid", value_name = "NAME=LO:HI:N[:log]")]
+        grid: Vec<String>,
+        /// A random axis, as in `asst sweep`. Repeatable.
+        #[arg(long = "random", value_name = "NAME=LO:HI[:log]")]
+        random: Vec<String>,
+        /// Random draws (per grid point when both are given).
+        #[arg(long)]
+        samples: Option<u64>,
+        /// Seed of the random draws.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Only the points A <= index < B.
+        #[arg(long, value_name = "A:B")]
+        indices: Option<String>,
     },
     /// A metric of a finished sweep as a PNG: a heat map over two swept parameters, points for a
     /// random design, a line over one (DIR/map_METRIC.png).
@@ -425,6 +445,19 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Cmd::Design {
+            grid,
+            random,
+            samples,
+            seed,
+            indices,
+        } => match sweep::design_table(&grid, &random, samples, seed, indices.as_deref()) {
+            Ok(csv) => {
+                print!("{csv}");
+                ExitCode::SUCCESS
+            }
+            Err(e) => fail(2, &e),
+        },
         Cmd::Map {
             dir,
             metric,

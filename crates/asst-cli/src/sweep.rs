@@ -168,6 +168,40 @@ impl Plan {
     }
 }
 
+/// `asst design`: the points of a design as CSV (`index`, then the values in the shortest form
+/// that reads back the same f64), names unchecked, for another program to run: the coupled
+/// system's sweeps of python/asst_sweep.py. The points are those `asst sweep` would run.
+pub fn design_table(
+    grid: &[String],
+    random: &[String],
+    samples: Option<u64>,
+    seed: u64,
+    indices: Option<&str>,
+) -> Result<String, String> {
+    let axes = |option, texts: &[String]| -> Result<Vec<Axis>, String> {
+        texts
+            .iter()
+            .map(|t| design::parse_axis_of(option, t, false).map_err(|e| e.to_string()))
+            .collect()
+    };
+    let design =
+        Design::new(axes("--grid", grid)?, axes("--random", random)?, samples, seed, &[]).map_err(|e| e.to_string())?;
+    let (first, end) = match indices {
+        None => (0, design.len()),
+        Some(text) => parse_indices(text, design.len())?,
+    };
+    let names: Vec<&str> = design.names().collect();
+    let mut csv = format!("index,{}\n", names.join(","));
+    for i in first..end {
+        csv.push_str(&i.to_string());
+        for v in design.point(i) {
+            csv.push_str(&format!(",{v:e}"));
+        }
+        csv.push('\n');
+    }
+    Ok(csv)
+}
+
 /// Parses `A:B` with A < B <= len.
 fn parse_indices(text: &str, len: u64) -> Result<(u64, u64), String> {
     let bad = || format!("--indices '{text}' is invalid: allowed A:B with 0 <= A < B <= {len} (the design's points)");

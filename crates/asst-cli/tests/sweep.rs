@@ -311,3 +311,42 @@ fn the_edge_of_activation_is_the_quasi_static_threshold() {
         assert_eq!(n > 0, p < threshold, "P = {p}: {n} activations");
     }
 }
+
+/// `asst design` prints the points `asst sweep` runs: the same index and swept columns, whatever
+/// the names (the coupled system's `tool.P` included); a bad name is refused.
+#[test]
+fn a_design_lists_the_points_a_sweep_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let design = [
+        "--grid",
+        "P=2e4:1.5e5:3",
+        "--random",
+        "mu=0.1:0.3",
+        "--samples",
+        "4",
+        "--seed",
+        "9",
+    ];
+    ok(&sweep(tmp.path(), &design));
+    let csv = fs::read_to_string(tmp.path().join("sweep.csv")).unwrap();
+    let swept: Vec<String> = csv
+        .lines()
+        .map(|l| l.split(',').take(3).collect::<Vec<_>>().join(","))
+        .collect();
+    let out = asst(&[&["design"][..], &design].concat());
+    ok(&out);
+    let printed: Vec<String> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(str::to_string)
+        .collect();
+    assert_eq!(printed, swept);
+    let renamed = asst(&["design", "--grid", "tool.P=2e4:1.5e5:3", "--indices", "1:3"]);
+    ok(&renamed);
+    assert_eq!(
+        String::from_utf8_lossy(&renamed.stdout),
+        "index,tool.P\n1,8.5e4\n2,1.5e5\n"
+    );
+    let bad = asst(&["design", "--grid", "to ol=1:2:2"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("'to ol' is not a name"));
+}

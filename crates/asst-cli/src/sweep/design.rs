@@ -76,6 +76,10 @@ pub enum DesignError {
         option: &'static str,
         name: String,
     },
+    BadName {
+        option: &'static str,
+        name: String,
+    },
     NotANumber {
         option: &'static str,
         name: String,
@@ -122,6 +126,9 @@ impl fmt::Display for DesignError {
                 Params::NAMES.join(", "),
                 LOADING_NAMES.join(", ")
             ),
+            Self::BadName { option, name } => {
+                write!(f, "{option}: '{name}' is not a name (letters, digits, _ and .)")
+            }
             Self::NotANumber {
                 option,
                 name,
@@ -155,8 +162,15 @@ impl std::error::Error for DesignError {}
 /// resumed run would not fit.
 pub const MAX_POINTS: u64 = 1 << 40;
 
-/// Parses one `--grid` (`with_count`) or `--random` axis.
+/// Parses one `--grid` (`with_count`) or `--random` axis over a parameter or loading term of the
+/// tool (`asst run --set`).
 pub fn parse_axis(option: &'static str, text: &str) -> Result<Axis, DesignError> {
+    parse_axis_of(option, text, true)
+}
+
+/// As [`parse_axis`]; without `tool_names`, NAME may be any name of letters, digits, `_` and `.`
+/// (`asst design`, whose points another program runs: the coupled system's `tool.P`).
+pub fn parse_axis_of(option: &'static str, text: &str, tool_names: bool) -> Result<Axis, DesignError> {
     let with_count = option == "--grid";
     let syntax = || DesignError::Syntax {
         option,
@@ -164,8 +178,17 @@ pub fn parse_axis(option: &'static str, text: &str) -> Result<Axis, DesignError>
     };
     let (name, range) = text.split_once('=').ok_or_else(syntax)?;
     let name = name.trim().to_string();
-    if !Params::NAMES.contains(&name.as_str()) && !LOADING_NAMES.contains(&name.as_str()) {
-        return Err(DesignError::UnknownParameter { option, name });
+    let known = if tool_names {
+        Params::NAMES.contains(&name.as_str()) || LOADING_NAMES.contains(&name.as_str())
+    } else {
+        !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '.')
+    };
+    if !known {
+        return Err(if tool_names {
+            DesignError::UnknownParameter { option, name }
+        } else {
+            DesignError::BadName { option, name }
+        });
     }
     let mut parts: Vec<&str> = range.split(':').map(str::trim).collect();
     let spacing = if parts.last() == Some(&"log") {
