@@ -88,19 +88,8 @@ enum Cmd {
         /// Output directory: sweep.json (the plan), sweep.csv (one row per point).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
-        /// A grid axis: N values from LO to HI, evenly or (`:log`) evenly in log. Repeatable: the
-        /// grid is their product, the first varying slowest.
-        #[arg(long = "grid", value_name = "NAME=LO:HI:N[:log]")]
-        grid: Vec<String>,
-        /// A random axis: uniform in [LO, HI) or (`:log`) in log; needs --samples. Repeatable.
-        #[arg(long = "random", value_name = "NAME=LO:HI[:log]")]
-        random: Vec<String>,
-        /// Random draws (per grid point when both are given).
-        #[arg(long)]
-        samples: Option<u64>,
-        /// Seed of the random draws.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
+        #[command(flatten)]
+        design: DesignArgs,
         /// A fixed override for every point, as in `asst run`. Repeatable.
         #[arg(long = "set", value_name = "NAME=VALUE", value_parser = set_arg)]
         set: Vec<(String, f64)>,
@@ -113,9 +102,6 @@ enum Cmd {
         /// Threads (default: all cores).
         #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
         threads: Option<u16>,
-        /// Run only the points A <= index < B (one chunk of a distributed sweep).
-        #[arg(long, value_name = "A:B")]
-        indices: Option<String>,
         /// Check the design and print the plan (sweep.json) without running anything.
         #[arg(long)]
         dry_run: bool,
@@ -129,21 +115,8 @@ enum Cmd {
     /// The points of a design as CSV on stdout (index, then the values), with any names: for
     /// another program to run them, as python/asst_sweep.py does for the coupled system.
     Design {
-        /// A grid axis, as in `asst sweep`. Repeatable.
-        #[arg(long = "grid", value_name = "NAME=LO:HI:N[:log]")]
-        grid: Vec<String>,
-        /// A random axis, as in `asst sweep`. Repeatable.
-        #[arg(long = "random", value_name = "NAME=LO:HI[:log]")]
-        random: Vec<String>,
-        /// Random draws (per grid point when both are given).
-        #[arg(long)]
-        samples: Option<u64>,
-        /// Seed of the random draws.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// Only the points A <= index < B.
-        #[arg(long, value_name = "A:B")]
-        indices: Option<String>,
+        #[command(flatten)]
+        design: DesignArgs,
     },
     /// A metric of a finished sweep as a PNG: a heat map over two swept parameters, points for a
     /// random design, a line over one (DIR/map_METRIC.png).
@@ -166,6 +139,27 @@ enum Cmd {
         #[arg(long)]
         png: Option<PathBuf>,
     },
+}
+
+/// The design of `asst sweep` and `asst design`.
+#[derive(clap::Args, Debug)]
+struct DesignArgs {
+    /// A grid axis: N values from LO to HI, evenly or (`:log`) evenly in log. Repeatable: the
+    /// grid is their product, the first varying slowest.
+    #[arg(long = "grid", value_name = "NAME=LO:HI:N[:log]")]
+    grid: Vec<String>,
+    /// A random axis: uniform in [LO, HI) or (`:log`) in log; needs --samples. Repeatable.
+    #[arg(long = "random", value_name = "NAME=LO:HI[:log]")]
+    random: Vec<String>,
+    /// Random draws (per grid point when both are given).
+    #[arg(long)]
+    samples: Option<u64>,
+    /// Seed of the random draws.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Only the points A <= index < B (one chunk of a distributed sweep).
+    #[arg(long, value_name = "A:B")]
+    indices: Option<String>,
 }
 
 fn positive(text: &str) -> Result<f64, String> {
@@ -371,15 +365,11 @@ fn main() -> ExitCode {
         Cmd::Sweep {
             scenario,
             out,
-            grid,
-            random,
-            samples,
-            seed,
+            design,
             set,
             dt,
             t_end,
             threads,
-            indices,
             dry_run,
             map,
             mark,
@@ -389,11 +379,11 @@ fn main() -> ExitCode {
                 dt,
                 t_end,
                 sets: set,
-                grid,
-                random,
-                samples,
-                seed,
-                indices,
+                grid: design.grid,
+                random: design.random,
+                samples: design.samples,
+                seed: design.seed,
+                indices: design.indices,
             };
             let plan = match Plan::new(&request) {
                 Ok(plan) => plan,
@@ -445,19 +435,15 @@ fn main() -> ExitCode {
                 }
             }
         }
-        Cmd::Design {
-            grid,
-            random,
-            samples,
-            seed,
-            indices,
-        } => match sweep::design_table(&grid, &random, samples, seed, indices.as_deref()) {
-            Ok(csv) => {
-                print!("{csv}");
-                ExitCode::SUCCESS
+        Cmd::Design { design: d } => {
+            match sweep::design_table(&d.grid, &d.random, d.samples, d.seed, d.indices.as_deref()) {
+                Ok(csv) => {
+                    print!("{csv}");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(2, &e),
             }
-            Err(e) => fail(2, &e),
-        },
+        }
         Cmd::Map {
             dir,
             metric,

@@ -51,43 +51,40 @@ pub struct Energy {
     pub E_start: f64,
 }
 
+/// The nodes and weights on [0, 1] of the N-point Gauss-Legendre rule whose nodes on [-1, 1] are
+/// +-x[i] with weights w[i] (H = N / 2 of each).
+const fn on_unit<const H: usize, const N: usize>(x: [f64; H], w: [f64; H]) -> [(f64, f64); N] {
+    let mut out = [(0.0, 0.0); N];
+    let mut i = 0;
+    while i < H {
+        out[2 * i] = (0.5 - 0.5 * x[i], 0.5 * w[i]);
+        out[2 * i + 1] = (0.5 + 0.5 * x[i], 0.5 * w[i]);
+        i += 1;
+    }
+    out
+}
+
 /// Nodes and weights of 8-point Gauss-Legendre quadrature on [0, 1].
-const GL8: [(f64, f64); 8] = {
-    const X: [f64; 4] = [
+const GL8: [(f64, f64); 8] = on_unit(
+    [
         0.183_434_642_495_649_8,
         0.525_532_409_916_329,
         0.796_666_477_413_626_7,
         0.960_289_856_497_536_3,
-    ];
-    const W: [f64; 4] = [
+    ],
+    [
         0.362_683_783_378_362,
         0.313_706_645_877_887_3,
         0.222_381_034_453_374_5,
         0.101_228_536_290_376_3,
-    ];
-    let mut out = [(0.0, 0.0); 8];
-    let mut i = 0;
-    while i < 4 {
-        out[2 * i] = (0.5 - 0.5 * X[i], 0.5 * W[i]);
-        out[2 * i + 1] = (0.5 + 0.5 * X[i], 0.5 * W[i]);
-        i += 1;
-    }
-    out
-};
+    ],
+);
 
 /// Nodes and weights of 4-point Gauss-Legendre quadrature on [0, 1].
-const GL4: [(f64, f64); 4] = {
-    const X: [f64; 2] = [0.339_981_043_584_856_3, 0.861_136_311_594_052_6];
-    const W: [f64; 2] = [0.652_145_154_862_546_1, 0.347_854_845_137_453_9];
-    let mut out = [(0.0, 0.0); 4];
-    let mut i = 0;
-    while i < 2 {
-        out[2 * i] = (0.5 - 0.5 * X[i], 0.5 * W[i]);
-        out[2 * i + 1] = (0.5 + 0.5 * X[i], 0.5 * W[i]);
-        i += 1;
-    }
-    out
-};
+const GL4: [(f64, f64); 4] = on_unit(
+    [0.339_981_043_584_856_3, 0.861_136_311_594_052_6],
+    [0.652_145_154_862_546_1, 0.347_854_845_137_453_9],
+);
 
 /// The largest 2 omega_max h for which a piece takes [`GL4`] (see the module documentation).
 const GL4_REACH: f64 = 0.1;
