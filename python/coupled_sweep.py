@@ -58,21 +58,25 @@ def with_values(case: ds.Case, names, values) -> ds.Case:
 
 def check(names, rows, fixed, known: dict):
     """Every name is a component's parameter or a case field, and an Integer one gets integers."""
-    for name in [*names, *fixed]:
+
+    def integer(name: str) -> bool:
         if name in CASE_FIELDS:
-            continue
+            return False
         c, _, x = name.partition(".")
-        if c not in known or x not in known[c]:
+        if x not in known.get(c, {}):
             raise SweepError(
                 f"unknown name '{name}': allowed {', '.join(CASE_FIELDS)} or string.X, tool.X, rock.X for a parameter X of "
                 "DrillString.fmu, ASST.fmu, BitRock.fmu"
             )
+        return known[c][x]
+
+    integers = [integer(name) for name in names]
     for name, v in fixed.items():
-        if name not in CASE_FIELDS and known[name.split(".")[0]][name.split(".", 1)[1]] and v != int(v):
+        if integer(name) and v != int(v):
             raise SweepError(f"--set {name} = {v}: an Integer parameter takes an integer")
     for i, values in rows:
-        for name, v in zip(names, values):
-            if name not in CASE_FIELDS and known[name.split(".")[0]][name.split(".", 1)[1]] and v != int(v):
+        for name, is_int, v in zip(names, integers, values):
+            if is_int and v != int(v):
                 raise SweepError(f"point {i}: {name} = {v!r} is an Integer parameter and takes an integer (use a grid)")
 
 
