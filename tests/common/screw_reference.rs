@@ -879,19 +879,25 @@ impl ScrewReference {
         if let Some((tail, q)) = self.zeno_tail(1.0, v0, e)
             && tail < self.zeno_threshold
         {
-            let t_last = self.t;
-            self.t = t_last + tail;
-            self.zeno.push(Zeno {
-                t_last,
-                t_inf: self.t,
-                q,
-                bounces: self.bounce_run,
-            });
-            self.bounce_run = 0;
-            self.v = 0.0;
-            self.mode = Mode::Rest;
+            self.zeno_end(tail, q, Mode::Rest);
             self.push(RefKind::Return, COMPRESSION, REST, 0.0, 0.0);
         }
+    }
+
+    /// A bounce sequence whose remaining flights sum to `tail` (ratio `q`): the time jumps to its
+    /// accumulation point, where the tool comes to rest in `mode`.
+    fn zeno_end(&mut self, tail: f64, q: f64, mode: Mode) {
+        let t_last = self.t;
+        self.t = t_last + tail;
+        self.zeno.push(Zeno {
+            t_last,
+            t_inf: self.t,
+            q,
+            bounces: self.bounce_run,
+        });
+        self.bounce_run = 0;
+        self.v = 0.0;
+        self.mode = mode;
     }
 
     /// x reached x_max with speed v_before > 0.
@@ -918,17 +924,7 @@ impl ScrewReference {
         if let Some((tail, q)) = self.zeno_tail(-1.0, v0, e)
             && tail < self.zeno_threshold
         {
-            let t_last = self.t;
-            self.t = t_last + tail;
-            self.zeno.push(Zeno {
-                t_last,
-                t_inf: self.t,
-                q,
-                bounces: self.bounce_run,
-            });
-            self.bounce_run = 0;
-            self.v = 0.0;
-            self.mode = Mode::Held;
+            self.zeno_end(tail, q, Mode::Held);
             self.push(RefKind::StrokeEnd, EXPANSION, HELD, xm, 0.0);
         }
     }
