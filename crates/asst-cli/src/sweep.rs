@@ -126,8 +126,13 @@ impl Plan {
 
     /// The run of point i: the scenario with the fixed overrides, then the point's values.
     fn spec(&self, i: u64) -> Result<RunSpec, RunError> {
+        self.spec_of(self.design.point(i))
+    }
+
+    /// The run of the point with these values (in the order of [`Design::names`]).
+    fn spec_of(&self, values: Vec<f64>) -> Result<RunSpec, RunError> {
         let mut sets = self.sets.clone();
-        sets.extend(self.design.names().map(str::to_string).zip(self.design.point(i)));
+        sets.extend(self.design.names().map(str::to_string).zip(values));
         RunSpec::new(&self.scenario, self.dt, self.t_end, &sets)
     }
 
@@ -151,10 +156,11 @@ impl Plan {
     /// with empty metrics and the reason as its status.
     pub fn row(&self, i: u64) -> String {
         let mut line = format!("{i}");
-        for v in self.design.point(i) {
+        let values = self.design.point(i);
+        for v in &values {
             line.push_str(&format!(",{v:e}"));
         }
-        match self.spec(i).and_then(|s| metrics::measure(&s)) {
+        match self.spec_of(values).and_then(|s| metrics::measure(&s)) {
             Ok(m) => {
                 m.write(&mut line);
                 line.push_str(",ok\n");
