@@ -10,13 +10,15 @@
 
 use crate::clock::Clock;
 use crate::ffi::{Logger, fmi2CallbackFunctions, fmi2Status};
-use crate::fmu_state::{Snapshot, States, deserialize, serialize};
-use crate::lifecycle::{LifeState, allowed, settable};
+use crate::fmu_state::States;
+use crate::lifecycle::{LifeState, allowed, not_settable, settable};
 use crate::logging::{CATEGORY_NAMES, Category, Log};
 use crate::model::FmuModel;
 use crate::variables::{Causality, Lookup, VarType, Variable, find};
 use std::ffi::CString;
 use std::fmt::Display;
+
+mod states;
 
 /// The status a failed call returns; the failure has been logged and the state updated.
 pub type Fail = fmi2Status;
@@ -129,24 +131,44 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Checks that `f` may be called in the current state.
+    #[inline]
     pub fn allow(&mut self, f: &str, mask: u16) -> Result<(), Fail> {
         if self.life.bit() & mask != 0 {
             return Ok(());
         }
+        Err(self.illegal(f))
+    }
+
+    /// The refusal of a call that `allow` found illegal.
+    #[cold]
+    #[inline(never)]
+    fn illegal(&mut self, f: &str) -> Fail {
         if self.life == LifeState::Fatal {
             self.log.line(
                 fmi2Status::fmi2Error,
                 Category::Error,
                 &format!("{f}: illegal call, the instance is in state fatal"),
             );
-            return Err(fmi2Status::fmi2Error);
+            return fmi2Status::fmi2Error;
         }
         let life = self.life.name();
-        Err(self.fail(f, format_args!("illegal call in state {life}")))
+        self.fail(f, format_args!("illegal call in state {life}"))
     }
 
+    #[inline]
     fn var(&mut self, f: &str, vr: u32, ty: VarType) -> Result<&'static Variable, Fail> {
-        self.lookup.get(M::INFO.variables, vr, ty).map_err(|m| self.fail(f, m))
+        match self.lookup.find(M::INFO.variables, vr, ty) {
+            Some(var) => Ok(var),
+            None => Err(self.bad_vr(f, vr, ty)),
+        }
+    }
+
+    /// The refusal of a value reference that `var` did not find.
+    #[cold]
+    #[inline(never)]
+    fn bad_vr(&mut self, f: &str, vr: u32, ty: VarType) -> Fail {
+        let m = self.lookup.why_not(M::INFO.variables, vr, ty);
+        self.fail(f, m)
     }
 
     fn both<A, B>(&mut self, f: &str, a: Option<A>, b: Option<B>) -> Result<(A, B), Fail> {
@@ -286,8 +308,19 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Whether a variable may be set now (`lifecycle::settable`).
+    #[inline]
     fn settable(&mut self, f: &str, var: &Variable) -> Result<(), Fail> {
-        settable(self.life, var).map_err(|m| self.fail(f, m))
+        if settable(self.life, var) {
+            return Ok(());
+        }
+        Err(self.not_settable(f, var))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn not_settable(&mut self, f: &str, var: &Variable) -> Fail {
+        let m = not_settable(self.life, var);
+        self.fail(f, m)
     }
 
     pub fn set_real(&mut self, vrs: Option<&[u32]>, values: Option<&[f64]>) -> Result<(), Fail> {
@@ -297,18 +330,34 @@ impl<M: FmuModel> Instance<M> {
         for (&vr, &v) in vrs.iter().zip(values) {
             let var = self.var(F, vr, VarType::Real)?;
             self.settable(F, var)?;
-            if !v.is_finite() {
-                return Err(self.fail(F, format_args!("{} = {v} is not a finite number", var.name)));
-            }
-            if var.min.is_some_and(|lo| v < lo) || var.max.is_some_and(|hi| v > hi) {
-                let (lo, hi) = (var.min.unwrap_or(f64::NEG_INFINITY), var.max.unwrap_or(f64::INFINITY));
-                return Err(self.fail(F, format_args!("{} = {v:?} is outside [{lo:?}, {hi:?}]", var.name)));
+            let below = var.min.is_some_and(|lo| v < lo);
+            let above = var.max.is_some_and(|hi| v > hi);
+            if !v.is_finite() || below || above {
+                return Err(self.bad_real(F, var, v));
             }
             if let Err(m) = self.model.set_real(var, v) {
-                return Err(self.fail(F, format_args!("{} = {v:?}: {m}", var.name)));
+                return Err(self.refused(F, var, v, m));
             }
         }
         Ok(())
+    }
+
+    /// The refusal of a Real value that is not finite or outside the variable's range.
+    #[cold]
+    #[inline(never)]
+    fn bad_real(&mut self, f: &str, var: &Variable, v: f64) -> Fail {
+        if !v.is_finite() {
+            return self.fail(f, format_args!("{} = {v} is not a finite number", var.name));
+        }
+        let (lo, hi) = (var.min.unwrap_or(f64::NEG_INFINITY), var.max.unwrap_or(f64::INFINITY));
+        self.fail(f, format_args!("{} = {v:?} is outside [{lo:?}, {hi:?}]", var.name))
+    }
+
+    /// The refusal by the model of a value `v` of `var`, with its reason.
+    #[cold]
+    #[inline(never)]
+    fn refused(&mut self, f: &str, var: &Variable, v: impl std::fmt::Debug, m: String) -> Fail {
+        self.fail(f, format_args!("{} = {v:?}: {m}", var.name))
     }
 
     pub fn set_integer(&mut self, vrs: Option<&[u32]>, values: Option<&[i32]>) -> Result<(), Fail> {
@@ -477,122 +526,5 @@ impl<M: FmuModel> Instance<M> {
             return Ok(false);
         }
         self.get_status(F, kind, has_value).map(|_| false)
-    }
-
-    // ---- FMU states (fmu_state.rs holds them and their bytes) ----------------------------
-
-    /// Checks that `f` may be called now and that the model declares the capability it needs.
-    fn allow_state(&mut self, f: &str, serialize: bool) -> Result<(), Fail> {
-        self.allow(f, allowed::FMU_STATE)?;
-        let caps = M::INFO.capabilities;
-        if !caps.get_and_set_state || (serialize && !caps.serialize_state) {
-            let what = if serialize {
-                "canSerializeFMUstate"
-            } else {
-                "canGetAndSetFMUstate"
-            };
-            return Err(self.fail(f, format_args!("not provided ({what} = false)")));
-        }
-        Ok(())
-    }
-
-    fn snapshot(&self) -> Snapshot<M> {
-        Snapshot {
-            life: self.life,
-            clock: self.clock,
-            model: self.model.clone(),
-        }
-    }
-
-    /// A handle that is not one of this instance's FMU states: logged, error state.
-    fn unknown_state(&mut self, f: &str, handle: usize) -> Fail {
-        self.fail(
-            f,
-            format_args!("FMU state {handle:#x} was not created by this instance, or has been freed"),
-        )
-    }
-
-    /// Fails unless `handle` is one of this instance's FMU states.
-    fn known_state(&mut self, f: &str, handle: usize) -> Result<(), Fail> {
-        match self.states.get(handle) {
-            Some(_) => Ok(()),
-            None => Err(self.unknown_state(f, handle)),
-        }
-    }
-
-    /// fmi2GetFMUstate: a new state for `None` (NULL on input), else the given one updated.
-    pub fn get_fmu_state(&mut self, existing: Option<usize>) -> Result<usize, Fail> {
-        const F: &str = "fmi2GetFMUstate";
-        self.allow_state(F, false)?;
-        if let Some(h) = existing {
-            self.known_state(F, h)?;
-        }
-        let snap = self.snapshot();
-        Ok(self.states.store(existing, snap))
-    }
-
-    pub fn set_fmu_state(&mut self, handle: usize) -> Result<(), Fail> {
-        const F: &str = "fmi2SetFMUstate";
-        self.allow_state(F, false)?;
-        let Some(snap) = self.states.get(handle).cloned() else {
-            return Err(self.unknown_state(F, handle));
-        };
-        self.life = snap.life;
-        self.clock = snap.clock;
-        self.model = snap.model;
-        Ok(())
-    }
-
-    pub fn free_fmu_state(&mut self, handle: Option<usize>) -> Result<(), Fail> {
-        const F: &str = "fmi2FreeFMUstate";
-        self.allow_state(F, false)?;
-        let Some(h) = handle else { return Ok(()) };
-        self.known_state(F, h)?;
-        self.states.remove(h);
-        Ok(())
-    }
-
-    pub fn serialized_size(&mut self, handle: usize) -> Result<usize, Fail> {
-        const F: &str = "fmi2SerializedFMUstateSize";
-        self.allow_state(F, true)?;
-        match self.states.get(handle) {
-            Some(snap) => Ok(serialize(snap).len()),
-            None => Err(self.unknown_state(F, handle)),
-        }
-    }
-
-    pub fn serialize_fmu_state(&mut self, handle: usize, out: Option<&mut [u8]>) -> Result<(), Fail> {
-        const F: &str = "fmi2SerializeFMUstate";
-        self.allow_state(F, true)?;
-        let Some(bytes) = self.states.get(handle).map(serialize) else {
-            return Err(self.unknown_state(F, handle));
-        };
-        match out {
-            Some(out) if out.len() == bytes.len() => {
-                out.copy_from_slice(&bytes);
-                Ok(())
-            }
-            Some(out) => {
-                let n = out.len();
-                Err(self.fail(F, format_args!("size = {n}, the state needs {} bytes", bytes.len())))
-            }
-            None => Err(self.fail(F, "serializedState is NULL")),
-        }
-    }
-
-    /// fmi2DeSerializeFMUstate into a new state (`None`) or over an existing one.
-    pub fn deserialize_fmu_state(&mut self, bytes: Option<&[u8]>, existing: Option<usize>) -> Result<usize, Fail> {
-        const F: &str = "fmi2DeSerializeFMUstate";
-        self.allow_state(F, true)?;
-        let Some(bytes) = bytes else {
-            return Err(self.fail(F, "serializedState is NULL"));
-        };
-        if let Some(h) = existing {
-            self.known_state(F, h)?;
-        }
-        match deserialize::<M>(bytes) {
-            Ok(snap) => Ok(self.states.store(existing, snap)),
-            Err(m) => Err(self.fail(F, m)),
-        }
     }
 }

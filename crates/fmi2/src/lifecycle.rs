@@ -96,9 +96,10 @@ pub mod allowed {
 /// and tunable parameters (fixed parameters are fixed from then on). One leniency: inputs are
 /// accepted in the instantiated state too (the standard leaves them out because they have no
 /// initial attribute; FMPy sets input start values there).
-pub(crate) fn settable(life: LifeState, var: &Variable) -> Result<(), String> {
+#[inline]
+pub(crate) fn settable(life: LifeState, var: &Variable) -> bool {
     let exact_or_approx = matches!(var.initial, Some(Initial::Exact | Initial::Approx));
-    let ok = var.variability != Variability::Constant
+    var.variability != Variability::Constant
         && match life {
             LifeState::Instantiated => exact_or_approx || var.causality == Causality::Input,
             LifeState::InitializationMode => var.initial == Some(Initial::Exact) || var.causality == Causality::Input,
@@ -107,15 +108,16 @@ pub(crate) fn settable(life: LifeState, var: &Variable) -> Result<(), String> {
                     || (var.causality == Causality::Parameter && var.variability == Variability::Tunable)
             }
             _ => false,
-        };
-    if ok {
-        return Ok(());
-    }
-    Err(format!(
+        }
+}
+
+/// Why `var` may not be set in state `life` (where [`settable`] is false).
+pub(crate) fn not_settable(life: LifeState, var: &Variable) -> String {
+    format!(
         "{} ({} {}) cannot be set in state {}",
         var.name,
         var.variability.xml(),
         var.causality.xml(),
         life.name()
-    ))
+    )
 }

@@ -482,25 +482,34 @@ impl Lookup {
     }
 
     /// The variable of `vars` (the table this lookup was made from) with value reference `vr`,
-    /// of type `ty`; else what is wrong with `vr`.
-    pub(crate) fn get(&self, vars: &'static [Variable], vr: u32, ty: VarType) -> Result<&'static Variable, String> {
+    /// of type `ty`; where there is none, [`Lookup::why_not`] says what is wrong with `vr`.
+    #[inline]
+    pub(crate) fn find(&self, vars: &'static [Variable], vr: u32, ty: VarType) -> Option<&'static Variable> {
+        let i = match self.by_vr.get(vr as usize) {
+            Some(&i) => usize::from(i.checked_sub(1)?),
+            None if self.by_vr.is_empty() => find(vars, vr)?,
+            None => return None,
+        };
+        let v = vars.get(i)?;
+        (v.ty == ty).then_some(v)
+    }
+
+    /// What is wrong with `vr` as a variable of type `ty` (where [`Lookup::find`] finds none).
+    #[cold]
+    pub(crate) fn why_not(&self, vars: &'static [Variable], vr: u32, ty: VarType) -> String {
         let found = match self.by_vr.get(vr as usize) {
             Some(&i) => i.checked_sub(1).map(usize::from),
             None if self.by_vr.is_empty() => find(vars, vr),
             None => None,
         };
-        match found {
-            None => Err(format!("unknown value reference {vr}")),
-            Some(i) if vars[i].ty != ty => {
-                let v = &vars[i];
-                Err(format!(
-                    "value reference {vr} is {} of type {}, not {}",
-                    v.name,
-                    v.ty.xml(),
-                    ty.xml()
-                ))
-            }
-            Some(i) => Ok(&vars[i]),
+        match found.and_then(|i| vars.get(i)) {
+            None => format!("unknown value reference {vr}"),
+            Some(v) => format!(
+                "value reference {vr} is {} of type {}, not {}",
+                v.name,
+                v.ty.xml(),
+                ty.xml()
+            ),
         }
     }
 }
