@@ -148,7 +148,9 @@ fn run_tool(params: Params, loading: &HarmonicLoading, n: usize, dt: f64, trace:
     trace.clear();
     let mut tool = Tool::new(params, 0.0, loading.inputs_at(0.0)).expect("valid parameters");
     drive(&mut tool, loading, dt, n as u64, |tool| {
-        let o = black_box(tool.outputs());
+        // black_box of a reference: the outputs are built, and not copied again for the read.
+        let o = tool.outputs();
+        let o = black_box(&o);
         trace.phi_b.push(o.Phi_b);
     })
     .expect("advance");
@@ -230,7 +232,7 @@ fn section_parts(b: &Bench) {
     let full = time_runs(reps, || {
         let mut tool = Tool::new(s.params, 0.0, loading.inputs_at(0.0)).unwrap();
         drive(&mut tool, &loading, DT_OUT, n as u64, |tool| {
-            black_box(tool.outputs());
+            black_box(&tool.outputs());
         })
         .unwrap();
     });
@@ -238,7 +240,7 @@ fn section_parts(b: &Bench) {
         let mut tool = Tool::new(s.params, 0.0, loading.inputs_at(0.0)).unwrap();
         for i in 1..=n {
             tool.advance_to(i as f64 * DT_OUT).unwrap();
-            black_box(tool.outputs());
+            black_box(&tool.outputs());
         }
     });
     let adv = time_runs(reps, || {
@@ -436,7 +438,8 @@ fn profile(args: &[String]) {
             for (i, u) in inputs.iter().enumerate().skip(1) {
                 tool.advance_to(i as f64 * dt).expect("advance");
                 tool.set_inputs(*u, false).expect("finite inputs");
-                trace.phi_b.push(black_box(tool.outputs()).Phi_b);
+                let o = tool.outputs();
+                trace.phi_b.push(black_box(&o).Phi_b);
             }
             trace
                 .events

@@ -220,7 +220,7 @@ impl Tool {
                 f64::INFINITY
             }
         };
-        let end = if sgn < 0.0 && turn && at[0].abs() <= seg.grazing() {
+        let end = if sgn < 0.0 && turn && at[0].abs() <= self.grazing(&seg) {
             // The expansion ends with dPhi_dot = 0 at dPhi = 0 within [`GRAZING`] (dPhi is at its
             // minimum there): a grazing return. dPhi has a double root, which only the simple
             // root of dPhi_dot locates well.

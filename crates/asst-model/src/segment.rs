@@ -22,16 +22,25 @@ const TAYLOR_REACH: f64 = 1e-2;
 #[derive(Clone, Debug)]
 pub(crate) struct Segment {
     pub(crate) tau_s: f64,
-    pub(crate) y0: f64,
-    pub(crate) w: f64,
     pub(crate) x0: f64,
     pub(crate) v0: f64,
-    /// The size of the terms the closed form adds up: the scale of the deflection.
-    pub(crate) scale: f64,
+    /// The constants of the closed form; computed the first time they are needed (a stretch
+    /// shorter than the Taylor reach, every quiet step of a short communication step, never needs
+    /// them).
+    pub(crate) closed: OnceCell<Closed>,
     /// The Taylor coefficients of x, x^(n)(tau_s) / n!; computed the first time an evaluation
     /// falls within reach.
     pub(crate) taylor: OnceCell<[f64; TAYLOR_TERMS]>,
     pub(crate) reach: f64,
+}
+
+/// The closed form of a segment: x = x_p + e^{-sigma s} (y0 C(s) + w S(s)).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Closed {
+    pub(crate) y0: f64,
+    pub(crate) w: f64,
+    /// The size of the terms the closed form adds up: the scale of the deflection.
+    pub(crate) scale: f64,
 }
 
 /// An expansion that turns back within this fraction of the segment's deflection scale from
@@ -40,13 +49,6 @@ pub(crate) struct Segment {
 /// far below any motion of meaning (1e-9 of 0.4 rad is 3e-11 m of axial travel), so the events do
 /// not depend on how time is cut.
 const GRAZING: f64 = 1e-9;
-
-impl Segment {
-    /// How close to dPhi = 0 a turn from expansion counts as touching the stop [rad].
-    pub(crate) fn grazing(&self) -> f64 {
-        GRAZING * self.scale
-    }
-}
 
 impl Tool {
     /// x, x', x'', x''' of a segment at tau.
@@ -84,9 +86,10 @@ impl Tool {
             }
             return [p0, p1, 2.0 * p2, 6.0 * p3];
         }
+        let c = self.closed(seg);
         let (ec, es) = self.free.basis_with(s, &self.trig_free);
-        let y = seg.y0 * ec + seg.w * es;
-        let dy = seg.w * ec - self.free.lambda * seg.y0 * es - self.free.sigma * y;
+        let y = c.y0 * ec + c.w * es;
+        let dy = c.w * ec - self.free.lambda * c.y0 * es - self.free.sigma * y;
         let m = self.d.M_eq;
         let ddy = -(self.d.c * dy + self.d.k * y) / m;
         let dddy = -(self.d.c * ddy + self.d.k * dy) / m;
@@ -95,19 +98,34 @@ impl Tool {
     }
 
     pub(crate) fn segment(&self, tau: f64) -> Segment {
-        let p = self.part.eval_with(tau, &self.trig);
-        let y0 = self.x - p[0];
-        let w0 = self.v - p[1];
         Segment {
             tau_s: tau,
             x0: self.x,
             v0: self.v,
-            y0,
-            w: w0 + self.free.sigma * y0,
-            scale: p[0].abs() + y0.abs() + (w0 + self.free.sigma * y0).abs() / self.d.omega_n,
+            closed: OnceCell::new(),
             taylor: OnceCell::new(),
             reach: TAYLOR_REACH / self.omega_max,
         }
+    }
+
+    /// The closed form's constants of a segment, from the particular solution at its start.
+    fn closed<'a>(&self, seg: &'a Segment) -> &'a Closed {
+        seg.closed.get_or_init(|| {
+            let p = self.part.eval_with(seg.tau_s, &self.trig);
+            let y0 = seg.x0 - p[0];
+            let w0 = seg.v0 - p[1];
+            let w = w0 + self.free.sigma * y0;
+            Closed {
+                y0,
+                w,
+                scale: p[0].abs() + y0.abs() + w.abs() / self.d.omega_n,
+            }
+        })
+    }
+
+    /// How close to dPhi = 0 a turn from expansion counts as touching the stop [rad].
+    pub(crate) fn grazing(&self, seg: &Segment) -> f64 {
+        GRAZING * self.closed(seg).scale
     }
 
     /// The coefficients of [`Segment::taylor`], x^(n)(tau_s) / n!, from

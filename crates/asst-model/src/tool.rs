@@ -156,8 +156,9 @@ pub struct Tool {
 #[inline]
 pub(crate) fn signal_at(s: &Signal, tau: f64) -> [f64; 3] {
     if tau == 0.0 {
-        let h = s.harmonic.eval(0.0);
-        [s.c[0] + h[0], s.c[1] + h[1], s.c[2] + h[2]]
+        // The harmonic at its anchor, a cos 0 + b sin 0 and its derivatives (zeros for no term).
+        let h = &s.harmonic;
+        [s.c[0] + h.a, s.c[1] + h.omega * h.b, s.c[2] - h.omega * h.omega * h.a]
     } else {
         s.eval(tau)
     }
