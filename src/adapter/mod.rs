@@ -48,23 +48,28 @@ enum Held {
 }
 
 /// What reads show of the readable tool: its outputs and the values of the output table.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 struct View {
     out: Outputs,
+    /// T_top and F_top averaged over the last step (or at the start, before the first step).
+    means: [f64; 2],
     reals: [f64; REAL_OUTPUTS.len()],
     ints: [i32; INT_OUTPUTS.len()],
 }
 
 impl View {
-    /// The view of `tool` with outputs `out`; the means over the last step, or before the first
-    /// step the loads at the start.
-    fn of(tool: &Tool, out: Outputs, means: Option<[f64; 2]>) -> Self {
-        let means = means.unwrap_or([out.T_top, out.F_top]);
+    /// Becomes the view of `tool`, in place (it is large), with the means over the last step
+    /// that `means` gives from its outputs (`None` before the first step: the loads at the start).
+    fn show(&mut self, tool: &Tool, means: impl FnOnce(&Outputs) -> Option<[f64; 2]>) {
+        self.out = tool.outputs();
+        let out = &self.out;
+        self.means = means(out).unwrap_or([out.T_top, out.F_top]);
+        for (r, value) in REAL_OUTPUTS.iter().zip(&mut self.reals) {
+            *value = (r.get)(out, &self.means);
+        }
         let counts = tool.counts();
-        Self {
-            reals: std::array::from_fn(|k| (REAL_OUTPUTS[k].get)(&out, &means)),
-            ints: std::array::from_fn(|k| i32::try_from((INT_OUTPUTS[k].get)(out.state, &counts)).unwrap_or(i32::MAX)),
-            out,
+        for (r, value) in INT_OUTPUTS.iter().zip(&mut self.ints) {
+            *value = i32::try_from((r.get)(out.state, &counts)).unwrap_or(i32::MAX);
         }
     }
 
@@ -103,8 +108,10 @@ pub struct ToolFmu {
     /// `None` until initialization ends (then the instantaneous values stand in).
     means: Option<[f64; 2]>,
     held: Held,
-    /// The view of the readable tool; `None` whenever the held tool or what it shows changes.
-    view: Option<View>,
+    /// The view of the readable tool, valid while `viewed`: false whenever the held tool or what
+    /// it shows changes.
+    view: View,
+    viewed: bool,
 }
 
 fn param_error(e: impl fmt::Display) -> String {
@@ -181,25 +188,27 @@ impl ToolFmu {
     /// What reads show of [`ToolFmu::readable`], computed once per state of the tool.
     #[inline]
     fn view(&mut self) -> Result<&View, String> {
-        if self.view.is_none() {
+        if !self.viewed {
             self.make_view()?;
         }
-        self.view
-            .as_ref()
-            .ok_or_else(|| "no view (inconsistent adapter state)".into())
+        Ok(&self.view)
     }
 
     #[cold]
     fn make_view(&mut self) -> Result<(), String> {
-        let means = self.means;
-        let tool = self.readable()?;
-        self.view = Some(View::of(tool, tool.outputs(), means));
+        self.readable()?;
+        let Self { held, view, means, .. } = self;
+        let (Held::Made { tool } | Held::Stepped { tool } | Held::Applied { tool, .. }) = held else {
+            return Err("no tool (inconsistent adapter state)".into());
+        };
+        view.show(tool, |_| *means);
+        self.viewed = true;
         Ok(())
     }
 
     /// The tool a step from t starts with: the held one with the inputs as set applied.
     fn stepping(&mut self) -> Result<Box<Tool>, String> {
-        self.view = None;
+        self.viewed = false;
         match std::mem::replace(&mut self.held, Held::Unmade) {
             Held::Unmade => self.make(),
             Held::Made { tool, .. } | Held::Applied { tool, .. } => Ok(tool),
@@ -223,7 +232,7 @@ impl ToolFmu {
 
     /// The held tool after a step that failed part-way: reads show it as it is.
     fn failed(&mut self, tool: Box<Tool>, started: bool) {
-        self.view = None;
+        self.viewed = false;
         self.held = if started {
             Held::Applied {
                 end: tool.clone(),
@@ -236,7 +245,7 @@ impl ToolFmu {
 
     /// Something was set: nothing applied is valid any more.
     fn after_set(&mut self) {
-        self.view = None;
+        self.viewed = false;
         // Sets after the first since a step or a read find nothing to drop: leave Held in place.
         if matches!(self.held, Held::Unmade | Held::Set { .. }) {
             return;
@@ -283,7 +292,8 @@ impl FmuModel for ToolFmu {
             prev: None,
             means: None,
             held: Held::Unmade,
-            view: None,
+            view: View::default(),
+            viewed: false,
         }
     }
 
@@ -339,7 +349,7 @@ impl FmuModel for ToolFmu {
         // Before the first step the means are the loads at the start, fixed from now on.
         let o = &self.view()?.out;
         self.means = Some([o.T_top, o.F_top]);
-        self.view = None;
+        self.viewed = false;
         Ok(())
     }
 
@@ -423,28 +433,29 @@ impl FmuModel for ToolFmu {
         let started = self.started();
         let mut tool = self.stepping()?;
         let start = tool.bit_velocity();
-        let loads = tool.inputs_now();
+        let (t_b, w_b) = (tool.input_now(|u| &u.T_b), tool.input_now(|u| &u.W_b));
         if let Err(e) = tool.advance_to(t_end) {
             self.failed(tool, started);
             return Err(e.to_string());
         }
-        let o = tool.outputs();
         // The momentum the tool passed up over the step, stops included (Eqs 6 and 7 integrated):
         // int T_top = I_b [omega_b] + int T_b, int F_top = M_b [v_b] - M_b g h + int W_b.
         let h = t_end - t;
-        let p = tool.params();
+        let p = *tool.params();
         let mean = |s: &Signal| s.c[0] + h * (s.c[1] / 2.0 + h * s.c[2] / 6.0);
-        let means = [
-            p.I_b * (o.omega_b - start[0]) / h + mean(&loads.T_b),
-            p.M_b * (o.v_b - start[1]) / h - p.M_b * p.g + mean(&loads.W_b),
-        ];
+        let means = |o: &Outputs| {
+            Some([
+                p.I_b * (o.omega_b - start[0]) / h + mean(&t_b),
+                p.M_b * (o.v_b - start[1]) / h - p.M_b * p.g + mean(&w_b),
+            ])
+        };
         // Should inputs or parameters ever overflow an output product (MAX_MAGNITUDE keeps them
         // far from it), refuse the step here rather than fail on a later fmi2GetReal (issue 4):
         // every Real output of the table, and the model's own rates of T_top and F_top (the other
         // derivatives are sums of these values and of the input derivatives, which the layer
         // checks when they are asked for).
-        let view = View::of(&tool, o, Some(means));
-        if let Some((name, prime, v)) = view.not_finite() {
+        self.view.show(&tool, means);
+        if let Some((name, prime, v)) = self.view.not_finite() {
             let u = self.u;
             self.failed(tool, started);
             return Err(format!(
@@ -453,15 +464,15 @@ impl FmuModel for ToolFmu {
                 u[PHI_T], u[U_T], u[W_B], u[T_B]
             ));
         }
-        self.means = Some(means);
+        self.means = Some(self.view.means);
         self.prev = Some(Sample {
             t,
             value: [self.u[PHI_T], self.u[U_T]],
         });
         self.du = [[None; 2]; 4];
-        // The outputs just checked are those a following fmi2GetReal reads: keep them.
+        // The outputs just checked are those a following fmi2GetReal reads.
         self.held = Held::Stepped { tool };
-        self.view = Some(view);
+        self.viewed = true;
         Ok(())
     }
 
@@ -492,7 +503,8 @@ mod tests {
     #[test]
     fn a_value_that_is_not_finite_is_named() {
         let tool = Tool::new(Params::table2(), 0.0, asst_model::Inputs::default()).unwrap();
-        let view = View::of(&tool, tool.outputs(), None);
+        let mut view = View::default();
+        view.show(&tool, |_| None);
         assert_eq!(view.not_finite(), None);
         for (k, bad) in [(0, f64::NAN), (7, f64::INFINITY), (24, f64::NEG_INFINITY)] {
             let mut v = view.clone();

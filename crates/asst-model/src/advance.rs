@@ -57,6 +57,8 @@ impl Tool {
             }
             let next = if !self.active || self.held {
                 self.hold(tau, tau_end, &work)
+            } else if self.quiet_slide(tau, tau_end) {
+                Some(tau_end)
             } else {
                 self.slide(tau, tau_end, &work)?
             };
@@ -163,6 +165,40 @@ impl Tool {
         self.v = 0.0;
         self.push(self.t, kind, from, to, 0.0);
         Some(t_exit)
+    }
+
+    /// Most steps: sliding under the paper's law over at most one search cell (where
+    /// [`first_root`] samples the end only), dPhi_dot keeping its sign to the end with no dip
+    /// towards zero inside (dPhi'' not turning from against the motion to with it) and no stop
+    /// reached. Takes such a stretch with the evaluations [`Tool::slide`] makes for it, so with
+    /// the same numbers, without the search's machinery; anything else is left to `slide` (false).
+    fn quiet_slide(&mut self, tau: f64, tau_end: f64) -> bool {
+        if self.d.screw || tau_end - tau > 1.5 * self.cell {
+            return false;
+        }
+        let (start, sgn) = self.slide_start(tau);
+        if (sgn < 0.0 && self.x <= 0.0) || (sgn > 0.0 && self.gap <= 0.0) {
+            return false;
+        }
+        let seg = self.segment(tau);
+        let at = self.eval_segment(&seg, tau_end);
+        let turns = sgn * at[1] <= 0.0 || (sgn * start[2] < 0.0 && sgn * at[2] > 0.0);
+        if turns || (sgn < 0.0 && at[0] <= 0.0) {
+            return false;
+        }
+        let gap = if self.gap.is_finite() {
+            self.gap - self.eval_displacement(&seg, tau_end)[0]
+        } else {
+            f64::INFINITY
+        };
+        if (sgn > 0.0 && gap <= 0.0) || !(at[0].is_finite() && at[1].is_finite()) {
+            return false;
+        }
+        self.tally(tau, tau_end, Piece::Slide(&seg));
+        self.x = at[0];
+        self.v = at[1];
+        self.gap = gap;
+        true
     }
 
     /// Activated and sliding (Eq 16) under the law in force: looks for the next turn, and before

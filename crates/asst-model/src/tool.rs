@@ -269,6 +269,16 @@ impl Tool {
         self.inputs.shifted(self.t - self.t_in)
     }
 
+    /// One input in force, anchored at the current time (of [`Tool::inputs_now`], the one `pick`
+    /// takes).
+    pub fn input_now(&self, pick: impl Fn(&Inputs) -> &Signal) -> Signal {
+        let s = pick(&self.inputs);
+        if self.t == self.t_in {
+            return *s;
+        }
+        s.shifted(self.t - self.t_in)
+    }
+
     fn load_inputs(&mut self, inputs: Inputs) {
         self.t_in = self.t;
         self.inputs = inputs;
