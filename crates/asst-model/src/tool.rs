@@ -324,6 +324,8 @@ impl Tool {
     /// (1 rad/s + |Omega_t| + |V_t| / alpha) is rounding in the caller's derivatives (finite
     /// differences of a sampled signal jitter by an ulp over h), not an impact: it is taken as a
     /// correction. Otherwise every such jitter at rest would activate the tool for an instant.
+    // Inline: the caller's inputs (192 bytes) are then not copied twice.
+    #[inline]
     pub fn set_inputs(&mut self, inputs: Inputs, impulse: bool) -> Result<(), SolveError> {
         if !inputs.is_finite() {
             return Err(SolveError::NonFiniteInputs);
