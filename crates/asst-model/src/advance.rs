@@ -56,7 +56,11 @@ impl Tool {
                 });
             }
             let next = if !self.active || self.held {
-                self.hold(tau, tau_end, &work)
+                if self.quiet_rest(tau, tau_end) {
+                    Some(tau_end)
+                } else {
+                    self.hold(tau, tau_end, &work)
+                }
             } else if self.quiet_slide(tau, tau_end) {
                 Some(tau_end)
             } else {
@@ -165,6 +169,28 @@ impl Tool {
         self.v = 0.0;
         self.push(self.t, kind, from, to, 0.0);
         Some(t_exit)
+    }
+
+    /// The steps at rest under the paper's law over at most one search cell (where
+    /// [`first_root`] samples the end only) with F = T_e - T_a below zero at both ends and no dip
+    /// towards zero inside (F' not turning from falling to rising): the tool stays at rest. The
+    /// evaluations [`Tool::hold`] makes for such a step, so the same decision, without the band of
+    /// the screw model's two laws; anything else is left to `hold` (false).
+    fn quiet_rest(&mut self, tau: f64, tau_end: f64) -> bool {
+        if self.active || self.d.screw || tau_end - tau > 1.5 * self.cell {
+            return false;
+        }
+        // With one law the band is the one drive G = F - k 0.
+        let (g, _) = self.drives_held(tau, 0.0);
+        if sign_after(&g) > 0.0 {
+            return false;
+        }
+        let (g_end, _) = self.drives_held(tau_end, 0.0);
+        if g_end[0] >= 0.0 || (g[1] > 0.0 && g_end[1] < 0.0) {
+            return false;
+        }
+        self.tally(tau, tau_end, Piece::Held(0.0));
+        true
     }
 
     /// Most steps: sliding under the paper's law over at most one search cell (where
