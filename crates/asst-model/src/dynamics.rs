@@ -153,3 +153,31 @@ pub fn dPhi_ddot(d: &Derived, F: f64, dPhi: f64, dPhi_dot: f64) -> f64 {
 pub fn T_i(d: &Derived, dPhi: f64, dPhi_dot: f64) -> f64 {
     d.T_a + d.c * dPhi_dot + d.k * dPhi
 }
+
+/// The interface inertia [J_tt, J_tu, J_ut, J_uu] of the tool seen from its top: the loads it
+/// passes up grow by J times the top's accelerations (Phi_t'', U_t'').
+///
+/// At rest (Eq 15) the lower part moves with the top: T_top = I_b Phi_t'' + T_b and
+/// F_top = M_b U_t'' - M_b g + W_b, so J = diag(I_b, M_b). Activated, Eq (14) gives
+/// dPhi'' = (r_i M_b U_t'' + I_b Phi_t'' + ...) / M_eq, and with Phi_b'' = Phi_t'' - dPhi'' and
+/// U_b'' = U_t'' - alpha dPhi'' in Eqs (7) and (6):
+///
+/// ```text
+/// J_tt = I_b (1 - I_b / M_eq) = I_b M_b alpha r_i / M_eq     J_tu = -I_b r_i M_b / M_eq
+/// J_ut = -M_b alpha I_b / M_eq                              J_uu = M_b (1 - alpha r_i M_b / M_eq) = M_b I_b / M_eq
+/// ```
+///
+/// J_tu and J_ut differ (by r_i / alpha) because the spline's friction makes the constraint
+/// non-ideal: the matrix is not symmetric.
+pub fn interface_inertia(p: &Params, d: &Derived, active: bool) -> [f64; 4] {
+    if !active {
+        return [p.I_b, 0.0, 0.0, p.M_b];
+    }
+    let (i_b, m_b) = (p.I_b, p.M_b);
+    [
+        i_b * (m_b * d.alpha * d.r_i) / d.M_eq,
+        -i_b * d.r_i * m_b / d.M_eq,
+        -m_b * d.alpha * i_b / d.M_eq,
+        m_b * i_b / d.M_eq,
+    ]
+}

@@ -17,7 +17,7 @@
 //! the load: r_e. A root of N while sliding is a `Flank` event: the load passes to the other flank
 //! of the spline and the law changes, with dPhi and dPhi' continuous.
 
-use crate::dynamics::Forcing;
+use crate::dynamics::{Forcing, interface_inertia};
 use crate::inputs::{Signal, SinCosMemo};
 use crate::oscillator::{Free, Particular};
 use crate::params::Derived;
@@ -74,6 +74,7 @@ impl Tool {
             std::mem::swap(&mut self.forcing, &mut alt.forcing);
             std::mem::swap(&mut self.part, &mut alt.part);
             std::mem::swap(&mut self.trig_free, &mut alt.trig_free);
+            self.j_slide = interface_inertia(&self.p, &self.d, true);
         }
         self.law_c = compression;
     }

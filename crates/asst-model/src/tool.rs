@@ -8,7 +8,7 @@
 //! trajectory restarts from each event in the new state, inside the interval
 //! ([`crate::advance`]; the stops and their bounces in [`crate::stops`]).
 
-use crate::dynamics::{self, Forcing};
+use crate::dynamics::{self, Forcing, interface_inertia};
 use crate::energy::Energy;
 use crate::inputs::{Inputs, Signal, SinCosMemo};
 use crate::law::Law;
@@ -128,6 +128,8 @@ pub struct Tool {
     pub(crate) cell: f64,
     /// The fastest rate of the motion and the forcing [rad/s].
     pub(crate) omega_max: f64,
+    /// The interface inertia while sliding under the law in force ([`crate::interface_inertia`]).
+    pub(crate) j_slide: [f64; 4],
     pub(crate) active: bool,
     /// dPhi [rad].
     pub(crate) x: f64,
@@ -184,6 +186,7 @@ impl Tool {
             part: Particular::default(),
             cell: 0.0,
             omega_max: 0.0,
+            j_slide: interface_inertia(&p, &d, true),
             active: false,
             x: 0.0,
             v: 0.0,
