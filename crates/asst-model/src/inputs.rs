@@ -76,8 +76,12 @@ impl Harmonic {
         }
     }
 
+    /// a = 0 and b = 0 (either zero of each). On the bits: a comparison of floats costs a
+    /// test for NaN each, and this is asked for every term of every input at every step.
+    #[inline]
     pub fn is_zero(&self) -> bool {
-        self.a == 0.0 && self.b == 0.0
+        // Without the sign bit, +0 and -0 are the only doubles whose bits are all zero.
+        (self.a.to_bits() | self.b.to_bits()) << 1 == 0
     }
 
     /// The value and its first three derivatives at tau.
@@ -289,6 +293,31 @@ impl Loading for HarmonicLoading {
                 c: [self.T_0, 0.0, 0.0],
                 harmonic: sine(self.T_1),
             },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Harmonic;
+
+    #[test]
+    fn a_term_is_zero_exactly_when_both_coefficients_compare_equal_to_zero() {
+        let values = [
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE,
+            -5e-324,
+            1.0,
+            f64::INFINITY,
+            f64::NAN,
+            -f64::NAN,
+        ];
+        for a in values {
+            for b in values {
+                let h = Harmonic { omega: 3.0, a, b };
+                assert_eq!(h.is_zero(), a == 0.0 && b == 0.0, "a = {a:e}, b = {b:e}");
+            }
         }
     }
 }
