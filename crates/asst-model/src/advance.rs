@@ -56,12 +56,12 @@ impl Tool {
                 });
             }
             let next = if !self.active || self.held {
-                if self.quiet_rest(tau, tau_end) {
+                if self.quiet(|tool| tool.quiet_rest(tau, tau_end)) {
                     Some(tau_end)
                 } else {
                     self.hold(tau, tau_end, &work)
                 }
-            } else if self.quiet_slide(tau, tau_end) {
+            } else if self.quiet(|tool| tool.quiet_slide(tau, tau_end)) {
                 Some(tau_end)
             } else {
                 self.slide(tau, tau_end, &work)?
@@ -169,6 +169,23 @@ impl Tool {
         self.v = 0.0;
         self.push(self.t, kind, from, to, 0.0);
         Some(t_exit)
+    }
+
+    /// Tries a short way for a quiet step (in the test of the short ways, only when they are on,
+    /// and counted).
+    #[inline(always)]
+    fn quiet(&mut self, way: impl FnOnce(&mut Self) -> bool) -> bool {
+        #[cfg(test)]
+        {
+            if !self.quiet_paths.0 {
+                return false;
+            }
+            let taken = way(self);
+            self.quiet_paths.1 += u64::from(taken);
+            taken
+        }
+        #[cfg(not(test))]
+        way(self)
     }
 
     /// The steps at rest under the paper's law over at most one search cell (where
@@ -410,6 +427,59 @@ impl Tool {
         } else {
             self.held = true;
             self.push(self.t, EventKind::Stick, from, ToolState::TransientEquilibrium, 0.0);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{Loading, Tool, drive, scenario};
+
+    /// The short ways of quiet steps give bit for bit what the full search gives, over the
+    /// scenarios of Section 4, a damped tool, an end stop, the screw model and the energy
+    /// accounting, at three steps; and they take most steps (the test is not empty).
+    #[test]
+    fn quiet_steps_give_what_the_full_search_gives() {
+        let cases: [(&str, &[(&str, f64)]); 8] = [
+            ("figure7", &[]),
+            ("figure8a", &[]),
+            ("figure8c", &[]),
+            ("figure9", &[]),
+            ("figure7", &[("D_b", 2e4)]),
+            ("figure7", &[("stroke", 2e-3), ("e_stroke", 0.5)]),
+            ("figure7", &[("friction_model", 1.0)]),
+            ("figure8b", &[("energy", 1.0)]),
+        ];
+        for (name, sets) in cases {
+            let mut s = scenario(name).unwrap();
+            for &(k, v) in sets {
+                s.params.set(k, v).unwrap();
+            }
+            for dt in [1e-3, 7e-4, 1e-2] {
+                let n = (s.t_end / dt).round() as u64;
+                let run = |quiet: bool| {
+                    let mut tool = Tool::new(s.params, 0.0, s.loading.inputs_at(0.0)).unwrap();
+                    tool.quiet_paths.0 = quiet;
+                    let mut rows = Vec::new();
+                    drive(&mut tool, &s.loading, dt, n, |tool| rows.push(tool.outputs())).unwrap();
+                    (rows, tool.events().to_vec(), tool.quiet_paths.1)
+                };
+                let (short, short_events, taken) = run(true);
+                let (full, full_events, _) = run(false);
+                let case = format!("{name} {sets:?} dt = {dt}");
+                // Compared as their round-trip text, so that even the sign of a zero counts.
+                assert_eq!(
+                    format!("{short_events:?}"),
+                    format!("{full_events:?}"),
+                    "{case}: events"
+                );
+                for (i, (a, b)) in short.iter().zip(&full).enumerate() {
+                    assert_eq!(format!("{a:?}"), format!("{b:?}"), "{case}: outputs at step {}", i + 1);
+                }
+                if !sets.iter().any(|&(k, _)| k == "friction_model") {
+                    assert!(taken > n / 2, "{case}: the short ways took {taken} of {n} steps");
+                }
+            }
         }
     }
 }

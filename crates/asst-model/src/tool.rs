@@ -151,6 +151,10 @@ pub struct Tool {
     /// sin_cos of the forcing's phase and of the free response's phase (pure caches).
     pub(crate) trig: SinCosMemo,
     pub(crate) trig_free: SinCosMemo,
+    /// The short ways of `advance_to` for quiet steps are taken (always, but in the test that
+    /// checks them against the full search), and how many steps took them there.
+    #[cfg(test)]
+    pub(crate) quiet_paths: (bool, u64),
 }
 
 /// An input's value, rate and second derivative at tau. Just after set_inputs the time is the
@@ -199,6 +203,8 @@ impl Tool {
             energy: Energy::default(),
             trig: SinCosMemo::default(),
             trig_free: SinCosMemo::default(),
+            #[cfg(test)]
+            quiet_paths: (true, 0),
         };
         tool.load_inputs(inputs);
         tool.start_energy();
