@@ -219,11 +219,19 @@ impl Tool {
         if self.d.screw || tau_end - tau > 1.5 * self.cell {
             return false;
         }
-        let (start, sgn) = self.slide_start(tau);
+        // Within the Taylor reach the series' derivatives at the start are those slide_start
+        // computes (the same forcing terms, added in the same order): computed once.
+        let (start, sgn, seg) = if tau_end - tau < self.taylor_reach() {
+            let d = self.derivatives_at(tau, self.x, self.v);
+            let start = [d[0], d[1], d[2], d[3]];
+            (start, direction(&start), self.segment_from(tau, d))
+        } else {
+            let (start, sgn) = self.slide_start(tau);
+            (start, sgn, self.segment(tau))
+        };
         if (sgn < 0.0 && self.x <= 0.0) || (sgn > 0.0 && self.gap <= 0.0) {
             return false;
         }
-        let seg = self.segment(tau);
         let at = self.eval_segment(&seg, tau_end);
         let turns = sgn * at[1] <= 0.0 || (sgn * start[2] < 0.0 && sgn * at[2] > 0.0);
         if turns || (sgn < 0.0 && at[0] <= 0.0) {
@@ -387,11 +395,7 @@ impl Tool {
         let acc = dynamics::dPhi_ddot(&self.d, f, self.x, self.v);
         let jerk = dynamics::dPhi_ddot(&self.d, df, self.v, acc);
         let start = [self.x, self.v, acc, jerk];
-        let sgn = match sign_after(&start[1..]) {
-            0.0 => 1.0,
-            s => s,
-        };
-        (start, sgn)
+        (start, direction(&start))
     }
 
     /// dPhi_dot = 0 at dPhi > 0 after a slide in direction `sgn`: the tool reverses, or with the
@@ -428,6 +432,14 @@ impl Tool {
             self.held = true;
             self.push(self.t, EventKind::Stick, from, ToolState::TransientEquilibrium, 0.0);
         }
+    }
+}
+
+/// The direction of the motion just after a start [x, x', x'', x'''] (+1 when undecided).
+fn direction(start: &[f64; 4]) -> f64 {
+    match sign_after(&start[1..]) {
+        0.0 => 1.0,
+        s => s,
     }
 }
 

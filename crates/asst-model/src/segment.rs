@@ -6,7 +6,7 @@ use crate::tool::Tool;
 use std::cell::OnceCell;
 
 /// Derivatives of x kept at the start of a segment for its Taylor series.
-const TAYLOR_TERMS: usize = 8;
+pub(crate) const TAYLOR_TERMS: usize = 8;
 /// The Taylor series serves while (tau - tau_s) * omega_max stays below this; its truncation error
 /// there, (1e-2)^8 / 8! = 2.5e-21 of the motion's scale, is far below the closed form's rounding
 /// (some 1e-16 of the scale), so the series is the more exact of the two within reach: it places a
@@ -104,7 +104,7 @@ impl Tool {
             v0: self.v,
             closed: OnceCell::new(),
             taylor: OnceCell::new(),
-            reach: TAYLOR_REACH / self.omega_max,
+            reach: self.taylor_reach(),
         }
     }
 
@@ -128,25 +128,49 @@ impl Tool {
         GRAZING * self.closed(seg).scale
     }
 
-    /// The coefficients of [`Segment::taylor`], x^(n)(tau_s) / n!, from
-    /// x^(n+2) = (F^(n) - c x^(n+1) - k x^(n)) / M_eq (Eq 9 differentiated).
+    /// The coefficients of [`Segment::taylor`], x^(n)(tau_s) / n!.
     fn taylor(&self, seg: &Segment) -> [f64; TAYLOR_TERMS] {
-        let f = self.forcing.derivatives_with::<TAYLOR_TERMS>(seg.tau_s, &self.trig);
+        taylor_coefficients(self.derivatives_at(seg.tau_s, seg.x0, seg.v0))
+    }
+
+    /// x and its derivatives x^(n) at tau from x = x0 and x' = v0 there, by
+    /// x^(n+2) = (F^(n) - c x^(n+1) - k x^(n)) / M_eq (Eq 9 differentiated): the second is the
+    /// relative acceleration of Eq (14) and the third its rate, as `slide_start` has them.
+    pub(crate) fn derivatives_at(&self, tau: f64, x0: f64, v0: f64) -> [f64; TAYLOR_TERMS] {
+        let f = self.forcing.derivatives_with::<TAYLOR_TERMS>(tau, &self.trig);
         let mut d = [0.0; TAYLOR_TERMS];
-        d[0] = seg.x0;
-        d[1] = seg.v0;
+        d[0] = x0;
+        d[1] = v0;
         for n in 0..TAYLOR_TERMS - 2 {
             d[n + 2] = dynamics::dPhi_ddot(&self.d, f[n], d[n], d[n + 1]);
         }
-        let mut fact = 1.0;
-        for (n, dn) in d.iter_mut().enumerate() {
-            if n > 1 {
-                fact *= n as f64;
-            }
-            *dn /= fact;
-        }
         d
     }
+
+    /// A segment from tau whose Taylor coefficients come from the derivatives `d` of the current
+    /// motion there ([`Tool::derivatives_at`]).
+    pub(crate) fn segment_from(&self, tau: f64, d: [f64; TAYLOR_TERMS]) -> Segment {
+        let seg = self.segment(tau);
+        let _ = seg.taylor.set(taylor_coefficients(d));
+        seg
+    }
+
+    /// The reach of a segment's Taylor series from its start [s].
+    pub(crate) fn taylor_reach(&self) -> f64 {
+        TAYLOR_REACH / self.omega_max
+    }
+}
+
+/// x^(n) / n! from the derivatives x^(n).
+fn taylor_coefficients(mut d: [f64; TAYLOR_TERMS]) -> [f64; TAYLOR_TERMS] {
+    let mut fact = 1.0;
+    for (n, dn) in d.iter_mut().enumerate() {
+        if n > 1 {
+            fact *= n as f64;
+        }
+        *dn /= fact;
+    }
+    d
 }
 
 #[cfg(test)]
