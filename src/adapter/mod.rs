@@ -47,23 +47,28 @@ enum Held {
     Applied { end: Box<Tool>, tool: Box<Tool> },
 }
 
-/// What reads show of the readable tool: its outputs and the values of the output table.
+/// What reads show of the readable tool: the values of the output table, and what the step and
+/// the end of initialization check or keep of its outputs.
 #[derive(Clone, Debug, Default)]
 struct View {
-    out: Outputs,
-    /// T_top and F_top averaged over the last step (or at the start, before the first step).
-    means: [f64; 2],
     reals: [f64; REAL_OUTPUTS.len()],
     ints: [i32; INT_OUTPUTS.len()],
+    /// T_top and F_top averaged over the last step (or at the start, before the first step).
+    means: [f64; 2],
+    /// T_top and F_top now.
+    loads: [f64; 2],
+    /// The model's rates of T_top and F_top, checked with the table's values.
+    rates: [f64; 2],
 }
 
 impl View {
-    /// Becomes the view of `tool`, in place (it is large), with the means over the last step
-    /// that `means` gives from its outputs (`None` before the first step: the loads at the start).
+    /// Becomes the view of `tool`, in place, with the means over the last step that `means`
+    /// gives from its outputs (`None` before the first step: the loads at the start).
     fn show(&mut self, tool: &Tool, means: impl FnOnce(&Outputs) -> Option<[f64; 2]>) {
-        self.out = tool.outputs();
-        let out = &self.out;
-        self.means = means(out).unwrap_or([out.T_top, out.F_top]);
+        let out = &tool.outputs();
+        self.loads = [out.T_top, out.F_top];
+        self.rates = [out.T_top_rate, out.F_top_rate];
+        self.means = means(out).unwrap_or(self.loads);
         for (r, value) in REAL_OUTPUTS.iter().zip(&mut self.reals) {
             *value = (r.get)(out, &self.means);
         }
@@ -76,7 +81,7 @@ impl View {
     /// The first value of the table or of the rates of T_top and F_top that is not finite, with
     /// its name and a prime for a rate.
     fn not_finite(&self) -> Option<(&'static str, &'static str, f64)> {
-        let rates = [self.out.T_top_rate, self.out.F_top_rate];
+        let rates = self.rates;
         // v - v is 0 for a finite v and NaN otherwise: one sum tests them all.
         #[allow(clippy::eq_op)]
         let sum: f64 = self.reals.iter().chain(&rates).map(|v| v - v).sum();
@@ -347,8 +352,7 @@ impl FmuModel for ToolFmu {
     fn exit_initialization(&mut self) -> Result<(), String> {
         checked_derived(&self.params)?;
         // Before the first step the means are the loads at the start, fixed from now on.
-        let o = &self.view()?.out;
-        self.means = Some([o.T_top, o.F_top]);
+        self.means = Some(self.view()?.loads);
         self.viewed = false;
         Ok(())
     }
@@ -417,9 +421,8 @@ impl FmuModel for ToolFmu {
         let rate = row(&REAL_OUTPUTS, var, |r| r.var.vr)
             .and_then(|r| r.rate)
             .ok_or_else(|| format!("the derivative of {} is not provided", var.name))?;
-        let out = self.view()?.out;
         let tool = self.readable()?;
-        Ok(rate(&out, tool.derived(), &tool.inputs_now()))
+        Ok(rate(&tool.outputs(), tool.derived(), &tool.inputs_now()))
     }
 
     fn time(&self) -> Option<f64> {
@@ -514,7 +517,7 @@ mod tests {
             assert!(value.is_nan() == bad.is_nan() && (bad.is_nan() || value == bad));
         }
         let mut v = view.clone();
-        v.out.F_top_rate = f64::NAN;
+        v.rates[1] = f64::NAN;
         assert_eq!(v.not_finite().map(|(n, p, _)| (n, p)), Some(("F_top", "'")));
     }
 }
