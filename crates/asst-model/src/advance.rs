@@ -189,10 +189,10 @@ impl Tool {
     }
 
     /// The steps at rest under the paper's law over at most one search cell (where
-    /// [`first_root`] samples the end only) with F = T_e - T_a below zero at both ends and no dip
-    /// towards zero inside (F' not turning from falling to rising): the tool stays at rest. The
-    /// evaluations [`Tool::hold`] makes for such a step, so the same decision, without the band of
-    /// the screw model's two laws; anything else is left to `hold` (false).
+    /// [`first_root`] samples the end only) with F = T_e - T_a below zero at both ends and no
+    /// maximum inside that could reach zero (F' not turning from rising to falling): the tool
+    /// stays at rest. The evaluations [`Tool::hold`] makes for such a step, so the same decision,
+    /// without the band of the screw model's two laws; anything else is left to `hold` (false).
     fn quiet_rest(&mut self, tau: f64, tau_end: f64) -> bool {
         if self.active || self.d.screw || tau_end - tau > 1.5 * self.cell {
             return false;
