@@ -485,24 +485,24 @@ impl Lookup {
     /// of type `ty`; where there is none, [`Lookup::why_not`] says what is wrong with `vr`.
     #[inline]
     pub(crate) fn find(&self, vars: &'static [Variable], vr: u32, ty: VarType) -> Option<&'static Variable> {
+        self.variable(vars, vr).filter(|v| v.ty == ty)
+    }
+
+    /// The variable of `vars` with value reference `vr`, of any type.
+    #[inline]
+    fn variable(&self, vars: &'static [Variable], vr: u32) -> Option<&'static Variable> {
         let i = match self.by_vr.get(vr as usize) {
             Some(&i) => usize::from(i.checked_sub(1)?),
             None if self.by_vr.is_empty() => find(vars, vr)?,
             None => return None,
         };
-        let v = vars.get(i)?;
-        (v.ty == ty).then_some(v)
+        vars.get(i)
     }
 
     /// What is wrong with `vr` as a variable of type `ty` (where [`Lookup::find`] finds none).
     #[cold]
     pub(crate) fn why_not(&self, vars: &'static [Variable], vr: u32, ty: VarType) -> String {
-        let found = match self.by_vr.get(vr as usize) {
-            Some(&i) => i.checked_sub(1).map(usize::from),
-            None if self.by_vr.is_empty() => find(vars, vr),
-            None => None,
-        };
-        match found.and_then(|i| vars.get(i)) {
+        match self.variable(vars, vr) {
             None => format!("unknown value reference {vr}"),
             Some(v) => format!(
                 "value reference {vr} is {} of type {}, not {}",
