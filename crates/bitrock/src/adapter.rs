@@ -33,10 +33,20 @@ pub struct RockFmu {
     rock: Option<BitRock>,
     started: bool,
     t: f64,
+    /// What reads show: every Real output for the law and the bit's motion as they are, computed
+    /// once for both (`None` after anything changed them).
+    view: Option<[f64; REAL_OUTPUTS.len()]>,
 }
 
 fn unknown(var: &Variable) -> String {
     format!("{} is not handled by this model", var.name)
+}
+
+/// The position of the Real output with value reference `vr` in [`REAL_OUTPUTS`] (sorted and
+/// without gaps).
+fn output_index(vr: u32) -> Option<usize> {
+    let k = vr.checked_sub(REAL_OUTPUTS[0].var.vr)? as usize;
+    REAL_OUTPUTS.get(k).filter(|r| r.var.vr == vr).map(|_| k)
 }
 
 impl RockFmu {
@@ -47,6 +57,23 @@ impl RockFmu {
             U: self.u[2],
             v: self.u[3],
         }
+    }
+
+    /// Every Real output now ([`RockFmu::view`]).
+    fn view(&mut self) -> Result<&[f64; REAL_OUTPUTS.len()], String> {
+        if self.view.is_none() {
+            let (t, bit) = (self.t, self.bit());
+            let rock = self.rock()?;
+            let loads = rock.loads(t, &bit);
+            let mut out = [0.0; REAL_OUTPUTS.len()];
+            for (o, r) in out.iter_mut().zip(&REAL_OUTPUTS) {
+                *o = (r.get)(rock, t, &bit, &loads);
+            }
+            self.view = Some(out);
+        }
+        self.view
+            .as_ref()
+            .ok_or_else(|| "no outputs (inconsistent adapter state)".into())
     }
 
     fn rock(&mut self) -> Result<&mut BitRock, String> {
@@ -76,6 +103,7 @@ impl FmuModel for RockFmu {
             rock: None,
             started: false,
             t: 0.0,
+            view: None,
         }
     }
 
@@ -83,6 +111,7 @@ impl FmuModel for RockFmu {
         self.t0 = t0;
         self.t = t0;
         self.rock = None;
+        self.view = None;
     }
 
     fn set_real(&mut self, var: &Variable, value: f64) -> Result<(), String> {
@@ -94,6 +123,7 @@ impl FmuModel for RockFmu {
         } else {
             self.params.set(var.name, value).ok_or_else(|| unknown(var))?;
         }
+        self.view = None;
         if !self.started {
             self.rock = None;
         }
@@ -104,6 +134,7 @@ impl FmuModel for RockFmu {
         self.params
             .set(var.name, f64::from(value))
             .ok_or_else(|| unknown(var))?;
+        self.view = None;
         if !self.started {
             self.rock = None;
         }
@@ -120,20 +151,24 @@ impl FmuModel for RockFmu {
     }
 
     fn get_real(&mut self, var: &Variable) -> Result<f64, String> {
+        if let Some(k) = output_index(var.vr) {
+            return Ok(self.view()?[k]);
+        }
         if let Some(i) = INPUTS.iter().position(|v| v.vr == var.vr) {
             return Ok(self.u[i]);
         }
-        if let Some(v) = self.params.get(var.name) {
-            return Ok(v);
+        self.params.get(var.name).ok_or_else(|| unknown(var))
+    }
+
+    fn get_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> bool {
+        let Ok(view) = self.view() else { return false };
+        for (&vr, slot) in vrs.iter().zip(out) {
+            match output_index(vr).map(|k| view[k]) {
+                Some(v) if v.is_finite() => *slot = v,
+                _ => return false,
+            }
         }
-        let out = REAL_OUTPUTS
-            .iter()
-            .find(|r| r.var.vr == var.vr)
-            .ok_or_else(|| unknown(var))?;
-        let (t, bit) = (self.t, self.bit());
-        let rock = self.rock()?;
-        let loads = rock.loads(t, &bit);
-        Ok((out.get)(rock, t, &bit, &loads))
+        true
     }
 
     fn get_integer(&mut self, var: &Variable) -> Result<i32, String> {
@@ -166,6 +201,7 @@ impl FmuModel for RockFmu {
         self.rock = Some(next);
         self.started = true;
         self.t = t_end;
+        self.view = None;
         Ok(())
     }
 

@@ -11,7 +11,7 @@
 //! Propagators are cached by the exact bits of h and J ([`Cache`]).
 
 use crate::system::{AXIAL_INPUTS, N_INPUTS, System, TORSION_INPUTS};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use std::ops::Range;
 use std::sync::Arc;
 
@@ -86,19 +86,54 @@ impl Propagator {
         Self { h, J: *J, blocks }
     }
 
-    /// Advances `x` (the propagated state) over the step with inputs u0 + u1 s.
-    pub fn apply(&self, x: &mut [f64], u0: &[f64; N_INPUTS], u1: &[f64; N_INPUTS]) {
+    /// Advances `x` (the propagated state) over the step with inputs u0 + u1 s: on each block
+    /// x(h) = Phi x0 + Gamma0 v0 + Gamma1 v1, as nalgebra computes `&phi * x0 + &gamma0 * v0 +
+    /// &gamma1 * v1` (the same operations in the same order: [`gemv`]), without allocating;
+    /// `scratch` is reused from step to step.
+    pub fn apply(&self, x: &mut [f64], u0: &[f64; N_INPUTS], u1: &[f64; N_INPUTS], scratch: &mut Vec<f64>) {
         for b in &self.blocks {
-            let x0 = DVector::from_column_slice(&x[b.states.clone()]);
-            let v0 = DVector::from_iterator(b.inputs.len(), b.inputs.iter().map(|&k| u0[k]));
-            let v1 = DVector::from_iterator(b.inputs.len(), b.inputs.iter().map(|&k| u1[k]));
-            let x1 = &b.phi * x0 + &b.gamma0 * v0 + &b.gamma1 * v1;
-            x[b.states.clone()].copy_from_slice(x1.as_slice());
+            let (ns, ni) = (b.states.len(), b.inputs.len());
+            scratch.clear();
+            scratch.resize(3 * ns + 2 * ni, 0.0);
+            let (p, rest) = scratch.split_at_mut(ns);
+            let (q, rest) = rest.split_at_mut(ns);
+            let (r, rest) = rest.split_at_mut(ns);
+            let (v0, v1) = rest.split_at_mut(ni);
+            for (k, &i) in b.inputs.iter().enumerate() {
+                (v0[k], v1[k]) = (u0[i], u1[i]);
+            }
+            gemv(&b.phi, &x[b.states.clone()], p);
+            gemv(&b.gamma0, v0, q);
+            gemv(&b.gamma1, v1, r);
+            for (k, xi) in x[b.states.clone()].iter_mut().enumerate() {
+                *xi = (p[k] + q[k]) + r[k];
+            }
         }
     }
 
     fn key(&self) -> [u64; 5] {
         key(self.h, &self.J)
+    }
+}
+
+/// y = m x in nalgebra's order for a dynamic matrix times a vector (gemv: the first column's
+/// products, then each further column's added, `m[(i, j)] * x[j] + y[i]`), so that the result
+/// has the same bits as `&m * x`.
+pub fn gemv(m: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
+    let (rows, cols) = m.shape();
+    let s = m.as_slice();
+    if cols == 0 {
+        y.fill(0.0);
+        return;
+    }
+    for i in 0..rows {
+        y[i] = s[i] * x[0];
+    }
+    for j in 1..cols {
+        let col = &s[j * rows..(j + 1) * rows];
+        for i in 0..rows {
+            y[i] = col[i] * x[j] + y[i];
+        }
     }
 }
 
@@ -129,6 +164,10 @@ impl Cache {
     #[allow(non_snake_case)]
     pub fn get(&mut self, sys: &System, J: &[f64; 4], h: f64) -> Arc<Propagator> {
         let k = key(h, J);
+        // Most steps use the propagator of the step before.
+        if let Some(p) = self.entries.last().filter(|p| p.key() == k) {
+            return p.clone();
+        }
         if let Some(i) = self.entries.iter().position(|p| p.key() == k) {
             let p = self.entries.remove(i);
             self.entries.push(p.clone());

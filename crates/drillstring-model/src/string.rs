@@ -16,6 +16,9 @@ pub struct DrillString {
     sys: System,
     x: Vec<f64>,
     cache: Cache,
+    /// Room for a step's intermediate vectors and for the state before it, reused.
+    scratch: Vec<f64>,
+    backup: Vec<f64>,
 }
 
 /// The input values (at the step's start) and rates, in the order of [`crate::system`].
@@ -111,6 +114,8 @@ impl DrillString {
             sys,
             x,
             cache: Cache::default(),
+            scratch: Vec::new(),
+            backup: Vec::new(),
         })
     }
 
@@ -130,15 +135,22 @@ impl DrillString {
         let prop = self.cache.get(&self.sys, &u.J, h);
         let (u0, u1) = vectors(u);
         let n = self.sys.layout.n_ode();
-        let mut x = self.x[..n].to_vec();
-        prop.apply(&mut x, &u0, &u1);
-        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-            return Err(format!(
+        // The state before, put back if the step fails: a failed step changes nothing.
+        let mut backup = std::mem::take(&mut self.backup);
+        backup.clear();
+        backup.extend_from_slice(&self.x[..n]);
+        prop.apply(&mut self.x[..n], &u0, &u1, &mut self.scratch);
+        let bad = self.x[..n].iter().position(|v| !v.is_finite());
+        if let Some(i) = bad {
+            let e = format!(
                 "the state became non-finite (variable {i} = {}) over the step h = {h}",
-                x[i]
-            ));
+                self.x[i]
+            );
+            self.x[..n].copy_from_slice(&backup);
+            self.backup = backup;
+            return Err(e);
         }
-        self.x[..n].copy_from_slice(&x);
+        self.backup = backup;
         self.x[n] = u.omega_td.at(h);
         Ok(())
     }
@@ -172,14 +184,14 @@ impl DrillString {
     pub fn end(&self, u: &Inputs) -> End {
         let l = self.sys.layout;
         let (u0, _) = vectors(u);
-        let (at, aa) = self.sys.accelerations(&u.J, &self.x, &u0);
+        let (alpha, a) = self.sys.low_accelerations(&u.J, &self.x, &u0);
         End {
             Phi: self.x[l.angle(l.nt - 1)],
             omega: self.x[l.speed(l.nt - 1)],
             U: self.x[l.position(l.na - 1)],
             v: self.x[l.velocity(l.na - 1)],
-            alpha: at[l.nt - 1],
-            a: aa[l.na - 1],
+            alpha,
+            a,
         }
     }
 
@@ -194,8 +206,7 @@ impl DrillString {
             return u.T_td.value;
         }
         let (u0, _) = vectors(u);
-        let (ft, _) = self.sys.node_forces(&self.x, &u0);
-        t.m[0] * u.omega_td.rate - ft[0]
+        t.m[0] * u.omega_td.rate - self.sys.node_force(true, 0, &self.x, &u0)
     }
 
     /// The top drive's speed now: the imposed omega_td (speed mode, its value at the end of the
@@ -235,13 +246,20 @@ impl DrillString {
             return u.F_hook.value;
         }
         let (u0, _) = vectors(u);
-        let (_, fa) = self.sys.node_forces(&self.x, &u0);
-        a.m[0] * (self.sys.g - u.v_hook.rate) + fa[0]
+        a.m[0] * (self.sys.g - u.v_hook.rate) + self.sys.node_force(false, 0, &self.x, &u0)
     }
 
     /// The state (see [`DrillString`]): its length is fixed by the parameters.
     pub fn state(&self) -> &[f64] {
         &self.x
+    }
+
+    /// Puts back a state this string had ([`DrillString::state`]): what a failed step undoes.
+    /// A state of another length is ignored.
+    pub fn restore(&mut self, x: &[f64]) {
+        if x.len() == self.x.len() {
+            self.x.copy_from_slice(x);
+        }
     }
 
     /// Rebuilds a string from the parameters and a state from [`DrillString::state`], refusing
@@ -265,6 +283,8 @@ impl DrillString {
             sys,
             x: x.to_vec(),
             cache: Cache::default(),
+            scratch: Vec::new(),
+            backup: Vec::new(),
         })
     }
 

@@ -309,6 +309,96 @@ impl System {
         }
     }
 
+    /// The position and velocity of node `i` of a chain (as [`System::nodes`] gives them).
+    fn node(&self, torsion: bool, i: usize, x: &[f64], u: &[f64; N_INPUTS]) -> (f64, f64) {
+        let l = &self.layout;
+        let chain = if torsion { &self.torsion } else { &self.axial };
+        match (torsion, chain.top_imposed, i) {
+            (true, true, 0) => (x[l.phi_td()], u[OMEGA_TD]),
+            (false, true, 0) => (x[l.u_hook()], u[V_HOOK]),
+            (true, imposed, i) => (
+                x[l.angle(i - usize::from(imposed))],
+                x[l.speed(i - usize::from(imposed))],
+            ),
+            (false, imposed, i) => (
+                x[l.position(i - usize::from(imposed))],
+                x[l.velocity(i - usize::from(imposed))],
+            ),
+        }
+    }
+
+    /// The force on node `i` of a chain (torsional or axial), external loads included, as
+    /// [`System::node_forces`] computes it: the same operations in the same order, so the same
+    /// bits, without the other nodes.
+    pub fn node_force(&self, torsion: bool, i: usize, x: &[f64], u: &[f64; N_INPUTS]) -> f64 {
+        let chain = if torsion { &self.torsion } else { &self.axial };
+        let spring = |j: usize| {
+            let ((xa, va), (xb, vb)) = (self.node(torsion, j, x, u), self.node(torsion, j + 1, x, u));
+            chain.k[j] * (xb - xa) + chain.c[j] * (vb - va)
+        };
+        // internal_forces: -c_ground v, then + s_j on node j and - s_j on node j + 1, j ascending.
+        let mut f = -chain.c_ground[i] * self.node(torsion, i, x, u).1;
+        if i > 0 {
+            f -= spring(i - 1);
+        }
+        if i < chain.k.len() {
+            f += spring(i);
+        }
+        // The external loads in node_forces' order: the top's drive, the tool's load, gravity.
+        if i == 0 && !chain.top_imposed {
+            if torsion {
+                f += u[T_TD];
+            } else {
+                f -= u[F_HOOK];
+            }
+        }
+        if i == chain.m.len() - 1 {
+            f -= u[if torsion { T_TOP0 } else { F_TOP0 }];
+        }
+        if !torsion && i >= chain.first_free() {
+            f += chain.m[i] * self.g * u[GRAVITY];
+        }
+        f
+    }
+
+    /// The forces on the top node and on the lowest node of the torsional and the axial chain
+    /// ([torsion top, torsion low, axial top, axial low]): [`System::node_forces`] at those
+    /// nodes, bit for bit, without allocating (what the lower end and the top drive need).
+    pub fn end_forces(&self, x: &[f64], u: &[f64; N_INPUTS]) -> [f64; 4] {
+        let (lt, la) = (self.torsion.m.len() - 1, self.axial.m.len() - 1);
+        [
+            self.node_force(true, 0, x, u),
+            self.node_force(true, lt, x, u),
+            self.node_force(false, 0, x, u),
+            self.node_force(false, la, x, u),
+        ]
+    }
+
+    /// The accelerations of the lowest torsional and axial node (as [`System::accelerations`]
+    /// gives them, bit for bit).
+    #[allow(non_snake_case)]
+    pub fn low_accelerations(&self, J: &[f64; 4], x: &[f64], u: &[f64; N_INPUTS]) -> (f64, f64) {
+        let (lt, la) = (self.torsion.m.len() - 1, self.axial.m.len() - 1);
+        let f = [
+            0.0,
+            self.node_force(true, lt, x, u),
+            0.0,
+            self.node_force(false, la, x, u),
+        ];
+        self.end_accelerations(J, &f)
+    }
+
+    /// The accelerations of the lowest torsional and axial node: [`System::accelerations`] at
+    /// the lower end, bit for bit.
+    #[allow(non_snake_case)]
+    pub fn end_accelerations(&self, J: &[f64; 4], f: &[f64; 4]) -> (f64, f64) {
+        let (nt, na) = (self.torsion.m.len(), self.axial.m.len());
+        let (mt, ma) = (self.torsion.m[nt - 1] + J[0], self.axial.m[na - 1] + J[3]);
+        let (rt, ra) = (f[1], f[3]);
+        let det = mt * ma - J[1] * J[2];
+        ((rt * ma - J[1] * ra) / det, (mt * ra - J[2] * rt) / det)
+    }
+
     /// The forces on all nodes of both chains, external loads included (on free nodes only).
     pub fn node_forces(&self, x: &[f64], u: &[f64; N_INPUTS]) -> (Vec<f64>, Vec<f64>) {
         let (xt, vt) = self.nodes(&self.torsion, true, x, u);

@@ -82,6 +82,10 @@ pub struct StringFmu {
     /// max(||A(J)||_1, ||B||_1, 1) of the string's state space for the last few J (by their bits):
     /// the step's bound on its work ([`WORK_BUDGET`]).
     norms: Vec<([u64; 4], f64)>,
+    /// What reads show: every Real output for the string and the inputs as they are, computed
+    /// once for both (`None` after anything changed them). A master reads the end's motion and
+    /// its loads several times per communication point.
+    view: Option<[f64; REAL_OUTPUTS.len()]>,
 }
 
 fn unknown(var: &Variable) -> String {
@@ -90,6 +94,13 @@ fn unknown(var: &Variable) -> String {
 
 fn input_index(var: &Variable) -> Option<usize> {
     INPUTS.iter().position(|v| v.vr == var.vr)
+}
+
+/// The position of the Real output with value reference `vr` in [`REAL_OUTPUTS`] (sorted and
+/// without gaps).
+fn output_index(vr: u32) -> Option<usize> {
+    let k = vr.checked_sub(REAL_OUTPUTS[0].var.vr)? as usize;
+    REAL_OUTPUTS.get(k).filter(|r| r.var.vr == vr).map(|_| k)
 }
 
 impl StringFmu {
@@ -121,7 +132,25 @@ impl StringFmu {
             .ok_or_else(|| "no string (inconsistent adapter state)".into())
     }
 
+    /// Every Real output now ([`StringFmu::view`]).
+    fn view(&mut self) -> Result<&[f64; REAL_OUTPUTS.len()], String> {
+        if self.view.is_none() {
+            let u = self.inputs();
+            let s = self.string()?;
+            let end = s.end(&u);
+            let mut out = [0.0; REAL_OUTPUTS.len()];
+            for (o, r) in out.iter_mut().zip(&REAL_OUTPUTS) {
+                *o = (r.get)(s, &end, &u);
+            }
+            self.view = Some(out);
+        }
+        self.view
+            .as_ref()
+            .ok_or_else(|| "no outputs (inconsistent adapter state)".into())
+    }
+
     fn after_set(&mut self) {
+        self.view = None;
         if !self.started {
             self.string = None;
             self.norms.clear();
@@ -166,6 +195,41 @@ impl StringFmu {
             most / norm
         ))
     }
+
+    /// Steps `next` over `h` with the inputs `u` (the momentum correction at its start, the
+    /// bound on the work, the exact step, the outputs checked) and says what it gave the tool.
+    fn step_string(&mut self, next: &mut DrillString, u: &Inputs, h: f64) -> Result<Given, String> {
+        // The end's speeds before the impulse: the tool's share J [jump] of it is momentum the
+        // string gives the tool, which the tool takes over this step as it follows the jump.
+        let start = next.end(u);
+        if let (Some(g), true) = (self.given, self.means_set) {
+            // The momentum the tool took beyond what the string gave it, taken from the string
+            // and the tool together (M + J).
+            let taken = [g.h * self.u[MEANS[0]], g.h * self.u[MEANS[1]]];
+            let impulse = [g.momentum[0] - taken[0], g.momentum[1] - taken[1]];
+            next.apply_impulse(impulse, &u.J)?;
+        }
+        self.bound_work(next, &u.J, h)?;
+        next.step(u, h)?;
+        let end = next.end(u);
+        let mean = |l: &Linear| l.value + l.rate * h / 2.0;
+        let [j_tt, j_tu, j_ut, j_uu] = u.J;
+        let (dw, dv) = (end.omega - start.omega, end.v - start.v);
+        let given = Given {
+            h,
+            momentum: [
+                h * mean(&u.T_top0) + j_tt * dw + j_tu * dv,
+                h * mean(&u.F_top0) + j_ut * dw + j_uu * dv,
+            ],
+        };
+        if let Some(r) = REAL_OUTPUTS.iter().find(|r| !(r.get)(next, &end, u).is_finite()) {
+            return Err(format!(
+                "output {} is not finite after the step: the inputs {:?} are beyond what the model can represent",
+                r.var.name, self.u
+            ));
+        }
+        Ok(given)
+    }
 }
 
 impl FmuModel for StringFmu {
@@ -189,12 +253,14 @@ impl FmuModel for StringFmu {
             means_set: false,
             t: 0.0,
             norms: Vec::new(),
+            view: None,
         }
     }
 
     fn setup(&mut self, t0: f64) {
         self.t0 = t0;
         self.t = t0;
+        self.view = None;
     }
 
     fn set_real(&mut self, var: &Variable, value: f64) -> Result<(), String> {
@@ -233,6 +299,8 @@ impl FmuModel for StringFmu {
             return Err(format!("absurd magnitude (|value| > {MAX_MAGNITUDE:e})"));
         }
         self.du[i] = Some(value);
+        // The top-drive torque follows the rate of omega_td.
+        self.view = None;
         Ok(())
     }
 
@@ -241,23 +309,27 @@ impl FmuModel for StringFmu {
     }
 
     fn get_real(&mut self, var: &Variable) -> Result<f64, String> {
+        if let Some(k) = output_index(var.vr) {
+            return Ok(self.view()?[k]);
+        }
         if let Some(i) = input_index(var) {
             return Ok(self.u[i]);
         }
         if var.vr == vr::OMEGA0 {
             return Ok(self.omega0);
         }
-        if let Some(v) = self.params.get(var.name) {
-            return Ok(v);
+        self.params.get(var.name).ok_or_else(|| unknown(var))
+    }
+
+    fn get_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> bool {
+        let Ok(view) = self.view() else { return false };
+        for (&vr, slot) in vrs.iter().zip(out) {
+            match output_index(vr).map(|k| view[k]) {
+                Some(v) if v.is_finite() => *slot = v,
+                _ => return false,
+            }
         }
-        let out = REAL_OUTPUTS
-            .iter()
-            .find(|r| r.var.vr == var.vr)
-            .ok_or_else(|| unknown(var))?;
-        let u = self.inputs();
-        let s = self.string()?;
-        let end = s.end(&u);
-        Ok((out.get)(s, &end, &u))
+        true
     }
 
     fn get_integer(&mut self, var: &Variable) -> Result<i32, String> {
@@ -283,44 +355,29 @@ impl FmuModel for StringFmu {
 
     fn do_step(&mut self, t: f64, t_end: f64) -> Result<(), String> {
         let u = self.inputs();
-        let mut next = self.string()?.clone();
-        // The end's speeds before the impulse: the tool's share J [jump] of it is momentum the
-        // string gives the tool, which the tool takes over this step as it follows the jump.
-        let start = next.end(&u);
-        if let (Some(g), true) = (self.given, self.means_set) {
-            // The momentum the tool took beyond what the string gave it, taken from the string
-            // and the tool together (M + J).
-            let taken = [g.h * self.u[MEANS[0]], g.h * self.u[MEANS[1]]];
-            let impulse = [g.momentum[0] - taken[0], g.momentum[1] - taken[1]];
-            next.apply_impulse(impulse, &u.J)?;
-        }
-        let h = t_end - t;
-        self.bound_work(&next, &u.J, h)?;
-        next.step(&u, h)?;
-        let end = next.end(&u);
-        let mean = |l: &Linear| l.value + l.rate * h / 2.0;
-        let [j_tt, j_tu, j_ut, j_uu] = u.J;
-        let (dw, dv) = (end.omega - start.omega, end.v - start.v);
-        let given = Given {
-            h,
-            momentum: [
-                h * mean(&u.T_top0) + j_tt * dw + j_tu * dv,
-                h * mean(&u.F_top0) + j_ut * dw + j_uu * dv,
-            ],
+        self.string()?;
+        let Some(mut next) = self.string.take() else {
+            return Err("no string (inconsistent adapter state)".into());
         };
-        if let Some(r) = REAL_OUTPUTS.iter().find(|r| !(r.get)(&next, &end, &u).is_finite()) {
-            return Err(format!(
-                "output {} is not finite after the step: the inputs {:?} are beyond what the model can represent",
-                r.var.name, self.u
-            ));
+        // The string as it is: a step that fails leaves it so.
+        let saved = next.state().to_vec();
+        match self.step_string(&mut next, &u, t_end - t) {
+            Ok(given) => {
+                self.string = Some(next);
+                self.started = true;
+                self.given = Some(given);
+                self.means_set = false;
+                self.du = [None; WITH_RATE];
+                self.t = t_end;
+                self.view = None;
+                Ok(())
+            }
+            Err(e) => {
+                next.restore(&saved);
+                self.string = Some(next);
+                Err(e)
+            }
         }
-        self.string = Some(next);
-        self.started = true;
-        self.given = Some(given);
-        self.means_set = false;
-        self.du = [None; WITH_RATE];
-        self.t = t_end;
-        Ok(())
     }
 
     fn drain_events(&mut self, _sink: &mut dyn FnMut(&dyn fmt::Display)) {
