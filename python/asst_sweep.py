@@ -76,7 +76,8 @@ def run_chunk(asst: str, args: list[str], first: int, end: int) -> str:
             capture_output=True,
             text=True,
         )
-        if done.returncode != 0:
+        # Exit 1 with a sweep.csv: some points failed, and their rows say why (the merge counts them).
+        if done.returncode != 0 and not (done.returncode == 1 and (out / "sweep.csv").is_file()):
             raise SweepError(f"chunk {first}:{end}: {done.stderr.strip()}")
         return (out / "sweep.csv").read_text()
 
@@ -217,8 +218,13 @@ def main(argv=None) -> int:
         message = str(e)
         print(message if message.startswith("error:") else f"error: {message}", file=sys.stderr)
         return 2
-    rows = sum(1 for _ in path.open()) - 1
-    print(f"sweep: {rows} points in {time.perf_counter() - start:.2f} s on Dask; wrote {path}")
+    lines = path.read_text().splitlines()[1:]
+    print(f"sweep: {len(lines)} points in {time.perf_counter() - start:.2f} s on Dask; wrote {path}")
+    failed = [line for line in lines if not line.endswith(",ok")]
+    if failed:
+        first = failed[0].split(",", 1)[0]
+        print(f"error: {len(failed)} of {len(lines)} points failed (their rows say why); the first is point {first}", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -62,6 +62,18 @@ CONNECTIONS = [
     ("rock", "T_b", "tool", "T_b"),
 ]
 
+# Outputs that are time derivatives of other outputs of the same component: (component, output,
+# derivative of). A Gauss-Seidel master passes them along a connection of the output they derive
+# into an FMU that takes input derivatives: the string's end with its velocity and acceleration
+# to the tool's top. The SSP carries them as a vendor annotation (python/ssp.py), which
+# `asst couple` reads.
+DERIVATIVES = [
+    ("string", "omega_end", "Phi_end"),
+    ("string", "alpha_end", "omega_end"),
+    ("string", "v_end", "U_end"),
+    ("string", "a_end", "v_end"),
+]
+
 # The ASST's BHA below the tool (Table 2): the pendulum's J_b is the string's lowest element and
 # the tool's I_b together, so that the chain has the inertia of the published pendulum.
 I_B = 60.8
@@ -168,10 +180,15 @@ def start_parameters(case: Case) -> dict:
     }
 
 
+# Passes over the connections in initialization mode before the start is declared inconsistent.
+START_PASSES = 100
+
+
 def initial_values(case: Case, fmu_dir: pathlib.Path = ROOT / "fmu") -> dict:
     """The parameters and the consistent initial inputs of every component: the fixed point of the
-    connections at the start, found in initialization mode (a few passes converge: the loads do
-    not depend on the angles at the start)."""
+    connections at the start, found in initialization mode by passing them in their order until a
+    pass changes nothing (a few passes: the loads do not depend on the angles at the start), as
+    the master of `asst couple` (crates/cosim) does."""
     params = start_parameters(case)
     comps = {c: Component(fmu_dir / f, c) for c, f in COMPONENTS.items()}
     try:
@@ -183,11 +200,19 @@ def initial_values(case: Case, fmu_dir: pathlib.Path = ROOT / "fmu") -> dict:
             comp.fmu.enterInitializationMode()
             comp.set(params[c])
             comp.set(inputs[c])
-        for _ in range(4):
+        last = None
+        for _ in range(START_PASSES):
+            now = []
             for src, out, dst, inp in CONNECTIONS:
                 value = comps[src].get([out])[0]
                 inputs[dst][inp] = value
                 comps[dst].set({inp: value})
+                now.append(value)
+            if now == last:
+                break
+            last = now
+        else:
+            raise RuntimeError(f"no consistent start after {START_PASSES} passes in initialization mode")
         return {c: dict(params[c], **inputs[c]) for c in COMPONENTS}
     finally:
         for comp in comps.values():

@@ -15,7 +15,7 @@ import sys
 import zipfile
 from xml.sax.saxutils import quoteattr
 
-from drilling_system import CASES, COMPONENTS, CONNECTIONS, INTEGER_PARAMETERS, ROOT, Case, initial_values
+from drilling_system import CASES, COMPONENTS, CONNECTIONS, DERIVATIVES, INTEGER_PARAMETERS, ROOT, Case, initial_values
 
 
 def connectors(comp: str) -> list[tuple[str, str]]:
@@ -70,10 +70,25 @@ def system_structure(case: Case, fmu_dir: pathlib.Path) -> str:
         lines.append(f'      <ssd:Connection startElement="{src}" startConnector="{o}" '
                      f'endElement="{dst}" endConnector="{i}"/>')
     lines.append("    </ssd:Connections>")
+    lines.extend(master_annotation())
     lines.append("  </ssd:System>")
     lines.append(f'  <ssd:DefaultExperiment startTime="0.0" stopTime="{case.t_end!r}"/>')
     lines.append("</ssd:SystemStructureDescription>")
     return "\n".join(lines) + "\n"
+
+
+def master_annotation() -> list[str]:
+    """The vendor annotation of `asst couple`'s master (crates/cosim): which outputs are the time
+    derivatives of others, so that its Gauss-Seidel algorithm passes them as input derivatives
+    (the string's end to the tool's top, as python/drilling_system.py's run_fmpy does). Other SSP
+    engines ignore an annotation of a type they do not know."""
+    lines = ["    <ssd:Annotations>",
+             '      <ssc:Annotation type="org.asst-fmu.cosim">',
+             '        <cosim:Derivatives xmlns:cosim="urn:asst-fmu:cosim:1">']
+    for comp, output, of in DERIVATIVES:
+        lines.append(f'          <cosim:Derivative element="{comp}" output="{output}" of="{of}"/>')
+    lines += ["        </cosim:Derivatives>", "      </ssc:Annotation>", "    </ssd:Annotations>"]
+    return lines
 
 
 def write(case: Case, out: pathlib.Path, fmu_dir: pathlib.Path):

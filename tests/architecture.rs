@@ -185,7 +185,12 @@ fn unsafe_is_only_in_the_layers_ffi_files_each_with_its_reason() {
     for dir in ["src", "crates"] {
         rust_files(dir, &mut files);
     }
-    let ffi = ["crates/fmi2/src/ffi.rs", "crates/fmi2/src/exports.rs"];
+    // The FMU's side of the C API, and the importer's side in the co-simulation master.
+    let ffi = [
+        "crates/fmi2/src/ffi.rs",
+        "crates/fmi2/src/exports.rs",
+        "crates/cosim/src/ffi.rs",
+    ];
     for f in &files {
         let text = read(f);
         let lines: Vec<&str> = text.lines().collect();
@@ -212,15 +217,20 @@ fn unsafe_is_only_in_the_layers_ffi_files_each_with_its_reason() {
 }
 
 #[test]
-fn the_layer_has_no_word_of_drilling() {
+fn the_layer_and_the_master_have_no_word_of_drilling() {
     let mut files = Vec::new();
     rust_files("crates/fmi2/src", &mut files);
     files.push("crates/fmi2/Cargo.toml".into());
-    for f in files {
+    let mut master = Vec::new();
+    rust_files("crates/cosim/src", &mut master);
+    master.push("crates/cosim/Cargo.toml".into());
+    for f in files.into_iter().chain(master) {
         let text = read(&f).to_lowercase();
+        // The master may say the project's name: its SSP annotation's type is org.asst-fmu.cosim.
+        let name = if f.starts_with("crates/cosim") { "drill" } else { "asst" };
         for word in [
             "drill",
-            "asst",
+            name,
             "spline",
             "stick-slip",
             "bit-rock",

@@ -8,12 +8,14 @@
 //! asst sweep [figure7] --out DIR --random mu=0.1:0.3 --samples 100000 --seed 1
 //! asst map DIR --metric max_stroke [--x P --y K_b] [--mark P=5e4,1e5]
 //! asst design --grid tool.P=2e4:8e4:8 --random rock.W_ob=4e4:6e4 --samples 10   # points as CSV
+//! asst couple fmu/DrillingSystem.ssp --out DIR [--t-end 60] [--h 1e-3] [--master jacobi] [--set tool.P=4e4 ...]
 //! ```
 //!
 //! Every argument is checked before anything is written; a bad one gets a one-line error on
 //! stderr and exit code 2, and the output directory is left untouched. Files are written under
 //! temporary names and renamed into place only when all of them are complete.
 
+mod couple;
 mod plot;
 mod run;
 mod study;
@@ -25,7 +27,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use crate::run::{LOADING_NAMES, RunResult, RunSpec};
-use crate::sweep::map::{MapSpec, is_log_axis, map_png};
+use crate::sweep::map::{parse_marks, write_map};
 use crate::sweep::{Outcome, Plan, Request};
 use asst_model::{Params, SCENARIOS};
 use clap::{Parser, Subcommand};
@@ -82,21 +84,31 @@ enum Cmd {
     /// (events, time in each state, largest stroke, peak T_i, dissipation) into DIR/sweep.csv;
     /// Ctrl-C keeps what finished and the same command resumes (docs/sweeps.md).
     Sweep {
-        /// Scenario the points start from (see `asst list`).
-        #[arg(default_value = "figure7")]
-        scenario: String,
+        /// Scenario the points start from (see `asst list`; default figure7), or none with --ssp.
+        scenario: Option<String>,
+        /// Sweep the coupled system of this SSP instead (each point a run of `asst couple`,
+        /// measured by its stick-slip measures); names are component.name, as tool.P.
+        #[arg(long, value_name = "SSP")]
+        ssp: Option<PathBuf>,
         /// Output directory: sweep.json (the plan), sweep.csv (one row per point).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
         #[command(flatten)]
         design: DesignArgs,
-        /// A fixed override for every point, as in `asst run`. Repeatable.
-        #[arg(long = "set", value_name = "NAME=VALUE", value_parser = set_arg)]
-        set: Vec<(String, f64)>,
-        /// Output step [s] of each run (the step at which peak_T_i is sampled).
+        /// A fixed override for every point, as in `asst run` (with --ssp: as in `asst couple`).
+        /// Repeatable.
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+        /// Output step [s] of each run (the step at which peak_T_i is sampled; default 1e-3).
+        #[arg(long, value_parser = positive, allow_hyphen_values = true)]
+        dt: Option<f64>,
+        /// With --ssp: the communication step [s] of each coupled run.
         #[arg(long, default_value_t = 1e-3, value_parser = positive, allow_hyphen_values = true)]
-        dt: f64,
-        /// End time of each run [s] (default: the scenario's, 5 s).
+        h: f64,
+        /// With --ssp: the master's algorithm, gauss-seidel or jacobi.
+        #[arg(long, default_value = "gauss-seidel")]
+        master: String,
+        /// End time of each run [s] (default: the scenario's, 5 s; the SSP's default experiment).
         #[arg(long, value_parser = positive, allow_hyphen_values = true)]
         t_end: Option<f64>,
         /// Threads (default: all cores).
@@ -111,6 +123,33 @@ enum Cmd {
         /// Values to mark on the map, NAME=V1,V2,... Repeatable.
         #[arg(long = "mark", value_name = "NAME=V1,V2")]
         mark: Vec<String>,
+    },
+    /// Run a coupled system (an SSP, e.g. fmu/DrillingSystem.ssp) with the co-simulation master
+    /// and write DIR/coupled.csv (every output of every component at every communication point),
+    /// DIR/metrics.csv (the stick-slip measures) and DIR/coupled.png (docs/coupling.md).
+    Couple {
+        /// The SSP: a .ssp archive, or a directory with SystemStructure.ssd.
+        ssp: PathBuf,
+        /// Output directory (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// End time [s] (default: the SSP's default experiment).
+        #[arg(long, value_parser = positive, allow_hyphen_values = true)]
+        t_end: Option<f64>,
+        /// Communication step [s].
+        #[arg(long, default_value_t = 1e-3, value_parser = positive, allow_hyphen_values = true)]
+        h: f64,
+        /// The algorithm: gauss-seidel (the string's end with its derivatives to the tool, the
+        /// loads that follow it passed before any step) or jacobi (values only, as libcosim).
+        #[arg(long, default_value = "gauss-seidel")]
+        master: String,
+        /// A start value for a component's parameter or unconnected input, as tool.P=4e4 or
+        /// string.omega_td=1.5. Repeatable.
+        #[arg(long = "set", value_name = "COMPONENT.NAME=VALUE")]
+        set: Vec<String>,
+        /// Write only the CSV files, no PNG.
+        #[arg(long)]
+        no_plots: bool,
     },
     /// The points of a design as CSV on stdout (index, then the values), with any names: for
     /// another program to run them, as python/asst_sweep.py does for the coupled system.
@@ -275,77 +314,6 @@ fn run_study(out: &Path) -> Result<(), String> {
     Ok(())
 }
 
-/// Parses the `--mark NAME=V1,V2,...` options.
-fn parse_marks(texts: &[String]) -> Result<Vec<(String, Vec<f64>)>, String> {
-    texts
-        .iter()
-        .map(|t| {
-            let (name, values) = t
-                .split_once('=')
-                .ok_or_else(|| format!("--mark '{t}' is not of the form NAME=V1,V2,..."))?;
-            let values = values
-                .split(',')
-                .map(|v| run::parse_number(name, v).map_err(|e| format!("--mark: {e}")))
-                .collect::<Result<Vec<f64>, String>>()?;
-            Ok((name.trim().to_string(), values))
-        })
-        .collect()
-}
-
-/// Writes the map of `metric` for the sweep in `dir`; x and y default to its first two swept
-/// parameters.
-fn write_map(
-    dir: &Path,
-    metric: &str,
-    x: Option<String>,
-    y: Option<String>,
-    marks: Vec<(String, Vec<f64>)>,
-    png: Option<PathBuf>,
-) -> Result<PathBuf, String> {
-    let read = |name: &str| {
-        let path = dir.join(name);
-        fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))
-    };
-    let (csv, manifest) = (read("sweep.csv")?, read("sweep.json")?);
-    let swept: Vec<String> = csv
-        .lines()
-        .next()
-        .unwrap_or_default()
-        .split(',')
-        .skip(1)
-        .take_while(|c| *c != sweep::metrics::COLUMNS[0])
-        .map(str::to_string)
-        .collect();
-    let x = x
-        .or_else(|| swept.first().cloned())
-        .ok_or("the sweep has no swept parameter")?;
-    let y = y.or_else(|| swept.iter().find(|s| **s != x).cloned());
-    let scenario = manifest
-        .split("\"scenario\": \"")
-        .nth(1)
-        .and_then(|s| s.split('"').next())
-        .unwrap_or("sweep");
-    let spec = MapSpec {
-        metric: metric.to_string(),
-        log_x: is_log_axis(&manifest, &x),
-        log_y: y.as_deref().is_some_and(|y| is_log_axis(&manifest, y)),
-        title: format!(
-            "{scenario}: {metric}{}",
-            if y.is_some() { " (mean per cell)" } else { "" }
-        ),
-        x_label: sweep::label(&x),
-        y_label: y.as_deref().map(sweep::label).unwrap_or_default(),
-        metric_label: sweep::label(metric),
-        x,
-        y,
-        marks,
-    };
-    let bytes = map_png(&csv, &spec).map_err(|e| e.to_string())?;
-    let path = png.unwrap_or_else(|| dir.join(format!("map_{metric}.png")));
-    sweep::write_atomically(&path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    Ok(path)
-}
-
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -364,49 +332,95 @@ fn main() -> ExitCode {
     match cli.cmd {
         Cmd::Sweep {
             scenario,
+            ssp,
             out,
             design,
             set,
             dt,
+            h,
+            master,
             t_end,
             threads,
             dry_run,
             map,
             mark,
         } => {
-            let request = Request {
-                scenario,
-                dt,
-                t_end,
-                sets: set,
-                grid: design.grid,
-                random: design.random,
-                samples: design.samples,
-                seed: design.seed,
-                indices: design.indices,
-            };
-            let plan = match Plan::new(&request) {
-                Ok(plan) => plan,
-                Err(e) => return fail(2, &e),
-            };
             let marks = match parse_marks(&mark) {
                 Ok(m) => m,
                 Err(e) => return fail(2, &e),
             };
-            if let Some(m) = map.as_deref().filter(|m| !sweep::metrics::COLUMNS.contains(m)) {
-                let known = sweep::metrics::COLUMNS.join(", ");
-                return fail(2, &format!("--map: unknown metric '{m}' (known: {known})"));
-            }
-            if dry_run {
-                print!("{}", plan.manifest);
-                return ExitCode::SUCCESS;
+            let system = match &ssp {
+                Some(_) if scenario.is_some() => {
+                    return fail(2, "--ssp sweeps the coupled system: give no scenario with it");
+                }
+                Some(_) if dt.is_some() => {
+                    return fail(2, "--dt is the output step of a scenario: with --ssp, --h is the step");
+                }
+                Some(path) => match cosim::System::load(path) {
+                    Ok(s) => Some(s),
+                    Err(e) => return fail(2, &e),
+                },
+                None => None,
+            };
+            let known: &[&str] = if system.is_some() {
+                &couple::measures::MEASURES
+            } else {
+                &sweep::metrics::COLUMNS
+            };
+            if let Some(m) = map.as_deref().filter(|m| !known.contains(m)) {
+                return fail(2, &format!("--map: unknown metric '{m}' (known: {})", known.join(", ")));
             }
             if out.exists() && !out.is_dir() {
                 return fail(2, &format!("--out {} exists and is not a directory", out.display()));
             }
+            let plan: Box<dyn sweep::Points> = match (&system, ssp) {
+                (Some(system), Some(ssp)) => {
+                    let request = sweep::coupled::Request {
+                        ssp,
+                        t_end,
+                        h,
+                        master,
+                        sets: set,
+                        grid: design.grid,
+                        random: design.random,
+                        samples: design.samples,
+                        seed: design.seed,
+                        indices: design.indices,
+                    };
+                    match sweep::coupled::CoupledPlan::new(system, &request) {
+                        Ok(plan) => Box::new(plan),
+                        Err(e) => return fail(2, &e),
+                    }
+                }
+                _ => {
+                    let sets = match set.iter().map(|s| set_arg(s)).collect::<Result<Vec<_>, _>>() {
+                        Ok(s) => s,
+                        Err(e) => return fail(2, &format!("--set: {e}")),
+                    };
+                    let request = Request {
+                        scenario: scenario.unwrap_or_else(|| "figure7".into()),
+                        dt: dt.unwrap_or(1e-3),
+                        t_end,
+                        sets,
+                        grid: design.grid,
+                        random: design.random,
+                        samples: design.samples,
+                        seed: design.seed,
+                        indices: design.indices,
+                    };
+                    match Plan::new(&request) {
+                        Ok(plan) => Box::new(plan),
+                        Err(e) => return fail(2, &e),
+                    }
+                }
+            };
+            if dry_run {
+                print!("{}", plan.manifest());
+                return ExitCode::SUCCESS;
+            }
             let start = std::time::Instant::now();
             let threads = threads.map(usize::from);
-            match sweep::run(&plan, &out, threads) {
+            match sweep::run(&*plan, &out, threads) {
                 Err(e) => fail(1, &e),
                 Ok(Outcome::Interrupted { done }) => {
                     eprintln!(
@@ -416,7 +430,11 @@ fn main() -> ExitCode {
                     );
                     ExitCode::from(130)
                 }
-                Ok(Outcome::Complete { ran }) => {
+                Ok(Outcome::Complete {
+                    ran,
+                    failed,
+                    first_failure,
+                }) => {
                     let s = sweep::seconds(start);
                     let cores = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
                     println!(
@@ -431,8 +449,49 @@ fn main() -> ExitCode {
                             Err(e) => return fail(1, &e),
                         }
                     }
+                    if failed > 0 {
+                        let first = first_failure.unwrap_or_default();
+                        return fail(
+                            1,
+                            &format!(
+                                "{failed} of {} points failed (their rows say why); the first, {first}",
+                                plan.len()
+                            ),
+                        );
+                    }
                     ExitCode::SUCCESS
                 }
+            }
+        }
+        Cmd::Couple {
+            ssp,
+            out,
+            t_end,
+            h,
+            master,
+            set,
+            no_plots,
+        } => {
+            if out.exists() && !out.is_dir() {
+                return fail(2, &format!("--out {} exists and is not a directory", out.display()));
+            }
+            let system = match cosim::System::load(&ssp) {
+                Ok(s) => s,
+                Err(e) => return fail(2, &e),
+            };
+            let c = match couple::Couple::new(&system, t_end, h, &master, &set) {
+                Ok(c) => c,
+                Err(e) => return fail(2, &e),
+            };
+            match couple::command(&system, &c, &out, !no_plots) {
+                Ok((files, summary)) => {
+                    println!("{}: {summary}", system.name);
+                    for f in files {
+                        println!("wrote {}", f.display());
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(1, &e),
             }
         }
         Cmd::Design { design: d } => {

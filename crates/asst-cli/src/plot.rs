@@ -69,7 +69,7 @@ pub(crate) fn font() -> Res<()> {
 
 /// A range around the values with margins (fractions of the data range below and above), never
 /// empty.
-fn span_pad(values: impl Iterator<Item = f64>, below: f64, above: f64) -> Range<f64> {
+pub(crate) fn span_pad(values: impl Iterator<Item = f64>, below: f64, above: f64) -> Range<f64> {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in values.filter(|v| v.is_finite()) {
         lo = lo.min(v);
@@ -95,7 +95,7 @@ fn span(values: impl Iterator<Item = f64>) -> Range<f64> {
 
 /// A tick label with as many decimals as the tick spacing (about a tenth of the axis range)
 /// needs, and no "-0".
-fn tick(v: f64, range: f64) -> String {
+pub(crate) fn tick(v: f64, range: f64) -> String {
     let decimals = (-(range / 10.0).log10().floor()).clamp(0.0, 9.0) as usize;
     let v = if v.abs() < 0.5 * 10f64.powi(-(decimals as i32)) {
         0.0

@@ -11,6 +11,7 @@
 //!   byte for byte, whatever the number of threads, the interruptions, or the split into chunks
 //!   (`--indices A:B`, which the Dask entry point python/asst_sweep.py uses).
 
+pub mod coupled;
 pub mod design;
 pub mod map;
 pub mod metrics;
@@ -61,6 +62,37 @@ pub struct Plan {
 
 /// Rows of a run that stopped early; the rest are in DIR/sweep.partial.csv.
 pub const PARTIAL: &str = "sweep.partial.csv";
+
+/// What [`run`] needs of a checked sweep: the points it runs, the file's header, the plan that
+/// sweep.json holds (a resumed run must have the same) and one point's CSV row.
+pub trait Points: Sync {
+    /// The points run: `first..end`.
+    fn range(&self) -> (u64, u64);
+    fn header(&self) -> &str;
+    fn manifest(&self) -> &str;
+    /// Runs point i and formats its CSV row (with the newline); a failed run is a row too.
+    fn row(&self, i: u64) -> String;
+    /// Number of points in the range.
+    fn len(&self) -> u64 {
+        let (first, end) = self.range();
+        end - first
+    }
+}
+
+impl Points for Plan {
+    fn range(&self) -> (u64, u64) {
+        (self.first, self.end)
+    }
+    fn header(&self) -> &str {
+        &self.header
+    }
+    fn manifest(&self) -> &str {
+        &self.manifest
+    }
+    fn row(&self, i: u64) -> String {
+        Plan::row(self, i)
+    }
+}
 
 impl Plan {
     /// Checks the request whole, including every point in its range (`Params::validate` and the
@@ -145,11 +177,6 @@ impl Plan {
             .map(|(k, v)| format!("{k} = {v:e}"))
             .collect();
         pairs.join(", ")
-    }
-
-    /// Number of points in the range.
-    pub fn len(&self) -> u64 {
-        self.end - self.first
     }
 
     /// Runs point i and formats its CSV row (with the newline). A run the solver stops is a row
@@ -238,15 +265,21 @@ fn catch_interrupt() {
 /// How a sweep ended.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Outcome {
-    /// All points are in DIR/sweep.csv; `ran` of them in this call.
-    Complete { ran: u64 },
+    /// All points are in DIR/sweep.csv; `ran` of them in this call; `failed` of them are rows of
+    /// a run that stopped, the first of which `first_failure` quotes.
+    Complete {
+        ran: u64,
+        failed: u64,
+        first_failure: Option<String>,
+    },
     /// Stopped by Ctrl-C with `done` of the points on disk.
     Interrupted { done: u64 },
 }
 
 /// Runs the plan into `dir` on `threads` threads (all cores for `None`), resuming what a
 /// previous call with the same plan left.
-pub fn run(plan: &Plan, dir: &Path, threads: Option<usize>) -> Result<Outcome, String> {
+pub fn run(plan: &(impl Points + ?Sized), dir: &Path, threads: Option<usize>) -> Result<Outcome, String> {
+    let (first, end) = plan.range();
     let final_csv = dir.join("sweep.csv");
     let manifest = dir.join("sweep.json");
     let partial = dir.join(PARTIAL);
@@ -256,13 +289,13 @@ pub fn run(plan: &Plan, dir: &Path, threads: Option<usize>) -> Result<Outcome, S
     };
     fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     match fs::read_to_string(&manifest) {
-        Ok(old) if old != plan.manifest => {
+        Ok(old) if old != plan.manifest() => {
             return Err(format!(
                 "{} holds another sweep (its sweep.json differs): choose another --out or remove it",
                 dir.display()
             ));
         }
-        Ok(_) if final_csv.exists() => return Ok(Outcome::Complete { ran: 0 }),
+        Ok(_) if final_csv.exists() => return complete(&final_csv, 0),
         Ok(_) => {}
         Err(_) => {
             // A new sweep: no rows of another plan may be resumed.
@@ -272,7 +305,7 @@ pub fn run(plan: &Plan, dir: &Path, threads: Option<usize>) -> Result<Outcome, S
                     dir.display()
                 ));
             }
-            write_atomically(&manifest, plan.manifest.as_bytes()).map_err(io(&manifest))?;
+            write_atomically(&manifest, plan.manifest().as_bytes()).map_err(io(&manifest))?;
         }
     }
     let (mut done, mut sorted) = resume(plan, &partial)?;
@@ -284,7 +317,7 @@ pub fn run(plan: &Plan, dir: &Path, threads: Option<usize>) -> Result<Outcome, S
             .map_err(io(&partial))?,
     );
     if done.count == 0 && fs::metadata(&partial).map(|m| m.len() == 0).unwrap_or(true) {
-        writeln!(out, "{}", plan.header).map_err(io(&partial))?;
+        writeln!(out, "{}", plan.header()).map_err(io(&partial))?;
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
@@ -295,10 +328,10 @@ pub fn run(plan: &Plan, dir: &Path, threads: Option<usize>) -> Result<Outcome, S
     let batch = 64 * pool.current_num_threads() as u64;
     let mut ran = 0;
     // The points not done, a batch of indices at a time (no list of all: a design may hold 1e8).
-    let mut next = plan.first;
-    while next < plan.end {
-        let upto = (next + batch).min(plan.end);
-        let chunk: Vec<u64> = (next..upto).filter(|&i| !done.has(i - plan.first)).collect();
+    let mut next = first;
+    while next < end {
+        let upto = (next + batch).min(end);
+        let chunk: Vec<u64> = (next..upto).filter(|&i| !done.has(i - first)).collect();
         next = upto;
         let rows: Vec<Option<String>> = pool.install(|| {
             chunk
@@ -317,7 +350,7 @@ pub fn run(plan: &Plan, dir: &Path, threads: Option<usize>) -> Result<Outcome, S
             if let Some(row) = row {
                 out.write_all(row.as_bytes()).map_err(io(&partial))?;
                 sorted &= done.last.is_none_or(|l| i > l);
-                done.add(i - plan.first, i);
+                done.add(i - first, i);
                 ran += 1;
             } else {
                 sorted = false;
@@ -336,7 +369,28 @@ pub fn run(plan: &Plan, dir: &Path, threads: Option<usize>) -> Result<Outcome, S
     } else {
         sort_into(&partial, &final_csv)?;
     }
-    Ok(Outcome::Complete { ran })
+    complete(&final_csv, ran)
+}
+
+/// The outcome of a complete sweep: its failed rows counted in `csv` (a row's status is its last
+/// column, "ok" or the error).
+fn complete(csv: &Path, ran: u64) -> Result<Outcome, String> {
+    let text = fs::read_to_string(csv).map_err(|e| format!("cannot read {}: {e}", csv.display()))?;
+    let mut failed = 0;
+    let mut first_failure = None;
+    for line in text.lines().skip(1).filter(|l| !l.ends_with(",ok")) {
+        failed += 1;
+        if first_failure.is_none() {
+            let index = line.split(',').next().unwrap_or("?");
+            let status = line.split_once(",\"").map_or(line, |(_, s)| s.trim_end_matches('"'));
+            first_failure = Some(format!("point {index}: {}", status.replace("\"\"", "\"")));
+        }
+    }
+    Ok(Outcome::Complete {
+        ran,
+        failed,
+        first_failure,
+    })
 }
 
 /// The points already on disk, by offset from the first.
@@ -359,7 +413,8 @@ impl Done {
 
 /// Reads DIR/sweep.partial.csv: the indices of its complete rows, and whether they are in order.
 /// A row cut short by a second Ctrl-C or a crash is cut off the file.
-fn resume(plan: &Plan, partial: &Path) -> Result<(Done, bool), String> {
+fn resume(plan: &(impl Points + ?Sized), partial: &Path) -> Result<(Done, bool), String> {
+    let (first, end) = plan.range();
     let mut done = Done {
         bits: vec![0; plan.len().div_ceil(64) as usize],
         count: 0,
@@ -376,7 +431,7 @@ fn resume(plan: &Plan, partial: &Path) -> Result<(Done, bool), String> {
             break;
         }
         if complete == 0 {
-            if line.trim_end() != plan.header {
+            if line.trim_end() != plan.header() {
                 return Err(bad("its header is not this sweep's"));
             }
         } else {
@@ -384,13 +439,13 @@ fn resume(plan: &Plan, partial: &Path) -> Result<(Done, bool), String> {
                 .split(',')
                 .next()
                 .and_then(|s| s.parse().ok())
-                .filter(|i| (plan.first..plan.end).contains(i))
+                .filter(|i| (first..end).contains(i))
                 .ok_or_else(|| bad(&format!("line {} has no index of this sweep", complete + 1)))?;
-            if done.has(i - plan.first) {
+            if done.has(i - first) {
                 return Err(bad(&format!("point {i} is in it twice")));
             }
             sorted &= done.last.is_none_or(|l| i > l);
-            done.add(i - plan.first, i);
+            done.add(i - first, i);
         }
         complete += line.len() as u64;
         line.clear();
@@ -459,6 +514,7 @@ pub fn label(name: &str) -> String {
         .map(|p| p.unit)
         .or_else(|| LOADING_NAMES.iter().position(|n| *n == name).map(|k| LOADING_UNITS[k]))
         .or_else(|| metrics::unit(name))
+        .or_else(|| crate::couple::measures::unit(name))
         .unwrap_or("");
     if unit.is_empty() {
         name.to_string()

@@ -4,6 +4,8 @@
 //! A log axis is drawn in log10 with its labels in the parameter's own values.
 
 use std::collections::BTreeMap;
+use std::fs;
+use std::path::{Path, PathBuf};
 
 use crate::plot::{FAMILY, Res, encode_png, font};
 use plotters::prelude::*;
@@ -273,4 +275,74 @@ mod tests {
         assert!(!is_log_axis(m, "P"));
         assert!(!is_log_axis(m, "mu"));
     }
+}
+
+/// Parses the `--mark NAME=V1,V2,...` options.
+pub fn parse_marks(texts: &[String]) -> Result<Vec<(String, Vec<f64>)>, String> {
+    texts
+        .iter()
+        .map(|t| {
+            let (name, values) = t
+                .split_once('=')
+                .ok_or_else(|| format!("--mark '{t}' is not of the form NAME=V1,V2,..."))?;
+            let values = values
+                .split(',')
+                .map(|v| crate::run::parse_number(name, v).map_err(|e| format!("--mark: {e}")))
+                .collect::<Result<Vec<f64>, String>>()?;
+            Ok((name.trim().to_string(), values))
+        })
+        .collect()
+}
+
+/// Writes the map of `metric` for the sweep in `dir`; x and y default to its first two swept
+/// parameters.
+pub fn write_map(
+    dir: &Path,
+    metric: &str,
+    x: Option<String>,
+    y: Option<String>,
+    marks: Vec<(String, Vec<f64>)>,
+    png: Option<PathBuf>,
+) -> Result<PathBuf, String> {
+    let read = |name: &str| {
+        let path = dir.join(name);
+        fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+    };
+    let (csv, manifest) = (read("sweep.csv")?, read("sweep.json")?);
+    let swept: Vec<String> = csv
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .skip(1)
+        .take_while(|c| *c != super::metrics::COLUMNS[0] && *c != crate::couple::measures::MEASURES[0])
+        .map(str::to_string)
+        .collect();
+    let x = x
+        .or_else(|| swept.first().cloned())
+        .ok_or("the sweep has no swept parameter")?;
+    let y = y.or_else(|| swept.iter().find(|s| **s != x).cloned());
+    let scenario = ["\"scenario\": \"", "\"ssp\": \""]
+        .iter()
+        .find_map(|key| manifest.split(key).nth(1).and_then(|s| s.split('"').next()))
+        .unwrap_or("sweep");
+    let spec = MapSpec {
+        metric: metric.to_string(),
+        log_x: is_log_axis(&manifest, &x),
+        log_y: y.as_deref().is_some_and(|y| is_log_axis(&manifest, y)),
+        title: format!(
+            "{scenario}: {metric}{}",
+            if y.is_some() { " (mean per cell)" } else { "" }
+        ),
+        x_label: super::label(&x),
+        y_label: y.as_deref().map(super::label).unwrap_or_default(),
+        metric_label: super::label(metric),
+        x,
+        y,
+        marks,
+    };
+    let bytes = map_png(&csv, &spec).map_err(|e| e.to_string())?;
+    let path = png.unwrap_or_else(|| dir.join(format!("map_{metric}.png")));
+    super::write_atomically(&path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    Ok(path)
 }
