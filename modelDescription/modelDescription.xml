@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ASST" guid="{50a4f789-e6b7-4a8f-dcf7-349318afe4fc}" description="Anti Stick-Slip Tool after &apos;Internal Mechanics of Anti Stick-Slip Tool&apos;: a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16)" author="ASST FMU project" version="0.1.0" generationTool="asst 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ASST" guid="{8efd0e09-7d3f-96b9-77dc-eca90723b6d4}" description="Anti Stick-Slip Tool after &apos;Internal Mechanics of Anti Stick-Slip Tool&apos;: a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16)" author="ASST FMU project" version="0.1.0" generationTool="asst 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ASST" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -162,11 +162,11 @@
       <Real declaredType="Force" unit="N"/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="T_top_mean" valueReference="20" description="T_top averaged over the last communication step, the impulses of the stops included: h T_top_mean is the angular momentum the tool passed up over the step, I_b (omega_b(t + h) - omega_b(t)) + int T_b (Eq 7 integrated); before the first step the value at the start" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="T_top_mean" valueReference="20" description="T_top averaged over the last communication step, the impulses of the stops included: h T_top_mean is the angular momentum the tool passed up over the step, I_b (omega_b(t + h) - omega_b(t)) + int T_b (Eq 7 integrated); before the first step the value at the start. Constant between communication points: its derivative is 0" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Torque" unit="N.m"/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="F_top_mean" valueReference="21" description="F_top averaged over the last communication step, the impulses of the stops included: M_b (v_b(t + h) - v_b(t)) / h - M_b g + mean W_b (Eq 6 integrated); before the first step the value at the start" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="F_top_mean" valueReference="21" description="F_top averaged over the last communication step, the impulses of the stops included: M_b (v_b(t + h) - v_b(t)) / h - M_b g + mean W_b (Eq 6 integrated); before the first step the value at the start. Constant between communication points: its derivative is 0" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Force" unit="N"/>
     </ScalarVariable>
     <!-- index 17 -->
@@ -178,19 +178,19 @@
       <Real declaredType="Force" unit="N"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="J_tt" valueReference="24" description="Interface inertia dT_top/dPhi_t&apos;&apos;: I_b at rest, I_b M_b alpha r_i / M_eq activated" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="J_tt" valueReference="24" description="Interface inertia dT_top/dPhi_t&apos;&apos;: I_b at rest, I_b M_b alpha r_i / M_eq activated; constant in the state holding (it changes only at an event): its derivative is 0" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Inertia" unit="kg.m2"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="J_tu" valueReference="25" description="Interface inertia dT_top/dU_t&apos;&apos;: 0 at rest, -I_b r_i M_b / M_eq activated" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="J_tu" valueReference="25" description="Interface inertia dT_top/dU_t&apos;&apos;: 0 at rest, -I_b r_i M_b / M_eq activated; constant in the state holding (it changes only at an event): its derivative is 0" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="InertiaCoupling" unit="kg.m"/>
     </ScalarVariable>
     <!-- index 21 -->
-    <ScalarVariable name="J_ut" valueReference="26" description="Interface inertia dF_top/dPhi_t&apos;&apos;: 0 at rest, -M_b alpha I_b / M_eq activated" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="J_ut" valueReference="26" description="Interface inertia dF_top/dPhi_t&apos;&apos;: 0 at rest, -M_b alpha I_b / M_eq activated; constant in the state holding (it changes only at an event): its derivative is 0" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="InertiaCoupling" unit="kg.m"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="J_uu" valueReference="27" description="Interface inertia dF_top/dU_t&apos;&apos;: M_b at rest, M_b I_b / M_eq activated" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="J_uu" valueReference="27" description="Interface inertia dF_top/dU_t&apos;&apos;: M_b at rest, M_b I_b / M_eq activated; constant in the state holding (it changes only at an event): its derivative is 0" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Mass" unit="kg"/>
     </ScalarVariable>
     <!-- index 23 -->
@@ -218,7 +218,7 @@
       <Real declaredType="Energy" unit="J"/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="D_impact" valueReference="34" description="Energy taken by the impacts at the return stop and the end stop since the start (0 unless energy = 1)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="D_impact" valueReference="34" description="Energy taken by the impacts at the return stop and the end stop since the start (0 unless energy = 1); it changes only at an impact: its derivative is 0" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Energy" unit="J"/>
     </ScalarVariable>
     <!-- index 30 -->

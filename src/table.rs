@@ -9,7 +9,7 @@
 //! Value references are unique over all types: inputs 0-3, Real outputs 10-34, parameters
 //! 100-115, calculated parameters 200-205, Integer outputs 300-307.
 
-use asst_model::{Derived, EventCounts, Inputs, Outputs, PARAMETERS, ToolState};
+use asst_model::{Derived, EventCounts, Outputs, PARAMETERS, Tool, ToolState};
 pub use fmi2::variables::same;
 use fmi2::variables::{Capabilities, ModelInfo, SimpleType, Unit, VarType, Variable, parameters};
 
@@ -74,25 +74,19 @@ pub mod vr {
 }
 
 /// A Real output and how it is read: from the tool's outputs at the communication point and
-/// [T_top_mean, F_top_mean], the means over the last step.
+/// [T_top_mean, F_top_mean], the means over the last step; and its first time derivative
+/// (fmi2GetRealOutputDerivatives), which every Real output has.
 #[derive(Clone, Copy)]
 pub struct RealOutput {
     pub var: Variable,
     pub get: fn(&Outputs, &[f64; 2]) -> f64,
-    /// Its first time derivative (fmi2GetRealOutputDerivatives), from the outputs, the derived
-    /// constants and the inputs anchored at the current time; `None`: not provided.
-    pub rate: Option<Rate>,
+    pub rate: Rate,
 }
 
-/// The first derivative of a Real output: from the outputs, the derived constants and the inputs.
-pub type Rate = fn(&Outputs, &Derived, &Inputs) -> f64;
-
-impl RealOutput {
-    const fn with_rate(mut self, rate: Rate) -> Self {
-        self.rate = Some(rate);
-        self
-    }
-}
+/// The first derivative of a Real output just after the current time, under the inputs in
+/// force: from the outputs and the tool (its derived constants, its inputs anchored at the
+/// current time, the rates of [`asst_model::Rates`]).
+pub type Rate = fn(&Outputs, &Tool) -> f64;
 
 /// A calculated parameter and how it follows from the parameters.
 #[derive(Clone, Copy)]
@@ -168,9 +162,10 @@ const fn output(
     output_deps: &'static [&'static str],
     initial_deps: &'static [&'static str],
     get: fn(&Outputs, &[f64; 2]) -> f64,
+    rate: Rate,
 ) -> RealOutput {
     let var = Variable::output(vr, name, ty, unit, description, output_deps, initial_deps);
-    RealOutput { var, get, rate: None }
+    RealOutput { var, get, rate }
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -287,36 +282,38 @@ pub const INPUTS: [Variable; 4] = [
     Variable::input(vr::T_B, "T_b", "Torque", "N.m", 8e3, "Torque on bit T_b: the rock's resisting torque, positive against the rotation (start: 8e3 N.m, the mean load of Section 4.1)"),
 ];
 
-/// The Real outputs, sorted by value reference. The rates: omega_b = Phi_t' - dPhi', v_b likewise
-/// (Eq 1), T_i of Eq (12) and T_e of Eq (11) differentiated (the FMU's inputs are quadratic over a
-/// step, so Phi_t''' and U_t''' vanish), T_top and F_top from the model.
+/// The Real outputs, sorted by value reference, each with its rate: omega_b = Phi_t' - dPhi',
+/// v_b likewise (Eq 1), T_i of Eq (12) and T_e of Eq (11) differentiated (the FMU's inputs are
+/// quadratic over a step, so Phi_t''' and U_t''' vanish), T_top, F_top, T_top0, F_top0 and the
+/// energy tallies' powers from the model; 0 for the means over the last step (constant until the
+/// next), the interface inertia (constant in a state) and the impacts' tally (it only jumps).
 #[rustfmt::skip]
 pub const REAL_OUTPUTS: [RealOutput; 25] = [
-    output(vr::PHI_B, "Phi_b", "Angle", "rad", "Rotation of the lower part (BHA below the tool) Phi_b = Phi_t - dPhi", D_PHI_T, D_PHI_T, |o, _| o.Phi_b).with_rate(|o, _, _| o.omega_b),
-    output(vr::U_B, "U_b", "Length", "m", "Axial displacement of the lower part U_b = U_t - dU, positive downwards", D_U_T, D_U_T, |o, _| o.U_b).with_rate(|o, _, _| o.v_b),
-    output(vr::OMEGA_B, "omega_b", "AngularVelocity", "rad/s", "Angular velocity of the lower part, dPhi_b/dt", NO_DEPS, &["omega_t_start"], |o, _| o.omega_b).with_rate(|o, _, u| u.Phi_t.eval(0.0)[2] - o.dPhi_ddot),
-    output(vr::V_B, "v_b", "Velocity", "m/s", "Axial velocity of the lower part dU_b/dt, positive downwards", NO_DEPS, &["v_t_start"], |o, _| o.v_b).with_rate(|o, d, u| u.U_t.eval(0.0)[2] - d.alpha * o.dPhi_ddot),
-    output(vr::D_PHI, "dPhi", "Angle", "rad", "Relative rotation dPhi = Phi_t - Phi_b >= 0: the lag of the bit behind the top (Eq 1)", NO_DEPS, NO_DEPS, |o, _| o.dPhi).with_rate(|o, _, _| o.dPhi_dot),
-    output(vr::D_U, "dU", "Length", "m", "Axial contraction of the tool dU = U_t - U_b = alpha dPhi >= 0 (Eq 1): the bit retracts by dU", NO_DEPS, NO_DEPS, |o, _| o.dU).with_rate(|o, _, _| o.dU_dot),
-    output(vr::T_E, "T_e", "Torque", "N.m", "External torque compressing the tool, T_e = r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b (Eq 11), with the radius of the law in force (r_c at rest and compressing, r_e expanding, with friction_model = 1)", D_ALL, I_T_E, |o, _| o.T_e).with_rate(|_, d, u| d.r_i * u.W_b.eval(0.0)[1] + u.T_b.eval(0.0)[1]),
-    output(vr::T_I, "T_i", "Torque", "N.m", "Internal torque that expands the tool, T_i = T_a + D_b alpha r_i dPhi' + K_b alpha r_i dPhi (Eq 12), with the radius of the law in force (r_c or r_e with friction_model = 1)", NO_DEPS, I_T_I, |o, _| o.T_i).with_rate(|o, d, _| d.c * o.dPhi_ddot + d.k * o.dPhi_dot),
-    output(vr::T_TOP, "T_top", "Torque", "N.m", "Torque the top section passes to the lower part, I_b Phi_b'' + T_b (Eq 7), positive in the sense of rotation; the lower part acts on the top with its opposite", D_ALL, I_ACT, |o, _| o.T_top).with_rate(|o, _, _| o.T_top_rate),
-    output(vr::F_TOP, "F_top", "Force", "N", "Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6), positive downwards; the lower part acts on the top with its opposite", D_ALL, I_ACT, |o, _| o.F_top).with_rate(|o, _, _| o.F_top_rate),
-    output(vr::T_TOP_MEAN, "T_top_mean", "Torque", "N.m", "T_top averaged over the last communication step, the impulses of the stops included: h T_top_mean is the angular momentum the tool passed up over the step, I_b (omega_b(t + h) - omega_b(t)) + int T_b (Eq 7 integrated); before the first step the value at the start", NO_DEPS, I_ACT, |_, m| m[0]),
-    output(vr::F_TOP_MEAN, "F_top_mean", "Force", "N", "F_top averaged over the last communication step, the impulses of the stops included: M_b (v_b(t + h) - v_b(t)) / h - M_b g + mean W_b (Eq 6 integrated); before the first step the value at the start", NO_DEPS, I_ACT, |_, m| m[1]),
-    output(vr::T_TOP0, "T_top0", "Torque", "N.m", "The part of T_top that does not depend on the top's accelerations: T_top = T_top0 + J_tt Phi_t'' + J_tu U_t'' in the state holding", D_ALL, I_ACT, |o, _| o.T_top0),
-    output(vr::F_TOP0, "F_top0", "Force", "N", "The part of F_top that does not depend on the top's accelerations: F_top = F_top0 + J_ut Phi_t'' + J_uu U_t'' in the state holding", D_ALL, I_ACT, |o, _| o.F_top0),
-    output(vr::J_TT, "J_tt", "Inertia", "kg.m2", "Interface inertia dT_top/dPhi_t'': I_b at rest, I_b M_b alpha r_i / M_eq activated", D_ALL, I_J, |o, _| o.J[0]),
-    output(vr::J_TU, "J_tu", "InertiaCoupling", "kg.m", "Interface inertia dT_top/dU_t'': 0 at rest, -I_b r_i M_b / M_eq activated", D_ALL, I_J, |o, _| o.J[1]),
-    output(vr::J_UT, "J_ut", "InertiaCoupling", "kg.m", "Interface inertia dF_top/dPhi_t'': 0 at rest, -M_b alpha I_b / M_eq activated", D_ALL, I_J, |o, _| o.J[2]),
-    output(vr::J_UU, "J_uu", "Mass", "kg", "Interface inertia dF_top/dU_t'': M_b at rest, M_b I_b / M_eq activated", D_ALL, I_J, |o, _| o.J[3]),
-    output(vr::W_TOP, "W_top", "Energy", "J", "Work of the top section on the tool since the start, int (T_top Phi_t' + F_top U_t') dt (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.W_top),
-    output(vr::W_BIT, "W_bit", "Energy", "J", "Work of the rock's loads on the bit since the start, -int (T_b Phi_b' + W_b U_b') dt, negative while drilling (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.W_bit),
-    output(vr::W_G, "W_g", "Energy", "J", "Work of gravity on the lower part since the start, M_b g (U_b - U_b(start)) (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.W_g),
-    output(vr::DE_STORED, "dE_stored", "Energy", "J", "Change since the start of the stored energy, the lower part's kinetic energy plus the spring's P dU + K_b dU^2 / 2; W_top + W_bit + W_g = dE_stored + D_friction + D_damper + D_impact (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.dE_stored),
-    output(vr::D_FRICTION, "D_friction", "Energy", "J", "Energy dissipated by the spline's friction since the start, int (T_top - alpha L) dPhi' dt; >= 0 at every instant with friction_model = 1, negative in compression with the paper's model (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.D_friction),
-    output(vr::D_DAMPER, "D_damper", "Energy", "J", "Energy dissipated by the axial damper D_b since the start (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.D_damper),
-    output(vr::D_IMPACT, "D_impact", "Energy", "J", "Energy taken by the impacts at the return stop and the end stop since the start (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.D_impact),
+    output(vr::PHI_B, "Phi_b", "Angle", "rad", "Rotation of the lower part (BHA below the tool) Phi_b = Phi_t - dPhi", D_PHI_T, D_PHI_T, |o, _| o.Phi_b, |o, _| o.omega_b),
+    output(vr::U_B, "U_b", "Length", "m", "Axial displacement of the lower part U_b = U_t - dU, positive downwards", D_U_T, D_U_T, |o, _| o.U_b, |o, _| o.v_b),
+    output(vr::OMEGA_B, "omega_b", "AngularVelocity", "rad/s", "Angular velocity of the lower part, dPhi_b/dt", NO_DEPS, &["omega_t_start"], |o, _| o.omega_b, |o, t| t.inputs_now().Phi_t.eval(0.0)[2] - o.dPhi_ddot),
+    output(vr::V_B, "v_b", "Velocity", "m/s", "Axial velocity of the lower part dU_b/dt, positive downwards", NO_DEPS, &["v_t_start"], |o, _| o.v_b, |o, t| t.inputs_now().U_t.eval(0.0)[2] - t.derived().alpha * o.dPhi_ddot),
+    output(vr::D_PHI, "dPhi", "Angle", "rad", "Relative rotation dPhi = Phi_t - Phi_b >= 0: the lag of the bit behind the top (Eq 1)", NO_DEPS, NO_DEPS, |o, _| o.dPhi, |o, _| o.dPhi_dot),
+    output(vr::D_U, "dU", "Length", "m", "Axial contraction of the tool dU = U_t - U_b = alpha dPhi >= 0 (Eq 1): the bit retracts by dU", NO_DEPS, NO_DEPS, |o, _| o.dU, |o, _| o.dU_dot),
+    output(vr::T_E, "T_e", "Torque", "N.m", "External torque compressing the tool, T_e = r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b (Eq 11), with the radius of the law in force (r_c at rest and compressing, r_e expanding, with friction_model = 1)", D_ALL, I_T_E, |o, _| o.T_e, |_, t| t.derived().r_i * t.inputs_now().W_b.eval(0.0)[1] + t.inputs_now().T_b.eval(0.0)[1]),
+    output(vr::T_I, "T_i", "Torque", "N.m", "Internal torque that expands the tool, T_i = T_a + D_b alpha r_i dPhi' + K_b alpha r_i dPhi (Eq 12), with the radius of the law in force (r_c or r_e with friction_model = 1)", NO_DEPS, I_T_I, |o, _| o.T_i, |o, t| t.derived().c * o.dPhi_ddot + t.derived().k * o.dPhi_dot),
+    output(vr::T_TOP, "T_top", "Torque", "N.m", "Torque the top section passes to the lower part, I_b Phi_b'' + T_b (Eq 7), positive in the sense of rotation; the lower part acts on the top with its opposite", D_ALL, I_ACT, |o, _| o.T_top, |o, _| o.T_top_rate),
+    output(vr::F_TOP, "F_top", "Force", "N", "Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6), positive downwards; the lower part acts on the top with its opposite", D_ALL, I_ACT, |o, _| o.F_top, |o, _| o.F_top_rate),
+    output(vr::T_TOP_MEAN, "T_top_mean", "Torque", "N.m", "T_top averaged over the last communication step, the impulses of the stops included: h T_top_mean is the angular momentum the tool passed up over the step, I_b (omega_b(t + h) - omega_b(t)) + int T_b (Eq 7 integrated); before the first step the value at the start. Constant between communication points: its derivative is 0", NO_DEPS, I_ACT, |_, m| m[0], |_, _| 0.0),
+    output(vr::F_TOP_MEAN, "F_top_mean", "Force", "N", "F_top averaged over the last communication step, the impulses of the stops included: M_b (v_b(t + h) - v_b(t)) / h - M_b g + mean W_b (Eq 6 integrated); before the first step the value at the start. Constant between communication points: its derivative is 0", NO_DEPS, I_ACT, |_, m| m[1], |_, _| 0.0),
+    output(vr::T_TOP0, "T_top0", "Torque", "N.m", "The part of T_top that does not depend on the top's accelerations: T_top = T_top0 + J_tt Phi_t'' + J_tu U_t'' in the state holding", D_ALL, I_ACT, |o, _| o.T_top0, |_, t| t.rates().T_top0),
+    output(vr::F_TOP0, "F_top0", "Force", "N", "The part of F_top that does not depend on the top's accelerations: F_top = F_top0 + J_ut Phi_t'' + J_uu U_t'' in the state holding", D_ALL, I_ACT, |o, _| o.F_top0, |_, t| t.rates().F_top0),
+    output(vr::J_TT, "J_tt", "Inertia", "kg.m2", "Interface inertia dT_top/dPhi_t'': I_b at rest, I_b M_b alpha r_i / M_eq activated; constant in the state holding (it changes only at an event): its derivative is 0", D_ALL, I_J, |o, _| o.J[0], |_, _| 0.0),
+    output(vr::J_TU, "J_tu", "InertiaCoupling", "kg.m", "Interface inertia dT_top/dU_t'': 0 at rest, -I_b r_i M_b / M_eq activated; constant in the state holding (it changes only at an event): its derivative is 0", D_ALL, I_J, |o, _| o.J[1], |_, _| 0.0),
+    output(vr::J_UT, "J_ut", "InertiaCoupling", "kg.m", "Interface inertia dF_top/dPhi_t'': 0 at rest, -M_b alpha I_b / M_eq activated; constant in the state holding (it changes only at an event): its derivative is 0", D_ALL, I_J, |o, _| o.J[2], |_, _| 0.0),
+    output(vr::J_UU, "J_uu", "Mass", "kg", "Interface inertia dF_top/dU_t'': M_b at rest, M_b I_b / M_eq activated; constant in the state holding (it changes only at an event): its derivative is 0", D_ALL, I_J, |o, _| o.J[3], |_, _| 0.0),
+    output(vr::W_TOP, "W_top", "Energy", "J", "Work of the top section on the tool since the start, int (T_top Phi_t' + F_top U_t') dt (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.W_top, |_, t| t.rates().energy[0]),
+    output(vr::W_BIT, "W_bit", "Energy", "J", "Work of the rock's loads on the bit since the start, -int (T_b Phi_b' + W_b U_b') dt, negative while drilling (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.W_bit, |_, t| t.rates().energy[1]),
+    output(vr::W_G, "W_g", "Energy", "J", "Work of gravity on the lower part since the start, M_b g (U_b - U_b(start)) (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.W_g, |_, t| t.rates().energy[2]),
+    output(vr::DE_STORED, "dE_stored", "Energy", "J", "Change since the start of the stored energy, the lower part's kinetic energy plus the spring's P dU + K_b dU^2 / 2; W_top + W_bit + W_g = dE_stored + D_friction + D_damper + D_impact (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.dE_stored, |_, t| t.rates().energy[3]),
+    output(vr::D_FRICTION, "D_friction", "Energy", "J", "Energy dissipated by the spline's friction since the start, int (T_top - alpha L) dPhi' dt; >= 0 at every instant with friction_model = 1, negative in compression with the paper's model (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.D_friction, |_, t| t.rates().energy[4]),
+    output(vr::D_DAMPER, "D_damper", "Energy", "J", "Energy dissipated by the axial damper D_b since the start (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.D_damper, |_, t| t.rates().energy[5]),
+    output(vr::D_IMPACT, "D_impact", "Energy", "J", "Energy taken by the impacts at the return stop and the end stop since the start (0 unless energy = 1); it changes only at an impact: its derivative is 0", NO_DEPS, NO_DEPS, |o, _| o.energy.D_impact, |_, _| 0.0),
 ];
 
 /// The FMU's own parameters: the top's velocity at the start, when no input derivative gives it.
@@ -400,8 +397,8 @@ pub const MODEL_INFO: ModelInfo = ModelInfo {
     default_start: 0.0,
     default_stop: 5.0,
     default_step: 1e-3,
-    // Inputs are quadratics over a step from derivatives of orders 1 and 2; T_top, F_top and the
-    // motion of the lower part give their first derivative.
+    // Inputs are quadratics over a step from derivatives of orders 1 and 2; every Real output
+    // gives its first derivative.
     capabilities: Capabilities {
         variable_step: true,
         max_input_derivative_order: 2,

@@ -581,8 +581,8 @@ impl fmi2::FmuModel for Panicky {
     fn set_integer(&mut self, _: &fmi2::Variable, _: i32) -> Result<(), String> {
         Ok(())
     }
-    fn set_input_derivative(&mut self, _: &fmi2::Variable, _: i32, _: f64) -> Result<(), String> {
-        Ok(())
+    fn set_input_derivative(&mut self, _: &fmi2::Variable, _: i32, _: f64) -> Result<fmi2::Taken, String> {
+        Ok(fmi2::Taken::Used)
     }
     fn exit_initialization(&mut self) -> Result<(), String> {
         Ok(())

@@ -16,7 +16,7 @@ mod layout;
 use crate::table::{CALCULATED, INPUTS, INT_OUTPUTS, MODEL_INFO, REAL_OUTPUTS, VARIABLES, vr};
 use asst_model::{Outputs, Params, Signal, Tool};
 use fmi2::variables::{Causality, ModelInfo, Variable};
-use fmi2::{FmuModel, StateReader, StateWriter};
+use fmi2::{FmuModel, StateReader, StateWriter, Taken};
 use input::{PHI_T, Sample, T_B, U_T, W_B};
 use std::fmt;
 
@@ -336,7 +336,7 @@ impl FmuModel for ToolFmu {
         Ok(())
     }
 
-    fn set_input_derivative(&mut self, var: &Variable, order: i32, value: f64) -> Result<(), String> {
+    fn set_input_derivative(&mut self, var: &Variable, order: i32, value: f64) -> Result<Taken, String> {
         let i = Self::input_index(var).ok_or_else(|| unknown(var))?;
         if value.abs() > MAX_MAGNITUDE {
             return Err(format!("absurd magnitude (|value| > {MAX_MAGNITUDE:e})"));
@@ -346,7 +346,7 @@ impl FmuModel for ToolFmu {
         }
         self.du[i][order as usize - 1] = Some(value);
         self.after_set();
-        Ok(())
+        Ok(Taken::Used)
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
@@ -417,12 +417,11 @@ impl FmuModel for ToolFmu {
     }
 
     fn output_derivative(&mut self, var: &Variable, _order: i32) -> Result<f64, String> {
-        // The layer asks only for order 1 (maxOutputDerivativeOrder).
-        let rate = row(&REAL_OUTPUTS, var, |r| r.var.vr)
-            .and_then(|r| r.rate)
-            .ok_or_else(|| format!("the derivative of {} is not provided", var.name))?;
+        // The layer asks only for order 1 (maxOutputDerivativeOrder), of Real outputs, each of
+        // which has its rate in the table.
+        let rate = row(&REAL_OUTPUTS, var, |r| r.var.vr).ok_or_else(|| unknown(var))?.rate;
         let tool = self.readable()?;
-        Ok(rate(&tool.outputs(), tool.derived(), &tool.inputs_now()))
+        Ok(rate(&tool.outputs(), tool))
     }
 
     fn time(&self) -> Option<f64> {

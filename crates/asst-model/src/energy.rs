@@ -189,7 +189,7 @@ impl Tool {
     }
 
     /// [P_top, P_bit, P_g, P_friction, P_damper] at tau for the motion x = [dPhi, dPhi', dPhi'', _].
-    fn powers(&self, tau: f64, x: [f64; 4]) -> [f64; 5] {
+    pub(crate) fn powers(&self, tau: f64, x: [f64; 4]) -> [f64; 5] {
         let (p, a) = (&self.p, self.d.alpha);
         let at = |s: &Signal| s.eval_with(tau, &self.trig);
         let ([_, omega_t, acc_t], [_, v_t, a_t]) = (at(&self.inputs.Phi_t), at(&self.inputs.U_t));

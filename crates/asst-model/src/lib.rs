@@ -28,7 +28,7 @@ pub use drive::drive;
 pub use dynamics::interface_inertia;
 pub use energy::Energy;
 pub use inputs::{Harmonic, HarmonicLoading, Inputs, Loading, Signal};
-pub use outputs::Outputs;
+pub use outputs::{Outputs, Rates};
 pub use params::{Derived, MAX_OMEGA_N, PARAMETERS, ParamError, Parameter, Params};
 pub use scenario::{SCENARIOS, Scenario, scenario};
 pub use state::{Event, EventCounts, EventKind, ToolState};

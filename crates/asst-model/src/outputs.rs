@@ -1,6 +1,7 @@
 //! What the tool shows at one instant: [`Outputs`] (Eqs 1, 6, 7, 11-14), the loads it passes up
 //! split into their part without the top's accelerations and the interface inertia
-//! ([`crate::interface_inertia`]).
+//! ([`crate::interface_inertia`]); [`Rates`], the time derivatives of the outputs whose rates
+//! `Outputs` does not carry.
 
 use crate::dynamics::{self, interface_inertia};
 use crate::energy::Energy;
@@ -108,7 +109,56 @@ impl Outputs {
     }
 }
 
+/// The time derivatives just after the current time, under the inputs in force, of the outputs
+/// whose rates [`Outputs`] does not carry (the others follow from its fields and the inputs).
+#[allow(non_snake_case)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Rates {
+    /// dT_top0/dt [N m/s].
+    pub T_top0: f64,
+    /// dF_top0/dt [N/s].
+    pub F_top0: f64,
+    /// The rates of the energy tallies in the order of [`Outputs::ENERGY_COLUMNS`] [W]: the
+    /// powers P_top, P_bit, P_g, d/dt (E_kin + E_spring), P_friction, P_damper (module
+    /// [`crate::energy`]) and 0 for the impacts, which change their tally only at an instant.
+    /// All zero unless `energy` = 1.
+    pub energy: [f64; 7],
+}
+
 impl Tool {
+    /// The rates of [`Rates`] now. T_top0 = T_b - I_b R / M_eq and F_top0 = W_b - M_b g - M_b
+    /// alpha R / M_eq while sliding (R / M_eq the relative acceleration of Eq 14 without the top's
+    /// accelerations), so their rates hold d/dt (R / M_eq) = (r_i W_b' + T_b' - c dPhi'' - k dPhi')
+    /// / M_eq, with the relative acceleration dPhi'' that moves dPhi'; held, T_b' and W_b'.
+    #[allow(non_snake_case)]
+    pub fn rates(&self) -> Rates {
+        let o = self.outputs();
+        let tau = self.t - self.t_in;
+        let (d, p) = (&self.d, &self.p);
+        let [_, w_b_rate, _] = signal_at(&self.inputs.W_b, tau);
+        let [_, t_b_rate, _] = signal_at(&self.inputs.T_b, tau);
+        let (T_top0, F_top0) = if self.active && !self.held {
+            let rest_rate = dynamics::dPhi_ddot(d, d.r_i * w_b_rate + t_b_rate, o.dPhi_dot, o.dPhi_ddot);
+            (t_b_rate - p.I_b * rest_rate, w_b_rate - p.M_b * d.alpha * rest_rate)
+        } else {
+            (t_b_rate, w_b_rate)
+        };
+        let energy = if self.accounting() {
+            let [p_top, p_bit, p_g, p_friction, p_damper] = self.powers(tau, [o.dPhi, o.dPhi_dot, o.dPhi_ddot, 0.0]);
+            // d/dt (I_b omega_b^2 / 2 + M_b v_b^2 / 2 + P dU + K_b dU^2 / 2), with omega_b' =
+            // Phi_t'' - dPhi'' and v_b' = U_t'' - alpha dPhi'' (Eq 1).
+            let [_, _, acc_t] = signal_at(&self.inputs.Phi_t, tau);
+            let [_, _, a_t] = signal_at(&self.inputs.U_t, tau);
+            let stored = p.I_b * o.omega_b * (acc_t - o.dPhi_ddot)
+                + p.M_b * o.v_b * (a_t - d.alpha * o.dPhi_ddot)
+                + (p.P + p.K_b * o.dU) * o.dU_dot;
+            [p_top, p_bit, p_g, stored, p_friction, p_damper, 0.0]
+        } else {
+            [0.0; 7]
+        };
+        Rates { T_top0, F_top0, energy }
+    }
+
     /// The lower part's angular and axial velocity at the current time, [omega_b, v_b]: the
     /// values of [`Tool::outputs`], without building the rest.
     pub fn bit_velocity(&self) -> [f64; 2] {

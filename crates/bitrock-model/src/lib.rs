@@ -12,17 +12,20 @@
 //!   307, 2007) under a weight on bit from an axial rock spring and damper.
 //! * [`rgd`]: law 1, cutting + wear flat of Richard, Germay & Detournay (J. Sound Vib. 305, 2007).
 //! * [`surface`]: law 1's rock surface, the bit's axial-position history indexed by bit angle.
+//! * [`rates`]: the time derivatives of the loads along a motion of the bit ([`LoadRates`]).
 //! * this file: [`BitRock`], the state and its serialization, and [`min_omega_eps`], the
 //!   stability limit of the regularization against the communication step.
 #![allow(non_snake_case)]
 
 pub mod karnopp;
 pub mod params;
+pub mod rates;
 pub mod rgd;
 pub mod sign;
 pub mod surface;
 
 pub use params::{Law, PARAMETERS, ParamError, Parameter, Params};
+pub use rates::LoadRates;
 pub use surface::Surface;
 
 /// The bit's motion.

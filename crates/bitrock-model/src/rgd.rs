@@ -19,7 +19,7 @@
 //! no rock is cut and d stays that at the largest angle reached ([`crate::surface`]).
 
 use crate::Params;
-use crate::sign::{ds, s};
+use crate::sign::{dds, ds, s};
 
 /// The cutting forces (W_c, T_c) [N, N m] at depth of cut d; zero for d <= 0.
 pub fn cutting(p: &Params, d: f64) -> (f64, f64) {
@@ -52,6 +52,13 @@ pub fn dT_b_domega(p: &Params, d: f64, omega: f64) -> f64 {
     let (_, T_c) = cutting(p, d);
     let (_, T_f) = wear_flat(p, d);
     (T_c + T_f) * ds(omega, p.omega_eps)
+}
+
+/// d^2 T_b / domega^2 = (T_c + T_f) s''(omega) [N m s^2/rad^2].
+pub fn ddT_b_domega2(p: &Params, d: f64, omega: f64) -> f64 {
+    let (_, T_c) = cutting(p, d);
+    let (_, T_f) = wear_flat(p, d);
+    (T_c + T_f) * dds(omega, p.omega_eps)
 }
 
 /// The torque amplitude T_c + T_f on bottom under a weight W_b, from the law's own relation:

@@ -20,6 +20,13 @@ pub fn ds(omega: f64, omega_eps: f64) -> f64 {
     1.0 / (omega_eps * c * c)
 }
 
+/// d^2 s/domega^2 = -2 tanh(omega / omega_eps) / (omega_eps^2 cosh^2(omega / omega_eps)) [s^2/rad^2].
+pub fn dds(omega: f64, omega_eps: f64) -> f64 {
+    let x = omega / omega_eps;
+    let c = x.cosh();
+    -2.0 * x.tanh() / (omega_eps * omega_eps * c * c)
+}
+
 /// An upper bound of |s(omega) - sign(omega)|: 2 exp(-2 |omega| / omega_eps).
 pub fn error_bound(omega: f64, omega_eps: f64) -> f64 {
     2.0 * (-2.0 * omega.abs() / omega_eps).exp()

@@ -163,6 +163,43 @@ impl Surface {
         }
     }
 
+    /// The slope dS/dphi of the surface at phi <= Phi_max, on the side of increasing phi (the
+    /// segment that starts at a point): d0 / (2 pi) on the helix below the first point, 0 at and
+    /// beyond Phi_max (the surface is flat there, [`Surface::at`]).
+    pub fn slope(&self, phi: f64) -> f64 {
+        let (phi_1, _) = self.points[0];
+        if phi < phi_1 {
+            return self.d0 / (2.0 * PI);
+        }
+        if phi >= self.phi_max() {
+            return 0.0;
+        }
+        let k = self.points.partition_point(|&(p, _)| p <= phi);
+        let (p1, s1) = self.points[k];
+        let (p0, s0) = self.points[k - 1];
+        (s1 - s0) / (p1 - p0)
+    }
+
+    /// The rate of the depth of cut [`Surface::depth`] of a bit at (Phi, U) moving at (Phi',
+    /// U'), just after now: dd/dt = dd/dU U' + dd/dPhi Phi'. Turning ahead of Phi_max (or from
+    /// it, Phi' > 0) the blade meets the rock at q = Phi - 2 pi / n, dd/dPhi = -n S'(q); on the
+    /// chord (q beyond Phi_max), d = 2 pi (U - S_last) / (Phi - Phi_max) and dd/dPhi = -d /
+    /// (Phi - Phi_max); behind Phi_max (backward or standing) the depth is measured at Phi_max
+    /// and does not change with Phi.
+    pub fn depth_rate(&self, Phi: f64, U: f64, Phi_dot: f64, U_dot: f64) -> f64 {
+        let phi_max = self.phi_max();
+        let (d, dd_dU) = self.depth(Phi, U);
+        let ahead = Phi > phi_max || (Phi == phi_max && Phi_dot > 0.0);
+        let dd_dPhi = if !ahead {
+            0.0
+        } else if Phi.max(phi_max) - self.pitch <= phi_max {
+            -self.n * self.slope(Phi - self.pitch)
+        } else {
+            -d / (Phi - phi_max)
+        };
+        dd_dU * U_dot + dd_dPhi * Phi_dot
+    }
+
     /// Records the bit at an accepted communication point: beyond Phi_max the surface grows by the
     /// rock the bit left (the deeper of the bit and the rock it passed over); otherwise nothing
     /// changes. Then prunes.

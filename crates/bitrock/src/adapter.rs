@@ -6,18 +6,22 @@
 //! the current time. A step from t accepts the bit's motion set at t into the law's history (the
 //! rock surface the cutting law remembers) and moves the time to the end of the step. Before the
 //! first step the law is made (on the first read or step) with the bit where the inputs put it.
+//!
+//! The input derivatives (order 1, for the next step, as the other FMUs take them) say how the
+//! bit moves: the outputs' derivatives are the loads' rates along that motion by the chain rule
+//! ([`BitRock::rates`]), an input without a derivative held (rate 0).
 
 use crate::table::{INPUTS, MODEL_INFO, REAL_OUTPUTS};
 use bitrock_model::{Bit, BitRock, Params};
 use fmi2::variables::{ModelInfo, Variable};
-use fmi2::{FmuModel, StateReader, StateWriter};
+use fmi2::{FmuModel, StateReader, StateWriter, Taken};
 use std::fmt;
 
 /// Inputs and parameters beyond this magnitude are refused as absurd.
 pub const MAX_MAGNITUDE: f64 = 1e12;
 
-/// Layout version of the serialized state.
-const STATE_VERSION: u32 = 1;
+/// Layout version of the serialized state (2: the input derivatives).
+const STATE_VERSION: u32 = 2;
 
 /// The most history points a serialized state may hold (the law prunes to one blade pass).
 const MAX_HISTORY: u64 = 1 << 24;
@@ -29,6 +33,8 @@ pub struct RockFmu {
     t0: f64,
     /// The bit's motion as last set: Phi_bit, omega_bit, U_bit, v_bit.
     u: [f64; INPUTS.len()],
+    /// The first derivatives set for the next step.
+    du: [Option<f64>; INPUTS.len()],
     /// The law now (`None` before the first read or step, and after a set before it).
     rock: Option<BitRock>,
     started: bool,
@@ -46,6 +52,17 @@ impl RockFmu {
             omega: self.u[1],
             U: self.u[2],
             v: self.u[3],
+        }
+    }
+
+    /// The bit's motion as the input derivatives give it (0 where none is set).
+    fn bit_rate(&self) -> Bit {
+        let r = self.du.map(|d| d.unwrap_or(0.0));
+        Bit {
+            Phi: r[0],
+            omega: r[1],
+            U: r[2],
+            v: r[3],
         }
     }
 
@@ -73,6 +90,7 @@ impl FmuModel for RockFmu {
             params: Params::defaults(),
             t0: 0.0,
             u,
+            du: [None; INPUTS.len()],
             rock: None,
             started: false,
             t: 0.0,
@@ -110,9 +128,14 @@ impl FmuModel for RockFmu {
         Ok(())
     }
 
-    fn set_input_derivative(&mut self, var: &Variable, _order: i32, _value: f64) -> Result<(), String> {
-        // The layer passes none (maxInputDerivativeOrder 0 is not declared as canInterpolateInputs).
-        Err(format!("{} takes no derivative", var.name))
+    fn set_input_derivative(&mut self, var: &Variable, _order: i32, value: f64) -> Result<Taken, String> {
+        // The layer passes order 1 only (max_input_derivative_order).
+        let i = INPUTS.iter().position(|v| v.vr == var.vr).ok_or_else(|| unknown(var))?;
+        if value.abs() > MAX_MAGNITUDE {
+            return Err(format!("absurd magnitude (|value| > {MAX_MAGNITUDE:e})"));
+        }
+        self.du[i] = Some(value);
+        Ok(Taken::Used)
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
@@ -142,7 +165,13 @@ impl FmuModel for RockFmu {
     }
 
     fn output_derivative(&mut self, var: &Variable, _order: i32) -> Result<f64, String> {
-        Err(format!("the derivative of {} is not provided", var.name))
+        // Order 1 only (max_output_derivative_order), of a Real output.
+        let out = REAL_OUTPUTS
+            .iter()
+            .find(|r| r.var.vr == var.vr)
+            .ok_or_else(|| unknown(var))?;
+        let (t, bit, rate) = (self.t, self.bit(), self.bit_rate());
+        Ok((out.rate)(&self.rock()?.rates(t, &bit, &rate)))
     }
 
     fn time(&self) -> Option<f64> {
@@ -165,6 +194,7 @@ impl FmuModel for RockFmu {
         }
         self.rock = Some(next);
         self.started = true;
+        self.du = [None; INPUTS.len()];
         self.t = t_end;
         Ok(())
     }
@@ -182,6 +212,10 @@ impl FmuModel for RockFmu {
         w.f64(self.t);
         for v in self.u {
             w.f64(v);
+        }
+        for d in self.du {
+            w.bool(d.is_some());
+            w.f64(d.unwrap_or(0.0));
         }
         w.bool(self.started);
         match &self.rock {
@@ -217,6 +251,14 @@ impl FmuModel for RockFmu {
             if x.abs() > MAX_MAGNITUDE {
                 return Err(format!("FMU state: an input of absurd magnitude {x:e}"));
             }
+        }
+        for d in &mut fmu.du {
+            let set = r.bool()?;
+            let v = r.finite()?;
+            if v.abs() > MAX_MAGNITUDE {
+                return Err(format!("FMU state: an input derivative of absurd magnitude {v:e}"));
+            }
+            *d = set.then_some(v);
         }
         fmu.started = r.bool()?;
         if r.bool()? {

@@ -1,12 +1,12 @@
 //! The BitRock variable table: the single source of modelDescription.xml (build.rs), the GUID and
 //! the get/set dispatch of the FMU (src/adapter.rs). An input or output is one line below, an
-//! output's line holding its getter; a physical parameter is its declaration in the model
+//! output's line holding its getter and its derivative; a physical parameter is its declaration in the model
 //! (`bitrock_model::PARAMETERS`), with the value reference 100 + its index. build.rs compiles this
 //! very file as a module, so it uses nothing of this crate.
 //!
 //! Value references: inputs 0-3, Real outputs 10-13, parameters 100-.
 
-use bitrock_model::{Bit, BitRock, Loads, PARAMETERS};
+use bitrock_model::{Bit, BitRock, LoadRates, Loads, PARAMETERS};
 use fmi2::variables::{Capabilities, ModelInfo, SimpleType, Unit, Variable, concat, names, parameters};
 
 /// Value references, by variable.
@@ -21,11 +21,14 @@ pub mod vr {
     pub const C_EQ: u32 = 13;
 }
 
-/// A Real output and how it is read: from the law, its time, the bit's motion and the loads.
+/// A Real output and how it is read: from the law, its time, the bit's motion and the loads; and
+/// its first time derivative (fmi2GetRealOutputDerivatives) from the loads' rates along the bit's
+/// motion that the input derivatives give ([`BitRock::rates`]).
 #[derive(Clone, Copy)]
 pub struct RealOutput {
     pub var: Variable,
     pub get: fn(&BitRock, f64, &Bit, &Loads) -> f64,
+    pub rate: fn(&LoadRates) -> f64,
 }
 
 #[rustfmt::skip]
@@ -75,6 +78,7 @@ const D_ALL: &[&str] = &["Phi_bit", "omega_bit", "U_bit", "v_bit"];
 /// Every known of initialization: the inputs and the law's parameters.
 const KNOWNS: [&str; INPUTS.len() + PARAMETERS.len()] = names(&[&INPUTS, &PARAMS]);
 
+#[allow(clippy::too_many_arguments)]
 const fn output(
     vr: u32,
     name: &'static str,
@@ -83,20 +87,22 @@ const fn output(
     description: &'static str,
     deps: &'static [&'static str],
     get: fn(&BitRock, f64, &Bit, &Loads) -> f64,
+    rate: fn(&LoadRates) -> f64,
 ) -> RealOutput {
     RealOutput {
         var: Variable::output(vr, name, ty, unit, description, deps, &KNOWNS),
         get,
+        rate,
     }
 }
 
-/// The Real outputs, sorted by value reference.
+/// The Real outputs, sorted by value reference, each with its rate.
 #[rustfmt::skip]
 pub const REAL_OUTPUTS: [RealOutput; 4] = [
-    output(vr::W_B, "W_b", "Force", "N", "Weight on bit: the rock's axial load on the bit, pushing it up (to ASST W_b)", D_AXIAL, |_, _, _, l| l.W_b),
-    output(vr::T_B, "T_b", "Torque", "N.m", "Torque on bit: the rock's torque on the bit, resisting the rotation (to ASST T_b)", D_ALL, |_, _, _, l| l.T_b),
-    output(vr::D_CUT, "d_cut", "Length", "m", "Depth of cut per revolution (law 1; negative off bottom, where the bit is -d_cut / n above the rock the last blade left; 0 for law 0)", D_AXIAL, |_, _, _, l| l.d),
-    output(vr::C_EQ, "dT_b_domega", "RotationalDampingConstant", "N.m.s/rad", "dT_b/domega_bit now: the damping the law acts with, which bounds the communication step of an explicit coupling (docs/coupling.md)", D_ALL, |r, t, b, _| r.dT_b_domega(t, b)),
+    output(vr::W_B, "W_b", "Force", "N", "Weight on bit: the rock's axial load on the bit, pushing it up (to ASST W_b)", D_AXIAL, |_, _, _, l| l.W_b, |r| r.W_b),
+    output(vr::T_B, "T_b", "Torque", "N.m", "Torque on bit: the rock's torque on the bit, resisting the rotation (to ASST T_b)", D_ALL, |_, _, _, l| l.T_b, |r| r.T_b),
+    output(vr::D_CUT, "d_cut", "Length", "m", "Depth of cut per revolution (law 1; negative off bottom, where the bit is -d_cut / n above the rock the last blade left; 0 for law 0)", D_AXIAL, |_, _, _, l| l.d, |r| r.d),
+    output(vr::C_EQ, "dT_b_domega", "RotationalDampingConstant", "N.m.s/rad", "dT_b/domega_bit now: the damping the law acts with, which bounds the communication step of an explicit coupling (docs/coupling.md)", D_ALL, |r, t, b, _| r.dT_b_domega(t, b), |r| r.dT_b_domega),
 ];
 
 /// The parameters of the law that are integers: Integer variables of the FMU.
@@ -129,11 +135,12 @@ pub const MODEL_INFO: ModelInfo = ModelInfo {
     default_start: 0.0,
     default_stop: 30.0,
     default_step: 1e-3,
-    // The law is evaluated at communication points: no input or output derivatives.
+    // The law is evaluated at communication points, at the inputs as set; their order-1
+    // derivatives (held inputs without them) give the outputs' rates by the chain rule.
     capabilities: Capabilities {
         variable_step: true,
-        max_input_derivative_order: 0,
-        max_output_derivative_order: 0,
+        max_input_derivative_order: 1,
+        max_output_derivative_order: 1,
         get_and_set_state: true,
         serialize_state: true,
     },

@@ -183,6 +183,64 @@ impl DrillString {
         }
     }
 
+    /// The time derivative of the state now, [x', rates of the inputs] under the inputs `u`
+    /// (values and rates): the string is linear, so the rate of anything linear in (x, u) is the
+    /// same function of (x', u'), gravity (a constant input) with rate 0.
+    fn derivative(&self, u: &Inputs) -> (Vec<f64>, [f64; N_INPUTS]) {
+        let (u0, u1) = vectors(u);
+        (self.sys.rhs(&u.J, &self.x, &u0), u1)
+    }
+
+    /// The rates of the lower end's motion now under the inputs `u` (values and rates, J held):
+    /// an [`End`] whose fields are the derivatives of those of [`DrillString::end`]: omega,
+    /// alpha, v, a and the jerks alpha' and a' (the accelerations of the state's derivative
+    /// under the inputs' rates).
+    pub fn end_rate(&self, u: &Inputs) -> End {
+        let l = self.sys.layout;
+        let end = self.end(u);
+        let (dx, du) = self.derivative(u);
+        let (jt, ja) = self.sys.accelerations(&u.J, &dx, &du);
+        End {
+            Phi: end.omega,
+            omega: end.alpha,
+            U: end.v,
+            v: end.a,
+            alpha: jt[l.nt - 1],
+            a: ja[l.na - 1],
+        }
+    }
+
+    /// The rate of [`DrillString::top_drive_torque`] now: T_td' (torque mode), or the rate of
+    /// the forces of the spring and damper below the top (speed mode; omega_td is linear over a
+    /// step, so its own rate is constant).
+    pub fn top_drive_torque_rate(&self, u: &Inputs) -> f64 {
+        if !self.sys.torsion.top_imposed {
+            return u.T_td.rate;
+        }
+        let (dx, du) = self.derivative(u);
+        -self.sys.node_forces(&dx, &du).0[0]
+    }
+
+    /// The rate of [`DrillString::top_drive_speed`] now: omega_td' (speed mode), or the top
+    /// inertia's acceleration (torque mode).
+    pub fn top_drive_speed_rate(&self, u: &Inputs) -> f64 {
+        if self.sys.torsion.top_imposed {
+            return u.omega_td.rate;
+        }
+        let (u0, _) = vectors(u);
+        self.sys.accelerations(&u.J, &self.x, &u0).0[0]
+    }
+
+    /// The rate of [`DrillString::hook_load`] now: F_hook' (load mode), or the rate of the
+    /// forces below the hook (speed mode; v_hook is linear over a step).
+    pub fn hook_load_rate(&self, u: &Inputs) -> f64 {
+        if !self.sys.axial.top_imposed {
+            return u.F_hook.rate;
+        }
+        let (dx, du) = self.derivative(u);
+        self.sys.node_forces(&dx, &du).1[0]
+    }
+
     /// The torque the top drive delivers now. Torque mode: T_td. Speed mode: what it takes to
     /// move the top inertia (J_r, J1, or J_td + the top node's share of the first element) as
     /// imposed: J_top d(omega_td)/dt + c_r omega_td + the torque of the spring and damper

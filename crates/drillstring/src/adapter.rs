@@ -20,13 +20,14 @@ use crate::table::{INPUTS, MODEL_INFO, REAL_OUTPUTS, vr};
 use drillstring_model::system::N_INPUTS;
 use drillstring_model::{DrillString, Inputs, Linear, Params};
 use fmi2::variables::{ModelInfo, Variable};
-use fmi2::{FmuModel, StateReader, StateWriter};
+use fmi2::{FmuModel, StateReader, StateWriter, Taken};
 use std::fmt;
 
 /// Inputs and parameters beyond this magnitude are refused as absurd.
 pub const MAX_MAGNITUDE: f64 = 1e12;
 
-/// The number of inputs that take a first derivative: all but the interface inertia and the means.
+/// The number of inputs whose first derivative shapes them over a step: all but the interface
+/// inertia and the means (whose derivatives are accepted and ignored).
 const WITH_RATE: usize = 6;
 /// The positions of T_top_mean and F_top_mean in [`INPUTS`].
 const MEANS: [usize; 2] = [10, 11];
@@ -221,19 +222,21 @@ impl FmuModel for StringFmu {
         Ok(())
     }
 
-    fn set_input_derivative(&mut self, var: &Variable, order: i32, value: f64) -> Result<(), String> {
+    fn set_input_derivative(&mut self, var: &Variable, order: i32, value: f64) -> Result<Taken, String> {
         let i = input_index(var).ok_or_else(|| unknown(var))?;
-        if i >= WITH_RATE {
-            return Err(format!("{} takes no derivative: it is constant over a step", var.name));
-        }
         if order != 1 {
             return Err(format!("derivative order {order} is not accepted (order 1)"));
         }
         if value.abs() > MAX_MAGNITUDE {
             return Err(format!("absurd magnitude (|value| > {MAX_MAGNITUDE:e})"));
         }
+        if i >= WITH_RATE {
+            // A master passes every output's derivative on (OMSimulator's input extrapolation):
+            // the interface inertia is held over a step and the means correct the last one.
+            return Ok(Taken::Ignored("the input is held constant over a step"));
+        }
         self.du[i] = Some(value);
-        Ok(())
+        Ok(Taken::Used)
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
@@ -267,14 +270,13 @@ impl FmuModel for StringFmu {
     }
 
     fn output_derivative(&mut self, var: &Variable, _order: i32) -> Result<f64, String> {
-        let rate = REAL_OUTPUTS
+        let out = REAL_OUTPUTS
             .iter()
             .find(|r| r.var.vr == var.vr)
-            .and_then(|r| r.rate)
-            .ok_or_else(|| format!("the derivative of {} is not provided", var.name))?;
+            .ok_or_else(|| unknown(var))?;
         let u = self.inputs();
-        let end = self.string()?.end(&u);
-        Ok(rate(&end))
+        let s = self.string()?;
+        Ok((out.rate)(s, &s.end_rate(&u), &u))
     }
 
     fn time(&self) -> Option<f64> {

@@ -35,20 +35,14 @@ pub mod vr {
     pub const OMEGA0: u32 = 200;
 }
 
-/// A Real output and how it is read: from the string, its lower end and the inputs now.
+/// A Real output and how it is read: from the string, its lower end and the inputs now; and its
+/// first time derivative (fmi2GetRealOutputDerivatives), which every Real output has: from the
+/// string, the rates of its lower end ([`DrillString::end_rate`]) and the inputs.
 #[derive(Clone, Copy)]
 pub struct RealOutput {
     pub var: Variable,
     pub get: fn(&DrillString, &End, &Inputs) -> f64,
-    /// Its first time derivative (fmi2GetRealOutputDerivatives), where provided.
-    pub rate: Option<fn(&End) -> f64>,
-}
-
-impl RealOutput {
-    const fn with_rate(mut self, rate: fn(&End) -> f64) -> Self {
-        self.rate = Some(rate);
-        self
-    }
+    pub rate: fn(&DrillString, &End, &Inputs) -> f64,
 }
 
 #[rustfmt::skip]
@@ -139,6 +133,7 @@ const KNOWNS: [&str; D_ALL.len() + PARAMETERS.len() + 1] =
     names(&[INPUTS.split_at(BEFORE_MEANS).0, &PARAMS, &[OMEGA0]]);
 const I_ALL: &[&str] = &KNOWNS;
 
+#[allow(clippy::too_many_arguments)]
 const fn output(
     vr: u32,
     name: &'static str,
@@ -147,23 +142,24 @@ const fn output(
     description: &'static str,
     deps: &'static [&'static str],
     get: fn(&DrillString, &End, &Inputs) -> f64,
+    rate: fn(&DrillString, &End, &Inputs) -> f64,
 ) -> RealOutput {
     let var = Variable::output(vr, name, ty, unit, description, deps, I_ALL);
-    RealOutput { var, get, rate: None }
+    RealOutput { var, get, rate }
 }
 
-/// The Real outputs, sorted by value reference.
+/// The Real outputs, sorted by value reference, each with its rate.
 #[rustfmt::skip]
 pub const REAL_OUTPUTS: [RealOutput; 9] = [
-    output(vr::PHI_END, "Phi_end", "Angle", "rad", "Angle of the string's lower end, the tool's top (to ASST Phi_t)", NO_DEPS, |_, e, _| e.Phi).with_rate(|e| e.omega),
-    output(vr::OMEGA_END, "omega_end", "AngularVelocity", "rad/s", "Angular speed of the lower end (the derivative of Phi_end)", NO_DEPS, |_, e, _| e.omega).with_rate(|e| e.alpha),
-    output(vr::U_END, "U_end", "Length", "m", "Axial position of the lower end, downwards (to ASST U_t)", NO_DEPS, |_, e, _| e.U).with_rate(|e| e.v),
-    output(vr::V_END, "v_end", "Velocity", "m/s", "Axial velocity of the lower end, downwards (the derivative of U_end)", NO_DEPS, |_, e, _| e.v).with_rate(|e| e.a),
-    output(vr::ALPHA_END, "alpha_end", "AngularAcceleration", "rad/s2", "Angular acceleration of the lower end under the inputs now", D_ALL, |_, e, _| e.alpha),
-    output(vr::A_END, "a_end", "Acceleration", "m/s2", "Axial acceleration of the lower end under the inputs now, downwards", D_ALL, |_, e, _| e.a),
-    output(vr::T_DRIVE, "T_drive", "Torque", "N.m", "Torque the top drive delivers: what imposing omega_td takes (top_mode = 0), or T_td (top_mode = 1)", D_DRIVE, |s, _, u| s.top_drive_torque(u)),
-    output(vr::OMEGA_DRIVE, "omega_drive", "AngularVelocity", "rad/s", "Speed of the top drive", D_DRIVE, |s, _, _| s.top_drive_speed()),
-    output(vr::F_HOOK_LOAD, "F_hook_load", "Force", "N", "Force in the hook, upwards: the weight the hook carries", D_HOOK, |s, _, u| s.hook_load(u)),
+    output(vr::PHI_END, "Phi_end", "Angle", "rad", "Angle of the string's lower end, the tool's top (to ASST Phi_t)", NO_DEPS, |_, e, _| e.Phi, |_, r, _| r.Phi),
+    output(vr::OMEGA_END, "omega_end", "AngularVelocity", "rad/s", "Angular speed of the lower end (the derivative of Phi_end)", NO_DEPS, |_, e, _| e.omega, |_, r, _| r.omega),
+    output(vr::U_END, "U_end", "Length", "m", "Axial position of the lower end, downwards (to ASST U_t)", NO_DEPS, |_, e, _| e.U, |_, r, _| r.U),
+    output(vr::V_END, "v_end", "Velocity", "m/s", "Axial velocity of the lower end, downwards (the derivative of U_end)", NO_DEPS, |_, e, _| e.v, |_, r, _| r.v),
+    output(vr::ALPHA_END, "alpha_end", "AngularAcceleration", "rad/s2", "Angular acceleration of the lower end under the inputs now", D_ALL, |_, e, _| e.alpha, |_, r, _| r.alpha),
+    output(vr::A_END, "a_end", "Acceleration", "m/s2", "Axial acceleration of the lower end under the inputs now, downwards", D_ALL, |_, e, _| e.a, |_, r, _| r.a),
+    output(vr::T_DRIVE, "T_drive", "Torque", "N.m", "Torque the top drive delivers: what imposing omega_td takes (top_mode = 0), or T_td (top_mode = 1)", D_DRIVE, |s, _, u| s.top_drive_torque(u), |s, _, u| s.top_drive_torque_rate(u)),
+    output(vr::OMEGA_DRIVE, "omega_drive", "AngularVelocity", "rad/s", "Speed of the top drive", D_DRIVE, |s, _, _| s.top_drive_speed(), |s, _, u| s.top_drive_speed_rate(u)),
+    output(vr::F_HOOK_LOAD, "F_hook_load", "Force", "N", "Force in the hook, upwards: the weight the hook carries", D_HOOK, |s, _, u| s.hook_load(u), |s, _, u| s.hook_load_rate(u)),
 ];
 
 /// The parameters of the model that are integers (model, modes, number of elements): Integer
@@ -209,8 +205,9 @@ pub const MODEL_INFO: ModelInfo = ModelInfo {
     default_start: 0.0,
     default_stop: 30.0,
     default_step: 1e-3,
-    // Inputs are linear over a step (order-1 derivatives); the lower end's motion gives its
-    // first derivative.
+    // Inputs are linear over a step (order-1 derivatives; those of the interface inertia and the
+    // means, held over a step, are accepted and ignored); every Real output gives its first
+    // derivative.
     capabilities: Capabilities {
         variable_step: true,
         max_input_derivative_order: 1,

@@ -198,26 +198,70 @@ fn an_indefinite_interface_inertia_is_refused() {
     cat.finish();
 }
 
-/// Input derivatives the string does not take: of the interface inertia and of the tool's means
-/// (constant over a step), and of order 2 (maxInputDerivativeOrder 1).
+/// Input derivatives the string does not take: of order 2 (the inputs are linear over a step).
 #[test]
 fn input_derivatives_not_taken() {
     let mut cat = Category::new("input derivatives not taken");
     let md = &fmu().md;
-    let mut cases: Vec<(String, u32, i32, Vec<Vec<String>>)> = Vec::new();
-    for name in ["J_tt", "J_tu", "J_ut", "J_uu", "T_top_mean", "F_top_mean"] {
-        cases.push((format!("d/dt {name}"), md.vr(name), 1, vec![w(&[name])]));
-    }
     for v in md.by("Real", "input") {
-        cases.push((format!("d2/dt2 {}", v.name), v.vr, 2, vec![w(&[&v.name]), w(&["2"])]));
-    }
-    for (id, vr, order, words) in cases {
-        cat.on(&id, StepComplete, "fmi2SetRealInputDerivatives", &words, |case| {
-            // SAFETY: one-element arrays.
-            case.inst.call("fmi2SetRealInputDerivatives", |f, c| unsafe {
-                (f.set_real_input_derivatives)(c, &vr, 1, &order, &1.0)
-            })
-        });
+        let (vr, words) = (v.vr, vec![w(&[&v.name]), w(&["2"])]);
+        cat.on(
+            &format!("d2/dt2 {}", v.name),
+            StepComplete,
+            "fmi2SetRealInputDerivatives",
+            &words,
+            |case| {
+                // SAFETY: one-element arrays.
+                case.inst.call("fmi2SetRealInputDerivatives", |f, c| unsafe {
+                    (f.set_real_input_derivatives)(c, &vr, 1, &2, &1.0)
+                })
+            },
+        );
     }
     cat.finish();
+}
+
+/// The first derivatives of the inputs held over a step (the interface inertia, the tool's means
+/// over the last step) are accepted, as canInterpolateInputs promises for every Real input, and
+/// ignored: one line at the debug category logAll says so, and the step is bit for bit the step
+/// without them.
+#[test]
+fn derivatives_of_held_inputs_are_accepted_and_ignored() {
+    let md = &fmu().md;
+    let outputs = |ignored: Option<&str>| {
+        let i = Inst::try_new("held", true).expect("instantiate");
+        assert_eq!(i.setup(0.0, None), OK);
+        assert_eq!(i.enter_init(), OK);
+        assert_eq!(i.exit_init(), OK);
+        assert_eq!(i.step_from(0.0), OK);
+        i.take_log();
+        if let Some(name) = ignored {
+            let vr = md.vr(name);
+            // SAFETY: one-element arrays.
+            let rc = i.call("fmi2SetRealInputDerivatives", |f, c| unsafe {
+                (f.set_real_input_derivatives)(c, &vr, 1, &1, &123.0)
+            });
+            assert_eq!(rc, OK, "{name}: {:?}", i.log());
+            let log = i.take_log();
+            assert_eq!(log.len(), 1, "{name}: {log:?}");
+            let line = &log[0];
+            assert_eq!((line.status, line.category.as_str()), (OK, "logAll"), "{line:?}");
+            for word in ["fmi2SetRealInputDerivatives", name, "123", "ignored"] {
+                assert!(line.text.contains(word), "{word:?} in {line:?}");
+            }
+        }
+        assert_eq!(i.do_step(DT, DT), OK, "{:?}", i.log());
+        let (s, y) = i.outputs();
+        assert_eq!(s, OK);
+        y
+    };
+    let plain = outputs(None);
+    for name in ["J_tt", "J_tu", "J_ut", "J_uu", "T_top_mean", "F_top_mean"] {
+        let y = outputs(Some(name));
+        assert!(
+            y.iter().zip(&plain).all(|(a, b)| a.to_bits() == b.to_bits()),
+            "{name}: {y:?} vs {plain:?}"
+        );
+    }
+    assert_no_violations();
 }

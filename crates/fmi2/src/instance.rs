@@ -13,7 +13,7 @@ use crate::ffi::{Logger, fmi2CallbackFunctions, fmi2Status};
 use crate::fmu_state::States;
 use crate::lifecycle::{LifeState, allowed, not_settable, settable};
 use crate::logging::{CATEGORY_NAMES, Category, Log};
-use crate::model::FmuModel;
+use crate::model::{FmuModel, Taken};
 use crate::variables::{Causality, Lookup, VarType, Variable, find};
 use std::ffi::CString;
 use std::fmt::Display;
@@ -411,8 +411,12 @@ impl<M: FmuModel> Instance<M> {
                     ),
                 ));
             }
-            if let Err(m) = self.model.set_input_derivative(var, order, v) {
-                return Err(self.fail(F, format_args!("{}, order {order}, value {v:?}: {m}", var.name)));
+            match self.model.set_input_derivative(var, order, v) {
+                Ok(Taken::Used) => {}
+                Ok(Taken::Ignored(why)) => self
+                    .log
+                    .trace(|| format!("{F}: {}, order {order}, value {v:?}: ignored ({why})", var.name)),
+                Err(m) => return Err(self.fail(F, format_args!("{}, order {order}, value {v:?}: {m}", var.name))),
             }
         }
         Ok(())

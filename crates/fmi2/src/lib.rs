@@ -34,5 +34,5 @@ pub mod xml;
 pub use bytes::{StateReader, StateWriter};
 pub use instance::Instance;
 pub use lifecycle::LifeState;
-pub use model::FmuModel;
+pub use model::{FmuModel, Taken};
 pub use variables::{ModelInfo, Variable};

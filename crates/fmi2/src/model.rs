@@ -3,6 +3,16 @@
 use crate::bytes::{StateReader, StateWriter};
 use crate::variables::{ModelInfo, Variable};
 
+/// What a model did with an input derivative ([`FmuModel::set_input_derivative`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Taken {
+    /// It shapes the input over the next step.
+    Used,
+    /// The model has no use for it, for the reason given (the layer logs it at the debug
+    /// category logAll).
+    Ignored(&'static str),
+}
+
 /// What the FMI layer needs from a model.
 ///
 /// The layer checks value references, types, causality, the lifecycle and the time; the model
@@ -24,8 +34,10 @@ pub trait FmuModel: Clone + Send + Sized + 'static {
     /// Sets a parameter or an input (Integer).
     fn set_integer(&mut self, var: &Variable, value: i32) -> Result<(), String>;
     /// Sets the `order`-th time derivative of a Real input, used over the next step; the layer
-    /// passes only orders 1 to the model's `max_input_derivative_order`.
-    fn set_input_derivative(&mut self, var: &Variable, order: i32, value: f64) -> Result<(), String>;
+    /// passes only orders 1 to the model's `max_input_derivative_order`, for every Real input
+    /// (canInterpolateInputs promises them all). A derivative the model has no use for (an input
+    /// it holds constant over a step) is [`Taken::Ignored`], never an error.
+    fn set_input_derivative(&mut self, var: &Variable, order: i32, value: f64) -> Result<Taken, String>;
     /// End of initialization: the parameters are fixed from now on and checked here.
     fn exit_initialization(&mut self) -> Result<(), String>;
     fn get_real(&mut self, var: &Variable) -> Result<f64, String>;

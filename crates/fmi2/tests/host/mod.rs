@@ -8,6 +8,7 @@
 //! Rust API. The categories of bad calls are in [`suite`] and [`states`].
 #![allow(dead_code)]
 
+pub mod derivatives;
 mod inst;
 pub mod states;
 pub mod suite;
@@ -127,6 +128,7 @@ pub struct Var {
     pub start: Option<f64>,
     pub min: Option<f64>,
     pub max: Option<f64>,
+    pub description: String,
 }
 
 #[derive(Clone, Debug)]
@@ -171,6 +173,7 @@ impl ModelDescription {
                 start: num("start"),
                 min: num("min"),
                 max: num("max"),
+                description: attr(open, "description").unwrap_or_default(),
             });
             at = body;
         }

@@ -1,0 +1,51 @@
+//! The derivatives ASST.fmu promises (canInterpolateInputs, maxOutputDerivativeOrder = 1),
+//! through the workspace's generic C-like host (`crates/fmi2/tests/host`, the companions' suites
+//! use it too): every Real input takes an order-1 derivative, every Real output's derivative is
+//! its rate along the inputs' motion (a finite difference over a short step).
+
+#[path = "../crates/fmi2/tests/host/mod.rs"]
+mod host;
+use host::derivatives::*;
+
+/// The tool activated and compressing at t0 = 0.3 s (Table 2, the top accelerating, the loads
+/// rising), with the energy tallies on: every output moves but the interface inertia, constant
+/// while the tool slides, and the impacts' tally.
+const PARAMS: &[(&str, f64)] = &[
+    ("energy", 1.0),
+    ("omega_t_start", 3.0),
+    ("v_t_start", 0.002),
+    ("D_b", 2e4),
+];
+const MOTION: &[Motion] = &[
+    Motion::new("Phi_t", 0.0, 3.0, 0.8),
+    Motion::new("U_t", 0.0, 0.002, 0.01),
+    Motion::new("W_b", 8e4, 1e4, -3e3),
+    Motion::new("T_b", 8e3, 1.5e3, 200.0),
+];
+const STILL: &[&str] = &["J_tt", "J_tu", "J_ut", "J_uu", "D_impact"];
+
+#[test]
+fn every_real_input_takes_a_first_derivative() {
+    host::derivatives::every_real_input_takes_a_first_derivative();
+}
+
+/// The outputs' derivatives are those of the FMU's input model over the step: with values and
+/// both derivatives of a quadratic motion it is the motion itself, and the difference may set the
+/// inputs again after the short step; with velocities only (what OMSimulator passes) the top's
+/// velocity reaches the stated one a step late (docs/coupling.md), so the difference is taken
+/// under the FMU's own input model, without new inputs.
+#[test]
+fn every_output_derivative_is_the_rate_along_the_inputs() {
+    for (orders, reset) in [(2, true), (2, false), (1, false)] {
+        let drive = Drive {
+            params: PARAMS,
+            motion: MOTION,
+            orders,
+            unset: &[],
+        };
+        let report = output_derivatives_are_the_rates_along_the_inputs(&drive, 300, 1e-6, STILL, reset);
+        for (name, rate, fd) in report {
+            println!("orders {orders}, reset {reset}: {name:>12} derivative {rate:+.9e} finite difference {fd:+.9e}");
+        }
+    }
+}
