@@ -1,7 +1,9 @@
-//! The derivatives ASST.fmu promises (canInterpolateInputs, maxOutputDerivativeOrder = 1),
-//! through the workspace's generic C-like host (`crates/fmi2/tests/host`, the companions' suites
-//! use it too): every Real input takes an order-1 derivative, every Real output's derivative is
-//! its rate along the inputs' motion (a finite difference over a short step).
+//! The derivatives ASST.fmu promises (canInterpolateInputs, maxOutputDerivativeOrder = 1) and the
+//! short last step of a master's rounded time, through the workspace's generic C-like host
+//! (`crates/fmi2/tests/host`, the companions' suites use it too): every Real input takes an
+//! order-1 derivative, every Real output's derivative is its rate along the inputs' motion (a
+//! finite difference over a short step), and a step of 1e-13 s after 10 000 steps moves the
+//! outputs by their physics, with values only, velocities or both derivatives.
 
 #[path = "../crates/fmi2/tests/host/mod.rs"]
 mod host;
@@ -46,6 +48,21 @@ fn every_output_derivative_is_the_rate_along_the_inputs() {
         let report = output_derivatives_are_the_rates_along_the_inputs(&drive, 300, 1e-6, STILL, reset);
         for (name, rate, fd) in report {
             println!("orders {orders}, reset {reset}: {name:>12} derivative {rate:+.9e} finite difference {fd:+.9e}");
+        }
+    }
+}
+
+#[test]
+fn a_rounding_step_moves_the_outputs_by_their_physics() {
+    for orders in [0, 1, 2] {
+        let drive = Drive {
+            params: PARAMS,
+            motion: MOTION,
+            orders,
+            unset: &[],
+        };
+        for (name, change, bound) in a_rounding_step_moves_the_outputs_by_their_rates_only(&drive, 10_000) {
+            println!("orders {orders}: {name:>12} moved {change:+.3e} (bound {bound:.3e})");
         }
     }
 }

@@ -26,6 +26,7 @@
 use super::ToolFmu;
 use crate::table::{INPUTS, same};
 use asst_model::{Inputs, Signal, Tool};
+use fmi2::clock::time_tolerance;
 
 /// The positions of the inputs in the table's [`INPUTS`], their indices in the adapter's arrays.
 pub(super) const PHI_T: usize = 0;
@@ -84,6 +85,22 @@ impl ToolFmu {
             }
             _ => Signal::quadratic(p, w, a),
         }
+    }
+
+    /// The sample of the top that the estimates of the step from t_end start from, after a step
+    /// from t: the top at t, unless the step was shorter than the rounding a master's time
+    /// carries ([`time_tolerance`]: OMSimulator sums 10 000 steps of 1 ms to 10 - 1.03e-13 s and
+    /// takes the rest as a last step). A divided difference over such a step is rounding, and a
+    /// mismatch divided by it no acceleration (docs/coupling.md, "Steps shorter than the rounding
+    /// of the time"): the sample before it stays, and the next estimates span both steps.
+    pub(super) fn next_sample(&self, t: f64, t_end: f64) -> Option<Sample> {
+        if t_end - t < time_tolerance(t_end) {
+            return self.prev;
+        }
+        Some(Sample {
+            t,
+            value: [self.u[PHI_T], self.u[U_T]],
+        })
     }
 
     /// The inputs over the step starting at t, after a step that left the tool `end` (`None`

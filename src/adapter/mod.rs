@@ -467,10 +467,7 @@ impl FmuModel for ToolFmu {
             ));
         }
         self.means = Some(self.view.means);
-        self.prev = Some(Sample {
-            t,
-            value: [self.u[PHI_T], self.u[U_T]],
-        });
+        self.prev = self.next_sample(t, t_end);
         self.du = [[None; 2]; 4];
         // The outputs just checked are those a following fmi2GetReal reads.
         self.held = Held::Stepped { tool };

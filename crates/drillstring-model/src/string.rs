@@ -221,7 +221,18 @@ impl DrillString {
         -self.sys.node_forces(&dx, &du).0[0]
     }
 
-    /// The rate of [`DrillString::top_drive_speed`] now: omega_td' (speed mode), or the top
+    /// The top drive's speed under the inputs `u` now: the imposed omega_td as set (speed mode:
+    /// the speed the next step starts from, which the torque the drive delivers and the loads
+    /// below follow at once), or the top inertia's speed (torque mode).
+    pub fn top_drive_speed_with(&self, u: &Inputs) -> f64 {
+        if self.sys.torsion.top_imposed {
+            u.omega_td.value
+        } else {
+            self.x[self.sys.layout.speed(0)]
+        }
+    }
+
+    /// The rate of [`DrillString::top_drive_speed_with`] now: omega_td' (speed mode), or the top
     /// inertia's acceleration (torque mode).
     pub fn top_drive_speed_rate(&self, u: &Inputs) -> f64 {
         if self.sys.torsion.top_imposed {

@@ -158,7 +158,7 @@ pub const REAL_OUTPUTS: [RealOutput; 9] = [
     output(vr::ALPHA_END, "alpha_end", "AngularAcceleration", "rad/s2", "Angular acceleration of the lower end under the inputs now", D_ALL, |_, e, _| e.alpha, |_, r, _| r.alpha),
     output(vr::A_END, "a_end", "Acceleration", "m/s2", "Axial acceleration of the lower end under the inputs now, downwards", D_ALL, |_, e, _| e.a, |_, r, _| r.a),
     output(vr::T_DRIVE, "T_drive", "Torque", "N.m", "Torque the top drive delivers: what imposing omega_td takes (top_mode = 0), or T_td (top_mode = 1)", D_DRIVE, |s, _, u| s.top_drive_torque(u), |s, _, u| s.top_drive_torque_rate(u)),
-    output(vr::OMEGA_DRIVE, "omega_drive", "AngularVelocity", "rad/s", "Speed of the top drive", D_DRIVE, |s, _, _| s.top_drive_speed(), |s, _, u| s.top_drive_speed_rate(u)),
+    output(vr::OMEGA_DRIVE, "omega_drive", "AngularVelocity", "rad/s", "Speed of the top drive now: omega_td as set (top_mode = 0), or that of the top inertia (top_mode = 1)", D_DRIVE, |s, _, u| s.top_drive_speed_with(u), |s, _, u| s.top_drive_speed_rate(u)),
     output(vr::F_HOOK_LOAD, "F_hook_load", "Force", "N", "Force in the hook, upwards: the weight the hook carries", D_HOOK, |s, _, u| s.hook_load(u), |s, _, u| s.hook_load_rate(u)),
 ];
 

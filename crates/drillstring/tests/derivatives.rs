@@ -1,8 +1,9 @@
-//! The derivatives DrillString.fmu promises (canInterpolateInputs, maxOutputDerivativeOrder = 1),
-//! through the workspace's generic C-like host: every Real input takes an order-1 derivative
-//! (those of the inputs held over a step are ignored, `tests/hostile.rs`), every Real output's
-//! derivative is its rate along the inputs' motion, in speed and in torque and load mode, for the
-//! pendulum and the distributed string.
+//! The derivatives DrillString.fmu promises (canInterpolateInputs, maxOutputDerivativeOrder = 1)
+//! and the short last step of a master's rounded time, through the workspace's generic C-like
+//! host: every Real input takes an order-1 derivative (those of the inputs held over a step are
+//! ignored, `tests/hostile.rs`), every Real output's derivative is its rate along the inputs'
+//! motion, in speed and in torque and load mode, for the pendulum and the distributed string; a
+//! step of 1e-13 s moves the outputs by their physics.
 
 #[path = "../../fmi2/tests/host/mod.rs"]
 mod host;
@@ -52,6 +53,23 @@ fn every_output_derivative_is_the_rate_along_the_inputs() {
         };
         for (name, rate, fd) in output_derivatives_are_the_rates_along_the_inputs(&drive, 200, 1e-6, &[], true) {
             println!("{params:?}: {name:>12} derivative {rate:+.9e} finite difference {fd:+.9e}");
+        }
+    }
+}
+
+#[test]
+fn a_rounding_step_moves_the_outputs_by_their_physics() {
+    for params in CASES {
+        for orders in [0, 1] {
+            let drive = Drive {
+                params,
+                motion: MOTION,
+                orders,
+                unset: UNSET,
+            };
+            for (name, change, bound) in a_rounding_step_moves_the_outputs_by_their_rates_only(&drive, 10_000) {
+                println!("{params:?}, orders {orders}: {name:>12} moved {change:+.3e} (bound {bound:.3e})");
+            }
         }
     }
 }

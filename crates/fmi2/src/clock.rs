@@ -2,6 +2,14 @@
 //! rounding); a master's `currentCommunicationPoint` is accepted within a tolerance of it
 //! (pitfall 6). A clock read from a serialized FMU state is checked before it is used.
 
+/// The tolerance on communication times near t: the rounding noise of a master that sums its
+/// steps or multiplies them (far below any step a master would take). Two communication points
+/// closer than this are the same instant to the layer; a model that estimates rates from the
+/// samples of successive communication points does not divide by a step shorter than it.
+pub fn time_tolerance(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
 /// Time bookkeeping. With a constant step the time is anchor + n h (no accumulated rounding);
 /// a master's `currentCommunicationPoint` is accepted within a tolerance of it (pitfall 6).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -26,10 +34,9 @@ impl Clock {
         }
     }
 
-    /// Tolerance on communication times near t: rounding noise of a master that sums its steps
-    /// or multiplies them (far below any step a master would take).
+    /// The tolerance on communication times near t ([`time_tolerance`]).
     pub(crate) fn tol(t: f64) -> f64 {
-        1e-9 * t.abs().max(1.0)
+        time_tolerance(t)
     }
 
     /// The end of a step (tc, h), or why it is refused. Nothing changes until [`Clock::commit`].

@@ -3,8 +3,12 @@
 //!
 //! * every Real input takes an order-1 derivative (FMI 2.0 has no per-variable limit);
 //! * every Real output gives its order-1 derivative, the rate of the output along the inputs'
-//!   motion: against the finite difference of the outputs over a short step (an output whose
-//!   description says it is constant between communication points must give 0).
+//!   motion: against the finite difference of the outputs over a short step, the inputs set
+//!   again at its end (an output whose description says it is constant between communication
+//!   points must give 0);
+//! * a step as short as the rounding of a master's summed time (OMSimulator sums 10 000 steps of
+//!   1 ms to 10 - 1.03e-13 s and takes the rest as a last step) moves the outputs by their rates
+//!   over it and by what rounding the inputs can do, nothing more.
 
 use super::*;
 use std::ffi::c_void;
@@ -235,6 +239,102 @@ pub fn output_derivatives_are_the_rates_along_the_inputs(
                 v.name
             );
         }
+    }
+    assert_no_violations();
+    report
+}
+
+/// A master's rounded time, as OMSimulator's: it sums n steps of DT (10 000 x 1 ms gives
+/// 10 - 1.03e-13 s) while the FMU keeps n DT, then takes the rest r as a last step. Across that
+/// step, the inputs set at both ends along their motion, an output moves by what the step's
+/// physics and rounding make of it, no more:
+///
+/// * linearly in r: the change across a step of 2 r is twice that across r, to the rounding
+///   below (an output that loses something the short step should not touch moves as much over
+///   either step; one whose input model divides by the step, by half as much over 2 r);
+/// * by at most its rate over the step (4 times the rate over the last regular step, an
+///   independent estimate), plus |y| r / DT (an input model that estimates rates from the
+///   samples by divided differences over its last step sees them change by r / DT relatively
+///   when the span grows by r), plus the rounding.
+///
+/// The rounding is measured where nothing is short: of the inputs, the change that 4-ulp changes
+/// of each input make at the last regular communication point, summed (4 ulps: the rounding
+/// floor of a difference of two values); of the step itself (the state a step leaves carries
+/// rounding, however short the step), twice the largest difference between the outputs after
+/// steps of r and of 2 r, ..., 8 r under the FMU's own input model (no new inputs), less their
+/// rates over the difference; and 8 ulps of the output. Outputs constant between communication
+/// points are left out. Returns, per output, the change across the short step and its bound.
+pub fn a_rounding_step_moves_the_outputs_by_their_rates_only(drive: &Drive, n: usize) -> Vec<(String, f64, f64)> {
+    let outs = real_outputs();
+    let i = drive.start("rounding");
+    let mut t = 0.0;
+    let mut y0 = Vec::new();
+    for k in 0..n {
+        drive.set_inputs(&i, t, None);
+        if k == n - 1 {
+            y0 = outputs(&i);
+        }
+        assert_eq!(i.do_step(t, DT), OK, "step at {t}: {:?}", i.log());
+        t += DT;
+    }
+    let rest = n as f64 * DT - t;
+    assert!(rest > 0.0 && rest < 1e-12, "the sum of {n} steps of {DT} s is {t:?}");
+    let unset = snapshot(&i);
+    drive.set_inputs(&i, t, None);
+    let y1 = outputs(&i);
+    let rate: Vec<f64> = y1.iter().zip(&y0).map(|(a, b)| (a - b) / DT).collect();
+    let mut inputs = vec![0.0; outs.len()];
+    for k in 0..drive.inputs_at(t).len() {
+        restore(&i, unset);
+        drive.set_inputs(&i, t, Some((k, 4)));
+        for (r, (a, b)) in inputs.iter_mut().zip(outputs(&i).iter().zip(&y1)) {
+            *r += (a - b).abs();
+        }
+    }
+    restore(&i, unset);
+    drive.set_inputs(&i, t, None);
+    let set = snapshot(&i);
+    // After steps of k r: under the FMU's own input model (own), and with the inputs set at the
+    // step's end (moved); k = 1 is the master's last step.
+    let (mut own, mut moved) = (Vec::new(), Vec::new());
+    for k in 1..=8 {
+        let h = k as f64 * rest;
+        restore(&i, set);
+        assert_eq!(i.do_step(t, h), OK, "a step of {k} x {rest:e} s: {:?}", i.log());
+        own.push(outputs(&i));
+        if k <= 2 {
+            drive.set_inputs(&i, t + h, None);
+            moved.push(outputs(&i));
+        }
+    }
+    free_state(&i, set);
+    free_state(&i, unset);
+    let mut report = Vec::new();
+    for (j, v) in outs.iter().enumerate() {
+        if v.description.contains(CONSTANT_BETWEEN_POINTS) {
+            continue;
+        }
+        let change = [moved[0][j] - y1[j], moved[1][j] - y1[j]];
+        let stepping = (2..=8)
+            .map(|k| (own[k - 1][j] - own[0][j] - (k - 1) as f64 * rest * rate[j]).abs())
+            .fold(0.0, f64::max);
+        let ulps = 8.0 * f64::EPSILON * y1[j].abs().max(moved[0][j].abs()).max(moved[1][j].abs());
+        let rounding = inputs[j] + 2.0 * stepping + ulps;
+        let bound = (4.0 * rate[j].abs() + y1[j].abs() / DT) * rest + rounding;
+        report.push((v.name.clone(), change[0], bound));
+        let context = || {
+            format!(
+                "{}: moved by {:e} over a step of {rest:e} s ({:?} -> {:?}) and by {:e} over twice that; its rate over \
+                 the last step {:e}, the rounding of the inputs {:e} and of the step {stepping:e}",
+                v.name, change[0], y1[j], moved[0][j], change[1], rate[j], inputs[j]
+            )
+        };
+        assert!(
+            (change[1] - 2.0 * change[0]).abs() <= 3.0 * rounding,
+            "not linear in the step: {}",
+            context()
+        );
+        assert!(change[0].abs() <= bound, "beyond the bound {bound:e}: {}", context());
     }
     assert_no_violations();
     report
