@@ -227,13 +227,15 @@ impl FmuModel for StringFmu {
         if order != 1 {
             return Err(format!("derivative order {order} is not accepted (order 1)"));
         }
-        if value.abs() > MAX_MAGNITUDE {
-            return Err(format!("absurd magnitude (|value| > {MAX_MAGNITUDE:e})"));
-        }
         if i >= WITH_RATE {
             // A master passes every output's derivative on (OMSimulator's input extrapolation):
-            // the interface inertia is held over a step and the means correct the last one.
+            // the interface inertia is held over a step and the means correct the last one. Its
+            // value is not looked at: OMSimulator's divided difference of a mean over a step of
+            // 1e-13 s is 4.6e15 N/s, meaningless and harmless.
             return Ok(Taken::Ignored("the input is held constant over a step"));
+        }
+        if value.abs() > MAX_MAGNITUDE {
+            return Err(format!("absurd magnitude (|value| > {MAX_MAGNITUDE:e})"));
         }
         self.du[i] = Some(value);
         Ok(Taken::Used)

@@ -228,25 +228,25 @@ fn input_derivatives_not_taken() {
 #[test]
 fn derivatives_of_held_inputs_are_accepted_and_ignored() {
     let md = &fmu().md;
-    let outputs = |ignored: Option<&str>| {
+    let outputs = |ignored: Option<(&str, f64)>| {
         let i = Inst::try_new("held", true).expect("instantiate");
         assert_eq!(i.setup(0.0, None), OK);
         assert_eq!(i.enter_init(), OK);
         assert_eq!(i.exit_init(), OK);
         assert_eq!(i.step_from(0.0), OK);
         i.take_log();
-        if let Some(name) = ignored {
+        if let Some((name, value)) = ignored {
             let vr = md.vr(name);
             // SAFETY: one-element arrays.
             let rc = i.call("fmi2SetRealInputDerivatives", |f, c| unsafe {
-                (f.set_real_input_derivatives)(c, &vr, 1, &1, &123.0)
+                (f.set_real_input_derivatives)(c, &vr, 1, &1, &value)
             });
             assert_eq!(rc, OK, "{name}: {:?}", i.log());
             let log = i.take_log();
             assert_eq!(log.len(), 1, "{name}: {log:?}");
             let line = &log[0];
             assert_eq!((line.status, line.category.as_str()), (OK, "logAll"), "{line:?}");
-            for word in ["fmi2SetRealInputDerivatives", name, "123", "ignored"] {
+            for word in ["fmi2SetRealInputDerivatives", name, &format!("{value:?}"), "ignored"] {
                 assert!(line.text.contains(word), "{word:?} in {line:?}");
             }
         }
@@ -257,11 +257,15 @@ fn derivatives_of_held_inputs_are_accepted_and_ignored() {
     };
     let plain = outputs(None);
     for name in ["J_tt", "J_tu", "J_ut", "J_uu", "T_top_mean", "F_top_mean"] {
-        let y = outputs(Some(name));
-        assert!(
-            y.iter().zip(&plain).all(|(a, b)| a.to_bits() == b.to_bits()),
-            "{name}: {y:?} vs {plain:?}"
-        );
+        // Any value, also one far beyond what a used derivative may be (OMSimulator's divided
+        // difference of a mean over its last step of 1e-13 s was 4.6e15 N/s).
+        for value in [123.0, 4.6e15] {
+            let y = outputs(Some((name, value)));
+            assert!(
+                y.iter().zip(&plain).all(|(a, b)| a.to_bits() == b.to_bits()),
+                "{name}: {y:?} vs {plain:?}"
+            );
+        }
     }
     assert_no_violations();
 }
