@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ASST" guid="{8efd0e09-7d3f-96b9-77dc-eca90723b6d4}" description="Anti Stick-Slip Tool after &apos;Internal Mechanics of Anti Stick-Slip Tool&apos;: a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16)" author="ASST FMU project" version="0.1.0" generationTool="asst 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ASST" guid="{b653c5f6-0521-4f9e-caf0-b00bda6237a5}" description="Anti Stick-Slip Tool after &apos;Internal Mechanics of Anti Stick-Slip Tool&apos;: a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16)" author="ASST FMU project" version="0.1.0" generationTool="asst 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ASST" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -286,58 +286,66 @@
       <Real declaredType="Velocity" unit="m/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 46 -->
+    <ScalarVariable name="I_t" valueReference="116" description="Inertia of the body that drives the top section (a drill string&apos;s lowest element), against which the stops resolve their impacts: the top&apos;s speed jumps with the lower part&apos;s [kg m2]; 0 = a top of infinite inertia, whose motion the inputs impose (the paper)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Inertia" unit="kg.m2" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="M_t" valueReference="117" description="Mass of the body that drives the top section, against which the stops resolve their impacts axially [kg]; 0 = a top of infinite mass (the paper)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Mass" unit="kg" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 48 -->
     <ScalarVariable name="alpha" valueReference="200" description="Constraint constant alpha = r_s tan(theta): dU = alpha dPhi (Eq 1)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="LeadPerAngle" unit="m/rad"/>
     </ScalarVariable>
-    <!-- index 47 -->
+    <!-- index 49 -->
     <ScalarVariable name="r_i" valueReference="201" description="Effective radius of the internal constraint r_i = r_s tan(theta - atan(mu)) (Eq 8)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Length" unit="m"/>
     </ScalarVariable>
-    <!-- index 48 -->
+    <!-- index 50 -->
     <ScalarVariable name="M_eq" valueReference="202" description="Equivalent inertia M_eq = M_b alpha r_i + I_b (Eq 9)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Inertia" unit="kg.m2"/>
     </ScalarVariable>
-    <!-- index 49 -->
+    <!-- index 51 -->
     <ScalarVariable name="T_a" valueReference="203" description="Activation torque T_a = r_i (P + M_b g) (Eq 13)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Torque" unit="N.m"/>
     </ScalarVariable>
-    <!-- index 50 -->
+    <!-- index 52 -->
     <ScalarVariable name="r_c" valueReference="204" description="Effective radius of the spline while the torque drives it: r_s tan(theta + atan(mu)) with friction_model = 1, r_i with the paper&apos;s model; from rest the tool activates above r_c (P + M_b g - W_b - M_b U_t&apos;&apos;)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Length" unit="m"/>
     </ScalarVariable>
-    <!-- index 51 -->
+    <!-- index 53 -->
     <ScalarVariable name="r_e" valueReference="205" description="Effective radius of the spline while the spring drives it back: r_s tan(theta - atan(mu)), the paper&apos;s r_i, in both models" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Length" unit="m"/>
     </ScalarVariable>
-    <!-- index 52 -->
+    <!-- index 54 -->
     <ScalarVariable name="state" valueReference="300" description="State of Table 1 holding just after the current time: 0 non-activated, 1 compression, 2 transient equilibrium (lasting), 3 expansion" causality="output" variability="discrete" initial="calculated">
       <Integer declaredType="ToolStateCode" min="0" max="3"/>
     </ScalarVariable>
-    <!-- index 53 -->
+    <!-- index 55 -->
     <ScalarVariable name="n_activations" valueReference="301" description="Number of activations since the start, re-activations at a return included" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 54 -->
+    <!-- index 56 -->
     <ScalarVariable name="n_turns" valueReference="302" description="Number of turns (dPhi&apos; = 0 with dPhi &gt; 0) since the start" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 55 -->
+    <!-- index 57 -->
     <ScalarVariable name="n_returns" valueReference="303" description="Number of returns (plastic stops at dPhi = 0) since the start" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 56 -->
+    <!-- index 58 -->
     <ScalarVariable name="n_sticks" valueReference="304" description="Number of sticks (dPhi&apos; = 0 held for a positive time with friction_model = 1) since the start" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 57 -->
+    <!-- index 59 -->
     <ScalarVariable name="n_stroke_ends" valueReference="305" description="Number of impacts at the end stop dU = stroke since the start (a sequence of bounces ending at rest on it counts its end too)" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 58 -->
+    <!-- index 60 -->
     <ScalarVariable name="n_bounces" valueReference="306" description="Number of bounces off the return stop (e_return &gt; 0) since the start" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 59 -->
+    <!-- index 61 -->
     <ScalarVariable name="n_flanks" valueReference="307" description="Number of changes of the loaded flank of the spline (the axial load on it changed sign while sliding, friction_model = 1) since the start" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
@@ -369,14 +377,14 @@
       <Unknown index="27" dependencies=""/>
       <Unknown index="28" dependencies=""/>
       <Unknown index="29" dependencies=""/>
-      <Unknown index="52" dependencies="1 2 3 4"/>
-      <Unknown index="53" dependencies="1 2 3 4"/>
-      <Unknown index="54" dependencies=""/>
-      <Unknown index="55" dependencies=""/>
+      <Unknown index="54" dependencies="1 2 3 4"/>
+      <Unknown index="55" dependencies="1 2 3 4"/>
       <Unknown index="56" dependencies=""/>
       <Unknown index="57" dependencies=""/>
       <Unknown index="58" dependencies=""/>
       <Unknown index="59" dependencies=""/>
+      <Unknown index="60" dependencies=""/>
+      <Unknown index="61" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5" dependencies="1"/>
@@ -404,20 +412,20 @@
       <Unknown index="27" dependencies=""/>
       <Unknown index="28" dependencies=""/>
       <Unknown index="29" dependencies=""/>
-      <Unknown index="46" dependencies="34 36"/>
-      <Unknown index="47" dependencies="34 36 37"/>
-      <Unknown index="48" dependencies="30 31 34 36 37"/>
-      <Unknown index="49" dependencies="30 34 35 36 37 38"/>
-      <Unknown index="50" dependencies="34 36 37 39"/>
-      <Unknown index="51" dependencies="34 36 37"/>
-      <Unknown index="52" dependencies="3 4 30 31 34 35 36 37 38 39"/>
-      <Unknown index="53" dependencies="3 4 30 31 34 35 36 37 38 39"/>
-      <Unknown index="54" dependencies=""/>
-      <Unknown index="55" dependencies=""/>
+      <Unknown index="48" dependencies="34 36"/>
+      <Unknown index="49" dependencies="34 36 37"/>
+      <Unknown index="50" dependencies="30 31 34 36 37"/>
+      <Unknown index="51" dependencies="30 34 35 36 37 38"/>
+      <Unknown index="52" dependencies="34 36 37 39"/>
+      <Unknown index="53" dependencies="34 36 37"/>
+      <Unknown index="54" dependencies="3 4 30 31 34 35 36 37 38 39"/>
+      <Unknown index="55" dependencies="3 4 30 31 34 35 36 37 38 39"/>
       <Unknown index="56" dependencies=""/>
       <Unknown index="57" dependencies=""/>
       <Unknown index="58" dependencies=""/>
       <Unknown index="59" dependencies=""/>
+      <Unknown index="60" dependencies=""/>
+      <Unknown index="61" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -2,16 +2,17 @@
 //! the get/set dispatch of the FMU (src/adapter). Each variable is declared once: an input,
 //! output or calculated parameter by one line below, whose getter is part of the line; a
 //! physical parameter by its declaration in the model (`asst_model::PARAMETERS`: name, unit,
-//! Table 2 value, range, description), which takes the value reference 100 + its index. build.rs
+//! Table 2 value, range, description), at the value reference [`PARAMETER_VRS`] gives it. build.rs
 //! compiles this very file as a module (with the layer and the model as build-dependencies), so
 //! it uses nothing of this crate.
 //!
-//! Value references are unique over all types: inputs 0-3, Real outputs 10-34, parameters
-//! 100-115, calculated parameters 200-205, Integer outputs 300-307.
+//! Value references are unique over all types and never move (tests/value_references.rs): inputs
+//! 0-3, Real outputs 10-34, the model's parameters 100-113 and 116-117, the FMU's own 114-115,
+//! calculated parameters 200-205, Integer outputs 300-307.
 
 use asst_model::{Derived, EventCounts, Outputs, PARAMETERS, Tool, ToolState};
 pub use fmi2::variables::same;
-use fmi2::variables::{Capabilities, ModelInfo, SimpleType, Unit, VarType, Variable, parameters};
+use fmi2::variables::{Capabilities, ModelInfo, SimpleType, Unit, VarType, Variable, concat, parameters_at, sorted};
 
 /// Value references, by variable (the table below uses these; the FMU dispatches on them). The
 /// parameters of [`PARAMETERS`] take 100, 101, ... in their order.
@@ -54,9 +55,8 @@ pub mod vr {
     pub const R_S: u32 = super::parameter_vr("r_s");
     pub const MU: u32 = super::parameter_vr("mu");
     pub const G: u32 = super::parameter_vr("g");
-    // The FMU's own parameters follow the model's.
-    pub const OMEGA_T_START: u32 = 100 + super::PARAMETERS.len() as u32;
-    pub const V_T_START: u32 = OMEGA_T_START + 1;
+    pub const OMEGA_T_START: u32 = 114;
+    pub const V_T_START: u32 = 115;
     pub const ALPHA: u32 = 200;
     pub const R_I: u32 = 201;
     pub const M_EQ: u32 = 202;
@@ -187,9 +187,47 @@ const fn int_output(
     IntOutput { var, get }
 }
 
-/// The model's parameters as FMU variables, value references 100 and up: each of the first of
-/// [`TYPES`] with its unit.
-const PARAMS: [Variable; PARAMETERS.len()] = parameters(100, &PARAMETERS, &TYPES, &INTEGER_PARAMETERS);
+/// The value reference of each of the model's parameters, in the order of [`PARAMETERS`]: Table 2
+/// and the options at 100-113, then (after the FMU's own omega_t_start and v_t_start, 114 and 115)
+/// the top's inertia. A value reference is never moved or reused: a new parameter takes the next
+/// free one (tests/value_references.rs holds every released one).
+const PARAMETER_VRS: [(&str, u32); PARAMETERS.len()] = [
+    ("M_b", 100),
+    ("I_b", 101),
+    ("K_b", 102),
+    ("D_b", 103),
+    ("theta", 104),
+    ("P", 105),
+    ("r_s", 106),
+    ("mu", 107),
+    ("g", 108),
+    ("friction_model", 109),
+    ("stroke", 110),
+    ("e_stroke", 111),
+    ("e_return", 112),
+    ("energy", 113),
+    ("I_t", 116),
+    ("M_t", 117),
+];
+
+/// The references of [`PARAMETER_VRS`] in the order of [`PARAMETERS`], checked against its names.
+const fn parameter_vrs() -> [u32; PARAMETERS.len()] {
+    let mut out = [0; PARAMETERS.len()];
+    let mut k = 0;
+    while k < PARAMETERS.len() {
+        assert!(
+            same(PARAMETER_VRS[k].0, PARAMETERS[k].name),
+            "PARAMETER_VRS follows PARAMETERS"
+        );
+        out[k] = PARAMETER_VRS[k].1;
+        k += 1;
+    }
+    out
+}
+
+/// The model's parameters as FMU variables, at the references of [`PARAMETER_VRS`]: each of the
+/// first of [`TYPES`] with its unit.
+const PARAMS: [Variable; PARAMETERS.len()] = parameters_at(&parameter_vrs(), &PARAMETERS, &TYPES, &INTEGER_PARAMETERS);
 
 /// The model's parameters that are Integer variables (a choice, not a quantity).
 pub const INTEGER_PARAMETERS: [&str; 2] = ["friction_model", "energy"];
@@ -205,12 +243,12 @@ const fn own_parameter(
     Variable::parameter(vr, name, ty, unit, 0.0, None, None, description)
 }
 
-/// The value reference of the model parameter called `name`: 100 + its index in [`PARAMETERS`].
+/// The value reference of the model parameter called `name` ([`PARAMETER_VRS`]).
 pub const fn parameter_vr(name: &str) -> u32 {
     let mut i = 0;
-    while i < PARAMETERS.len() {
-        if same(PARAMETERS[i].name, name) {
-            return 100 + i as u32;
+    while i < PARAMETER_VRS.len() {
+        if same(PARAMETER_VRS[i].0, name) {
+            return PARAMETER_VRS[i].1;
         }
         i += 1;
     }
@@ -350,41 +388,45 @@ pub const INT_OUTPUTS: [IntOutput; 8] = [
 const N_VARIABLES: usize =
     INPUTS.len() + REAL_OUTPUTS.len() + PARAMETERS.len() + OWN_PARAMETERS.len() + CALCULATED.len() + INT_OUTPUTS.len();
 
-/// The k-th variable in the order of value references: the lists above, the model's parameters
-/// after the Real outputs.
-const fn nth(mut k: usize) -> Variable {
-    if k < INPUTS.len() {
-        return INPUTS[k];
-    }
-    k -= INPUTS.len();
-    if k < REAL_OUTPUTS.len() {
-        return REAL_OUTPUTS[k].var;
-    }
-    k -= REAL_OUTPUTS.len();
-    if k < PARAMETERS.len() {
-        return PARAMS[k];
-    }
-    k -= PARAMETERS.len();
-    if k < OWN_PARAMETERS.len() {
-        return OWN_PARAMETERS[k];
-    }
-    k -= OWN_PARAMETERS.len();
-    if k < CALCULATED.len() {
-        return CALCULATED[k].var;
-    }
-    INT_OUTPUTS[k - CALCULATED.len()].var
-}
-
-/// The ASST variables, sorted by value reference.
-pub const VARIABLES: [Variable; N_VARIABLES] = {
-    let mut out = [INPUTS[0]; N_VARIABLES];
+const REAL_OUTPUT_VARS: [Variable; REAL_OUTPUTS.len()] = {
+    let mut out = [Variable::REAL; REAL_OUTPUTS.len()];
     let mut k = 0;
-    while k < N_VARIABLES {
-        out[k] = nth(k);
+    while k < out.len() {
+        out[k] = REAL_OUTPUTS[k].var;
         k += 1;
     }
     out
 };
+
+const CALCULATED_VARS: [Variable; CALCULATED.len()] = {
+    let mut out = [Variable::REAL; CALCULATED.len()];
+    let mut k = 0;
+    while k < out.len() {
+        out[k] = CALCULATED[k].var;
+        k += 1;
+    }
+    out
+};
+
+const INT_OUTPUT_VARS: [Variable; INT_OUTPUTS.len()] = {
+    let mut out = [Variable::REAL; INT_OUTPUTS.len()];
+    let mut k = 0;
+    while k < out.len() {
+        out[k] = INT_OUTPUTS[k].var;
+        k += 1;
+    }
+    out
+};
+
+/// The ASST variables, sorted by value reference.
+pub const VARIABLES: [Variable; N_VARIABLES] = sorted(concat(&[
+    &INPUTS,
+    &REAL_OUTPUT_VARS,
+    &PARAMS,
+    &OWN_PARAMETERS,
+    &CALCULATED_VARS,
+    &INT_OUTPUT_VARS,
+]));
 
 /// Everything modelDescription.xml says.
 pub const MODEL_INFO: ModelInfo = ModelInfo {

@@ -80,7 +80,9 @@ fn table_keeps_the_fmi_rules_and_the_agreed_names() {
             "e_return",
             "energy",
             "omega_t_start",
-            "v_t_start"
+            "v_t_start",
+            "I_t",
+            "M_t"
         ]
     );
     assert_eq!(

@@ -10,8 +10,9 @@ use asst_model::{Energy, EventCounts, Inputs, Memory, Params, Signal, Tool};
 use fmi2::{FmuModel, StateReader, StateWriter};
 
 /// Layout version (2: the previous sample without impulse flags, and the means over the last
-/// step; 3: the tool's hold and law, the counts of the new events and the energy tallies).
-const STATE_VERSION: u32 = 3;
+/// step; 3: the tool's hold and law, the counts of the new events and the energy tallies; 4: the
+/// top's inertia I_t and mass M_t among the parameters).
+const STATE_VERSION: u32 = 4;
 
 fn write_signal(w: &mut StateWriter, s: &Signal) {
     for v in s.c {

@@ -65,6 +65,9 @@ pub fn table2_by_hand() -> Params {
         e_stroke: 0.0,
         e_return: 0.0,
         energy: 0.0,
+        // The paper's top: its motion is imposed (no inertia of its own).
+        I_t: 0.0,
+        M_t: 0.0,
     }
 }
 

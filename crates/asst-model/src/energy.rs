@@ -136,16 +136,31 @@ impl Tool {
         self.energy.W_top += self.stored_energy() - stored_before;
     }
 
-    /// An impact that changes dPhi' from `v` to `v_after` at tau.
-    pub(crate) fn tally_impact(&mut self, tau: f64, v: f64, v_after: f64) {
+    /// An impact that changes dPhi' from `v` to `v_after` at tau, the top's speeds jumping by
+    /// `jump` ([`Tool::top_jump`], the top's velocities at tau still those before it).
+    ///
+    /// The stop's impulse acts on dPhi alone, so the momenta conjugate to the top's coordinates,
+    /// I_t omega_t + I_b omega_b and M_t v_t + M_b v_b, are kept: the two bodies lose the kinetic
+    /// energy of their relative motion, mu (v^2 - v_after^2) / 2 with the reduced inertia
+    /// mu = I_t I_b / (I_t + I_b) + alpha^2 M_t M_b / (M_t + M_b) (I_b + alpha^2 M_b for a top
+    /// of infinite inertia), and the top does the work it loses as kinetic energy,
+    /// -(I_t omega_t d_omega + I_t d_omega^2 / 2) - (M_t v_t d_v + M_t d_v^2 / 2).
+    pub(crate) fn tally_impact(&mut self, tau: f64, v: f64, v_after: f64, jump: [f64; 2]) {
         if !self.accounting() {
             return;
         }
         let (p, a) = (&self.p, self.d.alpha);
         let [omega_t, v_t] = [self.inputs.Phi_t.eval(tau)[1], self.inputs.U_t.eval(tau)[1]];
-        let m = p.I_b + p.M_b * a * a;
-        self.energy.D_impact += 0.5 * m * (v * v - v_after * v_after);
-        self.energy.W_top -= (p.I_b * omega_t + p.M_b * a * v_t) * (v_after - v);
+        if p.I_t == 0.0 && p.M_t == 0.0 {
+            let m = p.I_b + p.M_b * a * a;
+            self.energy.D_impact += 0.5 * m * (v * v - v_after * v_after);
+            self.energy.W_top -= (p.I_b * omega_t + p.M_b * a * v_t) * (v_after - v);
+            return;
+        }
+        let [mu_t, mu_u] = self.reduced_inertia();
+        let dv = v_after - v;
+        self.energy.D_impact += 0.5 * (mu_t + a * a * mu_u) * (v * v - v_after * v_after);
+        self.energy.W_top -= mu_t * dv * (omega_t + 0.5 * jump[0]) + a * mu_u * dv * (v_t + 0.5 * jump[1]);
     }
 
     /// Integrates the powers over (tau_a, tau_b) of one piece of motion (nothing without

@@ -36,6 +36,10 @@ param_table::parameters! {
         "Coefficient of restitution at the return stop dU = 0: 0 = plastic (the paper), 1 = elastic";
     energy [""] = 0.0, (Some(0.0), Some(1.0)),
         "Energy accounting: 1 = integrate the work of the top and the bit and the energy dissipated by the spline, the damper and the stops over the run (docs/physics.md); 0 = off (no cost)";
+    I_t ["kg.m2"] = 0.0, (Some(0.0), None),
+        "Inertia of the body that drives the top section (a drill string's lowest element), against which the stops resolve their impacts: the top's speed jumps with the lower part's [kg m2]; 0 = a top of infinite inertia, whose motion the inputs impose (the paper)";
+    M_t ["kg"] = 0.0, (Some(0.0), None),
+        "Mass of the body that drives the top section, against which the stops resolve their impacts axially [kg]; 0 = a top of infinite mass (the paper)";
 }
 
 impl Params {
@@ -162,6 +166,8 @@ impl Params {
             ("mu", self.mu),
             ("g", self.g),
             ("stroke", self.stroke),
+            ("I_t", self.I_t),
+            ("M_t", self.M_t),
         ] {
             if v < 0.0 {
                 return Err(err(name, v, ">= 0"));

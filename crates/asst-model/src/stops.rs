@@ -14,6 +14,17 @@
 //! sequence T is so short that the drives cannot change over it (omega_max T <= [`ZENO_REACH`], so
 //! the accumulation point errs by about omega_max T of T) and it ends inside the interval, the
 //! tool is put at rest on the stop at t + T: the accumulation point, computed, whatever the step.
+//!
+//! The top is the paper's: its motion is imposed (an infinite inertia), and an impact changes the
+//! lower part's speeds alone. A drill string's top has the inertia I_t and mass M_t of its lowest
+//! element: with them (> 0) the stop's impulse, which acts on dPhi alone, keeps the momenta
+//! I_t omega_t + I_b omega_b and M_t v_t + M_b v_b, so both bodies jump: the top by
+//! I_b d(dPhi') / (I_t + I_b) and M_b alpha d(dPhi') / (M_t + M_b), the lower part by the rest.
+//! The top's motion then continues from its new speeds: the inputs over the rest of the step get
+//! the jump, and the top reaches the next communication point with the speed the impact left it,
+//! which a master that keeps the momentum the tool passes up (T_top_mean) gives its element too.
+//! In a loop the string's lowest element meets the lower part's impact at once, as it does in a
+//! real string, instead of one step later through the master (docs/coupling.md).
 
 use crate::energy::Piece;
 use crate::law::own_is_lower;
@@ -27,13 +38,41 @@ use crate::tool::Tool;
 pub const ZENO_REACH: f64 = 1e-8;
 
 impl Tool {
+    /// An impact at tau that changes dPhi' from `v` to `v_after`: its energy, and against a top
+    /// of finite inertia (I_t, M_t) the jump of the top's speeds (module documentation).
+    pub(crate) fn impact(&mut self, tau: f64, v: f64, v_after: f64) {
+        let jump = self.top_jump(v_after - v);
+        self.tally_impact(tau, v, v_after, jump);
+        if jump != [0.0; 2] {
+            self.jump_top(tau, jump);
+        }
+    }
+
+    /// The reduced inertia and mass of the relative motion against the top: I_t I_b / (I_t +
+    /// I_b) and M_t M_b / (M_t + M_b), or I_b and M_b against a top of infinite inertia (0).
+    pub(crate) fn reduced_inertia(&self) -> [f64; 2] {
+        let reduced = |top: f64, own: f64| if top == 0.0 { own } else { top * own / (top + own) };
+        [reduced(self.p.I_t, self.p.I_b), reduced(self.p.M_t, self.p.M_b)]
+    }
+
+    /// The jumps of the top's angular and axial speed when dPhi' jumps by `dv` at a stop: the
+    /// stop's impulse acts on dPhi alone, so I_t omega_t + I_b omega_b and M_t v_t + M_b v_b are
+    /// kept, with omega_b = omega_t - dPhi' and v_b = v_t - alpha dPhi' (Eq 1):
+    /// d_omega_t = I_b dv / (I_t + I_b), d_v_t = M_b alpha dv / (M_t + M_b); none against a top
+    /// of infinite inertia (I_t, M_t = 0).
+    pub(crate) fn top_jump(&self, dv: f64) -> [f64; 2] {
+        let p = &self.p;
+        let jump = |top: f64, own: f64, lead: f64| if top == 0.0 { 0.0 } else { own * lead * dv / (top + own) };
+        [jump(p.I_t, p.I_b, 1.0), jump(p.M_t, p.M_b, self.d.alpha)]
+    }
+
     /// dPhi reached 0 while expanding at speed `v` < 0, at tau.
     /// Returns the time after it (later than tau at the end of a bounce sequence).
     pub(crate) fn return_stop(&mut self, tau: f64, tau_end: f64, v: f64) -> f64 {
         self.x = 0.0;
         self.gap = self.d.x_max;
         if self.p.e_return == 0.0 || v >= 0.0 {
-            self.tally_impact(tau, v, 0.0);
+            self.impact(tau, v, 0.0);
             self.return_to_rest(self.t, v);
             return tau;
         }
@@ -46,7 +85,7 @@ impl Tool {
         self.x = self.d.x_max;
         self.gap = 0.0;
         if self.p.e_stroke == 0.0 || v <= 0.0 {
-            self.tally_impact(tau, v, 0.0);
+            self.impact(tau, v, 0.0);
             self.v = 0.0;
             self.held = true;
             let (from, to) = (ToolState::Compression, ToolState::TransientEquilibrium);
@@ -75,7 +114,7 @@ impl Tool {
             )
         };
         let v_after = -e * v;
-        self.tally_impact(tau, v, v_after);
+        self.impact(tau, v, v_after);
         self.v = v_after;
         self.push(self.t, kind, from, to, v);
         self.after_bounce(tau, tau_end, away, e)
@@ -118,7 +157,7 @@ impl Tool {
         // The accumulation point: the tool at rest on the stop. What the bounces had left of the
         // kinetic energy the stop takes; the work of the loads over the remainder is held still.
         self.tally(tau, tau + rest, Piece::Held(x));
-        self.tally_impact(tau + rest, self.v, 0.0);
+        self.impact(tau + rest, self.v, 0.0);
         self.t = self.t_in + tau + rest;
         self.v = 0.0;
         if away > 0.0 {

@@ -362,6 +362,16 @@ impl Tool {
         Ok(())
     }
 
+    /// The top's speeds jump by `jump` at tau (an impact against a top of finite inertia): the
+    /// inputs Phi_t and U_t over the rest of the interval get the linear term jump (tau' - tau).
+    /// Only speeds change: the accelerations, so the forcing of Eq (9), do not.
+    pub(crate) fn jump_top(&mut self, tau: f64, jump: [f64; 2]) {
+        for (signal, j) in [(&mut self.inputs.Phi_t, jump[0]), (&mut self.inputs.U_t, jump[1])] {
+            signal.c[0] -= j * tau;
+            signal.c[1] += j;
+        }
+    }
+
     pub(crate) fn push(&mut self, t: f64, kind: EventKind, from: ToolState, to: ToolState, dphi_dot: f64) {
         self.counts.record(kind);
         self.events.push(Event {

@@ -3,6 +3,9 @@
 //! get/set calls by, so that the XML and the binary cannot drift apart; the model's capabilities;
 //! the lookup of a value reference.
 
+mod rules;
+pub use rules::{check_released, check_table};
+
 use param_table::Parameter;
 
 /// The FMI 2.0 base type of a scalar variable. Only the types the layer dispatches are here.
@@ -310,11 +313,29 @@ pub const fn parameters<const N: usize>(
     types: &[SimpleType],
     integers: &[&str],
 ) -> [Variable; N] {
+    let mut vrs = [0; N];
+    let mut k = 0;
+    while k < N {
+        vrs[k] = first_vr + k as u32;
+        k += 1;
+    }
+    parameters_at(&vrs, declared, types, integers)
+}
+
+/// As [`parameters`], with the value reference of each declaration given: `vrs[k]` is that of
+/// `declared[k]` (a model's later parameters take references that no variable had, so that none
+/// ever moves).
+pub const fn parameters_at<const N: usize>(
+    vrs: &[u32; N],
+    declared: &[Parameter; N],
+    types: &[SimpleType],
+    integers: &[&str],
+) -> [Variable; N] {
     let mut out = [Variable::REAL; N];
     let mut k = 0;
     while k < N {
         let p = &declared[k];
-        let vr = first_vr + k as u32;
+        let vr = vrs[k];
         out[k] = if contains(integers, p.name) {
             Variable::parameter(vr, p.name, "", "", p.start, p.min, p.max, p.description).integer()
         } else {
@@ -342,6 +363,23 @@ pub const fn concat<const N: usize>(sections: &[&[Variable]]) -> [Variable; N] {
     }
     assert!(k == N, "the sections do not hold N variables");
     out
+}
+
+/// The variables sorted by value reference, in a const context (a table assembled from sections
+/// whose references interleave).
+pub const fn sorted<const N: usize>(mut vars: [Variable; N]) -> [Variable; N] {
+    let mut i = 1;
+    while i < N {
+        let mut j = i;
+        while j > 0 && vars[j - 1].vr > vars[j].vr {
+            let t = vars[j - 1];
+            vars[j - 1] = vars[j];
+            vars[j] = t;
+            j -= 1;
+        }
+        i += 1;
+    }
+    vars
 }
 
 /// The names of the variables of `sections`, in their order (dependency lists).
@@ -517,65 +555,4 @@ impl Lookup {
 /// The index of the variable called `name`.
 pub fn find_by_name(vars: &[Variable], name: &str) -> Option<usize> {
     vars.iter().position(|v| v.name == name)
-}
-
-/// Checks the rules of FMI 2.0 that a table must keep (sorted unique vrs, start where required,
-/// dependencies that name knowns). Returns the first violation.
-pub fn check_table(vars: &[Variable]) -> Result<(), String> {
-    for w in vars.windows(2) {
-        if w[0].vr >= w[1].vr {
-            return Err(format!("value references not strictly increasing at {}", w[1].name));
-        }
-    }
-    for v in vars {
-        if vars.iter().filter(|o| o.name == v.name).count() != 1 {
-            return Err(format!("duplicate name {}", v.name));
-        }
-        let needs_start =
-            v.causality == Causality::Input || matches!(v.initial, Some(Initial::Exact | Initial::Approx));
-        if needs_start != v.start.is_some() {
-            return Err(format!(
-                "{}: start value present = {}, required = {needs_start}",
-                v.name,
-                v.start.is_some()
-            ));
-        }
-        if v.causality == Causality::Input && v.initial.is_some() {
-            return Err(format!("{}: an input has no initial attribute", v.name));
-        }
-        if let (Some(s), Some(lo)) = (v.start, v.min)
-            && s < lo
-        {
-            return Err(format!("{}: start below min", v.name));
-        }
-        if let (Some(s), Some(hi)) = (v.start, v.max)
-            && s > hi
-        {
-            return Err(format!("{}: start above max", v.name));
-        }
-        for d in v.output_deps {
-            match find_by_name(vars, d) {
-                Some(i) if vars[i].causality == Causality::Input => {}
-                _ => return Err(format!("{}: output dependency {d} is not an input", v.name)),
-            }
-        }
-        for d in v.initial_deps {
-            match find_by_name(vars, d) {
-                Some(i) if vars[i].is_initial_known() => {}
-                _ => {
-                    return Err(format!(
-                        "{}: initial dependency {d} is not a known of initialization",
-                        v.name
-                    ));
-                }
-            }
-        }
-        if v.causality != Causality::Output && !v.output_deps.is_empty() {
-            return Err(format!("{}: only outputs have output dependencies", v.name));
-        }
-        if !v.is_initial_unknown() && !v.initial_deps.is_empty() {
-            return Err(format!("{}: only initial unknowns have initial dependencies", v.name));
-        }
-    }
-    Ok(())
 }
