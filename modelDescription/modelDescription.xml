@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ASST" guid="{b653c5f6-0521-4f9e-caf0-b00bda6237a5}" description="Anti Stick-Slip Tool after &apos;Internal Mechanics of Anti Stick-Slip Tool&apos;: a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16)" author="ASST FMU project" version="0.1.0" generationTool="asst 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ASST" guid="{d5e5f65c-edee-1715-5eb8-7ff6ffab2c22}" description="Anti Stick-Slip Tool after &apos;Internal Mechanics of Anti Stick-Slip Tool&apos;: a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16)" author="ASST FMU project" version="0.1.0" generationTool="asst 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ASST" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -222,130 +222,138 @@
       <Real declaredType="Energy" unit="J"/>
     </ScalarVariable>
     <!-- index 30 -->
+    <ScalarVariable name="T_stops_mean" valueReference="35" description="The stops&apos; share of T_top_mean: the angular momentum the lower part took at the impacts of the last step, over h (0 without one). Against a top of inertia I_t the top took the opposite at once: a master gives it to the body of inertia I_t alone (DrillString&apos;s T_stops_mean), the rest of T_top_mean as before. Constant between communication points: its derivative is 0" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Torque" unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="F_stops_mean" valueReference="36" description="The stops&apos; share of F_top_mean: the axial momentum the lower part took at the impacts of the last step, over h (0 without one); against a top of mass M_t, for the body of mass M_t alone (DrillString&apos;s F_stops_mean). Constant between communication points: its derivative is 0" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <!-- index 32 -->
     <ScalarVariable name="M_b" valueReference="100" description="Mass of the BHA below the tool M_b (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Mass" unit="kg" min="0.0" start="11100.0"/>
     </ScalarVariable>
-    <!-- index 31 -->
+    <!-- index 33 -->
     <ScalarVariable name="I_b" valueReference="101" description="Inertia of the BHA below the tool I_b (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Inertia" unit="kg.m2" min="0.0" start="60.8"/>
     </ScalarVariable>
-    <!-- index 32 -->
+    <!-- index 34 -->
     <ScalarVariable name="K_b" valueReference="102" description="Axial spring stiffness K_b (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="TranslationalSpringConstant" unit="N/m" min="0.0" start="950000.0"/>
     </ScalarVariable>
-    <!-- index 33 -->
+    <!-- index 35 -->
     <ScalarVariable name="D_b" valueReference="103" description="Axial damping D_b (Table 2), &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="TranslationalDampingConstant" unit="N.s/m" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <!-- index 34 -->
+    <!-- index 36 -->
     <ScalarVariable name="theta" valueReference="104" description="Lead angle of the helical spline theta (Table 2); atan(mu) &lt; theta &lt; pi/2 so that r_i &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Angle" unit="rad" min="0.0" max="1.5707963267948966" start="0.7853981633974483"/>
     </ScalarVariable>
-    <!-- index 35 -->
+    <!-- index 37 -->
     <ScalarVariable name="P" valueReference="105" description="Static pre-load of the spring P (Eq 2, Table 2), &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Force" unit="N" min="0.0" start="100000.0"/>
     </ScalarVariable>
-    <!-- index 36 -->
+    <!-- index 38 -->
     <ScalarVariable name="r_s" valueReference="106" description="Mean radius of the spline thread r_s (Table 2), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Length" unit="m" min="0.0" start="0.081"/>
     </ScalarVariable>
-    <!-- index 37 -->
+    <!-- index 39 -->
     <ScalarVariable name="mu" valueReference="107" description="Friction coefficient of the thread mu (Table 2), &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Coefficient" min="0.0" start="0.19"/>
     </ScalarVariable>
-    <!-- index 38 -->
+    <!-- index 40 -->
     <ScalarVariable name="g" valueReference="108" description="Gravitational acceleration g, &gt;= 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Acceleration" unit="m/s2" min="0.0" start="9.81"/>
     </ScalarVariable>
-    <!-- index 39 -->
+    <!-- index 41 -->
     <ScalarVariable name="friction_model" valueReference="109" description="Spline friction: 0 = the paper&apos;s (r_i = r_s tan(theta - atan(mu)) in compression and expansion, Eq 8), 1 = power screw (r_c = r_s tan(theta + atan(mu)) while the torque drives the spline, r_e = r_s tan(theta - atan(mu)) while the spring drives it back, and sticking in between; docs/physics.md)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
-    <!-- index 40 -->
+    <!-- index 42 -->
     <ScalarVariable name="stroke" valueReference="110" description="Stroke of the tool: the largest contraction dU before the spline meets its end stop [m]; 0 = unlimited (the paper)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Length" unit="m" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <!-- index 41 -->
+    <!-- index 43 -->
     <ScalarVariable name="e_stroke" valueReference="111" description="Coefficient of restitution at the end stop dU = stroke: 0 = plastic (the tool rides the stop), 1 = elastic" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Coefficient" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <!-- index 42 -->
+    <!-- index 44 -->
     <ScalarVariable name="e_return" valueReference="112" description="Coefficient of restitution at the return stop dU = 0: 0 = plastic (the paper), 1 = elastic" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Coefficient" min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <!-- index 43 -->
+    <!-- index 45 -->
     <ScalarVariable name="energy" valueReference="113" description="Energy accounting: 1 = integrate the work of the top and the bit and the energy dissipated by the spline, the damper and the stops over the run (docs/physics.md); 0 = off (no cost)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
-    <!-- index 44 -->
+    <!-- index 46 -->
     <ScalarVariable name="omega_t_start" valueReference="114" description="Angular velocity of the top (and of the tool at rest with it) at the start when the master gives no input derivative (0: the top starts from rest)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="AngularVelocity" unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 45 -->
+    <!-- index 47 -->
     <ScalarVariable name="v_t_start" valueReference="115" description="Axial velocity of the top (and of the tool at rest with it) at the start when the master gives no input derivative, positive downwards" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Velocity" unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 46 -->
+    <!-- index 48 -->
     <ScalarVariable name="I_t" valueReference="116" description="Inertia of the body that drives the top section (a drill string&apos;s lowest element), against which the stops resolve their impacts: the top&apos;s speed jumps with the lower part&apos;s [kg m2]; 0 = a top of infinite inertia, whose motion the inputs impose (the paper)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Inertia" unit="kg.m2" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <!-- index 47 -->
+    <!-- index 49 -->
     <ScalarVariable name="M_t" valueReference="117" description="Mass of the body that drives the top section, against which the stops resolve their impacts axially [kg]; 0 = a top of infinite mass (the paper)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Mass" unit="kg" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <!-- index 48 -->
+    <!-- index 50 -->
     <ScalarVariable name="alpha" valueReference="200" description="Constraint constant alpha = r_s tan(theta): dU = alpha dPhi (Eq 1)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="LeadPerAngle" unit="m/rad"/>
     </ScalarVariable>
-    <!-- index 49 -->
+    <!-- index 51 -->
     <ScalarVariable name="r_i" valueReference="201" description="Effective radius of the internal constraint r_i = r_s tan(theta - atan(mu)) (Eq 8)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Length" unit="m"/>
     </ScalarVariable>
-    <!-- index 50 -->
+    <!-- index 52 -->
     <ScalarVariable name="M_eq" valueReference="202" description="Equivalent inertia M_eq = M_b alpha r_i + I_b (Eq 9)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Inertia" unit="kg.m2"/>
     </ScalarVariable>
-    <!-- index 51 -->
+    <!-- index 53 -->
     <ScalarVariable name="T_a" valueReference="203" description="Activation torque T_a = r_i (P + M_b g) (Eq 13)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Torque" unit="N.m"/>
     </ScalarVariable>
-    <!-- index 52 -->
+    <!-- index 54 -->
     <ScalarVariable name="r_c" valueReference="204" description="Effective radius of the spline while the torque drives it: r_s tan(theta + atan(mu)) with friction_model = 1, r_i with the paper&apos;s model; from rest the tool activates above r_c (P + M_b g - W_b - M_b U_t&apos;&apos;)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Length" unit="m"/>
     </ScalarVariable>
-    <!-- index 53 -->
+    <!-- index 55 -->
     <ScalarVariable name="r_e" valueReference="205" description="Effective radius of the spline while the spring drives it back: r_s tan(theta - atan(mu)), the paper&apos;s r_i, in both models" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Length" unit="m"/>
     </ScalarVariable>
-    <!-- index 54 -->
+    <!-- index 56 -->
     <ScalarVariable name="state" valueReference="300" description="State of Table 1 holding just after the current time: 0 non-activated, 1 compression, 2 transient equilibrium (lasting), 3 expansion" causality="output" variability="discrete" initial="calculated">
       <Integer declaredType="ToolStateCode" min="0" max="3"/>
     </ScalarVariable>
-    <!-- index 55 -->
+    <!-- index 57 -->
     <ScalarVariable name="n_activations" valueReference="301" description="Number of activations since the start, re-activations at a return included" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 56 -->
+    <!-- index 58 -->
     <ScalarVariable name="n_turns" valueReference="302" description="Number of turns (dPhi&apos; = 0 with dPhi &gt; 0) since the start" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 57 -->
+    <!-- index 59 -->
     <ScalarVariable name="n_returns" valueReference="303" description="Number of returns (plastic stops at dPhi = 0) since the start" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 58 -->
+    <!-- index 60 -->
     <ScalarVariable name="n_sticks" valueReference="304" description="Number of sticks (dPhi&apos; = 0 held for a positive time with friction_model = 1) since the start" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 59 -->
+    <!-- index 61 -->
     <ScalarVariable name="n_stroke_ends" valueReference="305" description="Number of impacts at the end stop dU = stroke since the start (a sequence of bounces ending at rest on it counts its end too)" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 60 -->
+    <!-- index 62 -->
     <ScalarVariable name="n_bounces" valueReference="306" description="Number of bounces off the return stop (e_return &gt; 0) since the start" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
-    <!-- index 61 -->
+    <!-- index 63 -->
     <ScalarVariable name="n_flanks" valueReference="307" description="Number of changes of the loaded flank of the spline (the axial load on it changed sign while sliding, friction_model = 1) since the start" causality="output" variability="discrete" initial="calculated">
       <Integer min="0"/>
     </ScalarVariable>
@@ -377,34 +385,36 @@
       <Unknown index="27" dependencies=""/>
       <Unknown index="28" dependencies=""/>
       <Unknown index="29" dependencies=""/>
-      <Unknown index="54" dependencies="1 2 3 4"/>
-      <Unknown index="55" dependencies="1 2 3 4"/>
-      <Unknown index="56" dependencies=""/>
-      <Unknown index="57" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="56" dependencies="1 2 3 4"/>
+      <Unknown index="57" dependencies="1 2 3 4"/>
       <Unknown index="58" dependencies=""/>
       <Unknown index="59" dependencies=""/>
       <Unknown index="60" dependencies=""/>
       <Unknown index="61" dependencies=""/>
+      <Unknown index="62" dependencies=""/>
+      <Unknown index="63" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5" dependencies="1"/>
       <Unknown index="6" dependencies="2"/>
-      <Unknown index="7" dependencies="44"/>
-      <Unknown index="8" dependencies="45"/>
+      <Unknown index="7" dependencies="46"/>
+      <Unknown index="8" dependencies="47"/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies="3 4 30 31 34 36 37 39"/>
-      <Unknown index="12" dependencies="30 34 35 36 37 38 39"/>
-      <Unknown index="13" dependencies="3 4 30 31 34 35 36 37 38 39"/>
-      <Unknown index="14" dependencies="3 4 30 31 34 35 36 37 38 39"/>
-      <Unknown index="15" dependencies="3 4 30 31 34 35 36 37 38 39"/>
-      <Unknown index="16" dependencies="3 4 30 31 34 35 36 37 38 39"/>
-      <Unknown index="17" dependencies="3 4 30 31 34 35 36 37 38 39"/>
-      <Unknown index="18" dependencies="3 4 30 31 34 35 36 37 38 39"/>
-      <Unknown index="19" dependencies="3 4 30 31 34 35 36 37 38 39"/>
-      <Unknown index="20" dependencies="3 4 30 31 34 35 36 37 38 39"/>
-      <Unknown index="21" dependencies="3 4 30 31 34 35 36 37 38 39"/>
-      <Unknown index="22" dependencies="3 4 30 31 34 35 36 37 38 39"/>
+      <Unknown index="11" dependencies="3 4 32 33 36 38 39 41"/>
+      <Unknown index="12" dependencies="32 36 37 38 39 40 41"/>
+      <Unknown index="13" dependencies="3 4 32 33 36 37 38 39 40 41"/>
+      <Unknown index="14" dependencies="3 4 32 33 36 37 38 39 40 41"/>
+      <Unknown index="15" dependencies="3 4 32 33 36 37 38 39 40 41"/>
+      <Unknown index="16" dependencies="3 4 32 33 36 37 38 39 40 41"/>
+      <Unknown index="17" dependencies="3 4 32 33 36 37 38 39 40 41"/>
+      <Unknown index="18" dependencies="3 4 32 33 36 37 38 39 40 41"/>
+      <Unknown index="19" dependencies="3 4 32 33 36 37 38 39 40 41"/>
+      <Unknown index="20" dependencies="3 4 32 33 36 37 38 39 40 41"/>
+      <Unknown index="21" dependencies="3 4 32 33 36 37 38 39 40 41"/>
+      <Unknown index="22" dependencies="3 4 32 33 36 37 38 39 40 41"/>
       <Unknown index="23" dependencies=""/>
       <Unknown index="24" dependencies=""/>
       <Unknown index="25" dependencies=""/>
@@ -412,20 +422,22 @@
       <Unknown index="27" dependencies=""/>
       <Unknown index="28" dependencies=""/>
       <Unknown index="29" dependencies=""/>
-      <Unknown index="48" dependencies="34 36"/>
-      <Unknown index="49" dependencies="34 36 37"/>
-      <Unknown index="50" dependencies="30 31 34 36 37"/>
-      <Unknown index="51" dependencies="30 34 35 36 37 38"/>
-      <Unknown index="52" dependencies="34 36 37 39"/>
-      <Unknown index="53" dependencies="34 36 37"/>
-      <Unknown index="54" dependencies="3 4 30 31 34 35 36 37 38 39"/>
-      <Unknown index="55" dependencies="3 4 30 31 34 35 36 37 38 39"/>
-      <Unknown index="56" dependencies=""/>
-      <Unknown index="57" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="50" dependencies="36 38"/>
+      <Unknown index="51" dependencies="36 38 39"/>
+      <Unknown index="52" dependencies="32 33 36 38 39"/>
+      <Unknown index="53" dependencies="32 36 37 38 39 40"/>
+      <Unknown index="54" dependencies="36 38 39 41"/>
+      <Unknown index="55" dependencies="36 38 39"/>
+      <Unknown index="56" dependencies="3 4 32 33 36 37 38 39 40 41"/>
+      <Unknown index="57" dependencies="3 4 32 33 36 37 38 39 40 41"/>
       <Unknown index="58" dependencies=""/>
       <Unknown index="59" dependencies=""/>
       <Unknown index="60" dependencies=""/>
       <Unknown index="61" dependencies=""/>
+      <Unknown index="62" dependencies=""/>
+      <Unknown index="63" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -54,6 +54,8 @@ CONNECTIONS = [
     ("tool", "J_uu", "string", "J_uu"),
     ("tool", "T_top_mean", "string", "T_top_mean"),
     ("tool", "F_top_mean", "string", "F_top_mean"),
+    ("tool", "T_stops_mean", "string", "T_stops_mean"),
+    ("tool", "F_stops_mean", "string", "F_stops_mean"),
     ("tool", "Phi_b", "rock", "Phi_bit"),
     ("tool", "omega_b", "rock", "omega_bit"),
     ("tool", "U_b", "rock", "U_bit"),
@@ -200,6 +202,12 @@ def initial_values(case: Case, fmu_dir: pathlib.Path = ROOT / "fmu") -> dict:
             comp.fmu.enterInitializationMode()
             comp.set(params[c])
             comp.set(inputs[c])
+        # The tool's stops resolve their impacts against the string's lowest element (unless the
+        # case says otherwise): its inertia and mass are the tool's I_t and M_t.
+        for top, low in (("I_t", "I_low"), ("M_t", "M_low")):
+            if top not in params["tool"]:
+                params["tool"][top] = comps["string"].get([low])[0]
+                comps["tool"].set({top: params["tool"][top]})
         last = None
         for _ in range(START_PASSES):
             now = []
@@ -243,7 +251,12 @@ def run_fmpy(case: Case, scheme: str = "gauss-seidel", fmu_dir: pathlib.Path = R
         for k in range(n + 1):
             t = k * case.h
             if scheme == "gauss-seidel":
-                # The string's end to the tool, with its velocity and acceleration.
+                # The stops' impulses of the last step first: the string's end takes them at
+                # once (its speeds jump as the tool's top did), and its motion then goes to the
+                # tool with its velocity and acceleration.
+                for src, out, dst, inp in CONNECTIONS:
+                    if out in ("T_stops_mean", "F_stops_mean"):
+                        comps[dst].set({inp: comps[src].get([out])[0]})
                 phi, w, alpha, u, v, a = string.get(["Phi_end", "omega_end", "alpha_end", "U_end", "v_end", "a_end"])
                 tool.set({"Phi_t": phi, "U_t": u})
                 tool.fmu.setRealInputDerivatives(top, [1, 1], [w, v])
@@ -251,7 +264,7 @@ def run_fmpy(case: Case, scheme: str = "gauss-seidel", fmu_dir: pathlib.Path = R
                 # Then the bit's motion to the rock, its loads to the tool, the tool's loads up.
                 for pair in (("tool", "rock"), ("rock", "tool"), ("tool", "string")):
                     for src, out, dst, inp in CONNECTIONS:
-                        if (src, dst) == pair:
+                        if (src, dst) == pair and out not in ("T_stops_mean", "F_stops_mean"):
                             comps[dst].set({inp: comps[src].get([out])[0]})
                 record(k)
             elif k == 0:

@@ -7,7 +7,7 @@
 //! it uses nothing of this crate.
 //!
 //! Value references are unique over all types and never move (tests/value_references.rs): inputs
-//! 0-3, Real outputs 10-34, the model's parameters 100-113 and 116-117, the FMU's own 114-115,
+//! 0-3, Real outputs 10-36, the model's parameters 100-113 and 116-117, the FMU's own 114-115,
 //! calculated parameters 200-205, Integer outputs 300-307.
 
 use asst_model::{Derived, EventCounts, Outputs, PARAMETERS, Tool, ToolState};
@@ -46,6 +46,8 @@ pub mod vr {
     pub const D_FRICTION: u32 = 32;
     pub const D_DAMPER: u32 = 33;
     pub const D_IMPACT: u32 = 34;
+    pub const T_STOPS_MEAN: u32 = 35;
+    pub const F_STOPS_MEAN: u32 = 36;
     pub const M_B: u32 = super::parameter_vr("M_b");
     pub const I_B: u32 = super::parameter_vr("I_b");
     pub const K_B: u32 = super::parameter_vr("K_b");
@@ -74,12 +76,12 @@ pub mod vr {
 }
 
 /// A Real output and how it is read: from the tool's outputs at the communication point and
-/// [T_top_mean, F_top_mean], the means over the last step; and its first time derivative
+/// [T_top_mean, F_top_mean, T_stops_mean, F_stops_mean], the means over the last step; and its first time derivative
 /// (fmi2GetRealOutputDerivatives), which every Real output has.
 #[derive(Clone, Copy)]
 pub struct RealOutput {
     pub var: Variable,
-    pub get: fn(&Outputs, &[f64; 2]) -> f64,
+    pub get: fn(&Outputs, &[f64; 4]) -> f64,
     pub rate: Rate,
 }
 
@@ -161,7 +163,7 @@ const fn output(
     description: &'static str,
     output_deps: &'static [&'static str],
     initial_deps: &'static [&'static str],
-    get: fn(&Outputs, &[f64; 2]) -> f64,
+    get: fn(&Outputs, &[f64; 4]) -> f64,
     rate: Rate,
 ) -> RealOutput {
     let var = Variable::output(vr, name, ty, unit, description, output_deps, initial_deps);
@@ -326,7 +328,7 @@ pub const INPUTS: [Variable; 4] = [
 /// energy tallies' powers from the model; 0 for the means over the last step (constant until the
 /// next), the interface inertia (constant in a state) and the impacts' tally (it only jumps).
 #[rustfmt::skip]
-pub const REAL_OUTPUTS: [RealOutput; 25] = [
+pub const REAL_OUTPUTS: [RealOutput; 27] = [
     output(vr::PHI_B, "Phi_b", "Angle", "rad", "Rotation of the lower part (BHA below the tool) Phi_b = Phi_t - dPhi", D_PHI_T, D_PHI_T, |o, _| o.Phi_b, |o, _| o.omega_b),
     output(vr::U_B, "U_b", "Length", "m", "Axial displacement of the lower part U_b = U_t - dU, positive downwards", D_U_T, D_U_T, |o, _| o.U_b, |o, _| o.v_b),
     output(vr::OMEGA_B, "omega_b", "AngularVelocity", "rad/s", "Angular velocity of the lower part, dPhi_b/dt", NO_DEPS, &["omega_t_start"], |o, _| o.omega_b, |o, t| t.inputs_now().Phi_t.eval(0.0)[2] - o.dPhi_ddot),
@@ -352,6 +354,8 @@ pub const REAL_OUTPUTS: [RealOutput; 25] = [
     output(vr::D_FRICTION, "D_friction", "Energy", "J", "Energy dissipated by the spline's friction since the start, int (T_top - alpha L) dPhi' dt; >= 0 at every instant with friction_model = 1, negative in compression with the paper's model (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.D_friction, |_, t| t.rates().energy[4]),
     output(vr::D_DAMPER, "D_damper", "Energy", "J", "Energy dissipated by the axial damper D_b since the start (0 unless energy = 1)", NO_DEPS, NO_DEPS, |o, _| o.energy.D_damper, |_, t| t.rates().energy[5]),
     output(vr::D_IMPACT, "D_impact", "Energy", "J", "Energy taken by the impacts at the return stop and the end stop since the start (0 unless energy = 1); it changes only at an impact: its derivative is 0", NO_DEPS, NO_DEPS, |o, _| o.energy.D_impact, |_, _| 0.0),
+    output(vr::T_STOPS_MEAN, "T_stops_mean", "Torque", "N.m", "The stops' share of T_top_mean: the angular momentum the lower part took at the impacts of the last step, over h (0 without one). Against a top of inertia I_t the top took the opposite at once: a master gives it to the body of inertia I_t alone (DrillString's T_stops_mean), the rest of T_top_mean as before. Constant between communication points: its derivative is 0", NO_DEPS, NO_DEPS, |_, m| m[2], |_, _| 0.0),
+    output(vr::F_STOPS_MEAN, "F_stops_mean", "Force", "N", "The stops' share of F_top_mean: the axial momentum the lower part took at the impacts of the last step, over h (0 without one); against a top of mass M_t, for the body of mass M_t alone (DrillString's F_stops_mean). Constant between communication points: its derivative is 0", NO_DEPS, NO_DEPS, |_, m| m[3], |_, _| 0.0),
 ];
 
 /// The FMU's own parameters: the top's velocity at the start, when no input derivative gives it.

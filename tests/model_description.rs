@@ -52,6 +52,8 @@ fn table_keeps_the_fmi_rules_and_the_agreed_names() {
             "D_friction",
             "D_damper",
             "D_impact",
+            "T_stops_mean",
+            "F_stops_mean",
             "state",
             "n_activations",
             "n_turns",

@@ -48,6 +48,11 @@ pub(super) struct Sample {
     pub value: [f64; 2],
 }
 
+/// A master's velocity within this fraction of the top's last jump of the velocity before it
+/// is one that has not taken the jump yet (its other differences from the FMU's are extrapolation
+/// errors of order h^2 times the jerk, far smaller than a stop's jump at any usable step).
+const LAG_TOLERANCE: f64 = 0.1;
+
 /// The rounding floor of a difference of values of size `scale`: a smaller difference is rounding
 /// in them, not motion (4 ulps).
 fn rounding_floor(scale: f64) -> f64 {
@@ -79,7 +84,16 @@ impl ToolFmu {
                 } else {
                     rounding_floor(p.abs().max(s1.value[j].abs())) / dt
                 };
-                let mismatch = w - w_own;
+                let mut mismatch = w - w_own;
+                // After the top's speed jumped at a stop (against a top of finite inertia) a
+                // master that has not yet taken the stop's momentum states the top as it was
+                // before the jump (a Jacobi master, one that corrects its body one step late):
+                // the FMU keeps its top's speed for that step rather than pull it back now and
+                // push it on at the next one (a pair of spurious loads of I_b jump / h).
+                let jump = self.jump[j];
+                if jump != 0.0 && (mismatch + jump).abs() <= LAG_TOLERANCE * jump.abs() {
+                    mismatch += jump;
+                }
                 let correction = if mismatch.abs() <= floor { 0.0 } else { mismatch / dt };
                 Signal::quadratic(p, w_own, a + correction)
             }

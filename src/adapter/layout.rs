@@ -11,7 +11,8 @@ use fmi2::{FmuModel, StateReader, StateWriter};
 
 /// Layout version (2: the previous sample without impulse flags, and the means over the last
 /// step; 3: the tool's hold and law, the counts of the new events and the energy tallies; 4: the
-/// top's inertia I_t and mass M_t among the parameters).
+/// top's inertia I_t and mass M_t among the parameters, the stops' shares of the means, the top's
+/// jump over the last step).
 const STATE_VERSION: u32 = 4;
 
 fn write_signal(w: &mut StateWriter, s: &Signal) {
@@ -221,6 +222,8 @@ pub(super) fn write(m: &ToolFmu, w: &mut StateWriter) {
     for v in m.means.unwrap_or_default() {
         w.f64(v);
     }
+    w.f64(m.jump[0]);
+    w.f64(m.jump[1]);
     let (flags, tool, base) = flags(&m.held);
     for f in flags {
         w.bool(f);
@@ -254,8 +257,9 @@ pub(super) fn read(r: &mut StateReader<'_>) -> Result<ToolFmu, String> {
     };
     m.prev = has_prev.then_some(prev);
     let has_means = r.bool()?;
-    let means = [r.finite()?, r.finite()?];
+    let means = [r.finite()?, r.finite()?, r.finite()?, r.finite()?];
     m.means = has_means.then_some(means);
+    m.jump = [r.finite()?, r.finite()?];
     let flags = [r.bool()?, r.bool()?, r.bool()?, r.bool()?];
     let tool = read_tool(r, m.params)?;
     let base = read_tool(r, m.params)?;

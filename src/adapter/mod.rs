@@ -53,8 +53,9 @@ enum Held {
 struct View {
     reals: [f64; REAL_OUTPUTS.len()],
     ints: [i32; INT_OUTPUTS.len()],
-    /// T_top and F_top averaged over the last step (or at the start, before the first step).
-    means: [f64; 2],
+    /// T_top and F_top averaged over the last step (or at the start, before the first step), and
+    /// the stops' shares of them.
+    means: [f64; 4],
     /// T_top and F_top now.
     loads: [f64; 2],
     /// The model's rates of T_top and F_top, checked with the table's values.
@@ -64,11 +65,11 @@ struct View {
 impl View {
     /// Becomes the view of `tool`, in place, with the means over the last step that `means`
     /// gives from its outputs (`None` before the first step: the loads at the start).
-    fn show(&mut self, tool: &Tool, means: impl FnOnce(&Outputs) -> Option<[f64; 2]>) {
+    fn show(&mut self, tool: &Tool, means: impl FnOnce(&Outputs) -> Option<[f64; 4]>) {
         let out = &tool.outputs();
         self.loads = [out.T_top, out.F_top];
         self.rates = [out.T_top_rate, out.F_top_rate];
-        self.means = means(out).unwrap_or(self.loads);
+        self.means = means(out).unwrap_or([self.loads[0], self.loads[1], 0.0, 0.0]);
         for (r, value) in REAL_OUTPUTS.iter().zip(&mut self.reals) {
             *value = (r.get)(out, &self.means);
         }
@@ -109,9 +110,13 @@ pub struct ToolFmu {
     du: [[Option<f64>; 2]; 4],
     /// The start of the last step, for the estimate of the top's velocity from the sample history.
     prev: Option<Sample>,
-    /// T_top and F_top averaged over the last step, impulses included ([T_top_mean, F_top_mean]);
-    /// `None` until initialization ends (then the instantaneous values stand in).
-    means: Option<[f64; 2]>,
+    /// How far the stops made the top's speeds jump over the last step (against a top of finite
+    /// inertia): a master may state the next sample without them (the input module).
+    jump: [f64; 2],
+    /// T_top and F_top averaged over the last step, impulses included, and the stops' impulses
+    /// over h ([T_top_mean, F_top_mean, T_stops_mean, F_stops_mean]); `None` until
+    /// initialization ends (then the instantaneous values and no stops stand in).
+    means: Option<[f64; 4]>,
     held: Held,
     /// The view of the readable tool, valid while `viewed`: false whenever the held tool or what
     /// it shows changes.
@@ -295,6 +300,7 @@ impl FmuModel for ToolFmu {
             u: [start(vr::PHI_T), start(vr::U_T), start(vr::W_B), start(vr::T_B)],
             du: [[None; 2]; 4],
             prev: None,
+            jump: [0.0; 2],
             means: None,
             held: Held::Unmade,
             view: View::default(),
@@ -352,7 +358,8 @@ impl FmuModel for ToolFmu {
     fn exit_initialization(&mut self) -> Result<(), String> {
         checked_derived(&self.params)?;
         // Before the first step the means are the loads at the start, fixed from now on.
-        self.means = Some(self.view()?.loads);
+        let loads = self.view()?.loads;
+        self.means = Some([loads[0], loads[1], 0.0, 0.0]);
         self.viewed = false;
         Ok(())
     }
@@ -437,9 +444,11 @@ impl FmuModel for ToolFmu {
         let start = tool.bit_velocity();
         let (t_b, w_b) = (tool.input_now(|u| &u.T_b), tool.input_now(|u| &u.W_b));
         if let Err(e) = tool.advance_to(t_end) {
+            tool.take_stops();
             self.failed(tool, started);
             return Err(e.to_string());
         }
+        let stops = tool.take_stops();
         // The momentum the tool passed up over the step, stops included (Eqs 6 and 7 integrated):
         // int T_top = I_b [omega_b] + int T_b, int F_top = M_b [v_b] - M_b g h + int W_b.
         let h = t_end - t;
@@ -449,6 +458,8 @@ impl FmuModel for ToolFmu {
             Some([
                 p.I_b * (o.omega_b - start[0]) / h + mean(&t_b),
                 p.M_b * (o.v_b - start[1]) / h - p.M_b * p.g + mean(&w_b),
+                stops.momentum[0] / h,
+                stops.momentum[1] / h,
             ])
         };
         // Should inputs or parameters ever overflow an output product (MAX_MAGNITUDE keeps them
@@ -467,6 +478,7 @@ impl FmuModel for ToolFmu {
             ));
         }
         self.means = Some(self.view.means);
+        self.jump = stops.top_jump;
         self.prev = self.next_sample(t, t_end);
         self.du = [[None; 2]; 4];
         // The outputs just checked are those a following fmi2GetReal reads.

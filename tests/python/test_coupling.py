@@ -222,14 +222,32 @@ def test_libcosim_and_the_python_master_agree():
 
 
 def test_the_activated_tool_converges_with_the_step_when_the_stops_momentum_reaches_the_string():
-    # The tool activates at every breakaway and returns with plastic stops; the string gets the
-    # stops' momentum through T_top_mean (DrillString's correction). Its trajectory then converges
-    # with h: the stick-slip measures at 1 ms and at 0.5 ms agree.
-    case = replace(ds.CASES["pendulum"], t_end=30.0)
-    a, b = (ds.metrics(ds.run_fmpy(replace(case, h=h))) for h in (1e-3, 5e-4))
+    # The tool activates at every breakaway and returns with plastic stops, resolved against the
+    # string's lowest element (I_t, M_t); the string takes the stops' momentum at once
+    # (T_stops_mean) and the rest of T_top_mean through DrillString's correction. The trajectory
+    # then converges with h at first order: the stick-slip measures at 1 ms and 0.5 ms agree, and
+    # the time activated moves by about half as much from 0.5 to 0.25 ms as from 1 to 0.5 ms.
+    # (Run by the Rust master, which makes the Python master's calls bit for bit: test_couple.py.)
+    import subprocess
+    import tempfile
+
+    from conftest import ROOT, asst_cli
+
+    def measures(h):
+        with tempfile.TemporaryDirectory() as d:
+            subprocess.run(asst_cli() + ["couple", str(ROOT / "fmu" / "DrillingSystem.ssp"), "--out", d,
+                                         "--t-end", "30", "--h", repr(h), "--no-plots"],
+                           check=True, capture_output=True, timeout=600)
+            with open(f"{d}/metrics.csv") as f:
+                names, values = (line.strip().split(",") for line in f)
+            return dict(zip(names, map(float, values)))
+
+    a, b, c = (measures(h) for h in (1e-3, 5e-4, 2.5e-4))
     assert a["time_activated"] > 0.1, a
-    # Measured: 0, 0.0011, 0.0022 and 1.6 %; without the two mean connections 0.012, 0.019, 0.093
-    # and 7 %.
-    for key, tol in (("stick_fraction", 0.002), ("peak_bit_over_top", 0.005), ("time_activated", 0.005)):
+    # Measured: stick fraction 0.2948 / 0.2949 / 0.2948, peak 2.4060 / 2.4051 / 2.4045, time
+    # activated 0.2420 / 0.2321 / 0.2267 (0.2259 at 0.1 ms).
+    for key, tol in (("stick_fraction", 0.002), ("peak_bit_over_top", 0.005)):
         assert abs(a[key] - b[key]) <= tol, (key, a[key], b[key])
+    d1, d2 = abs(a["time_activated"] - b["time_activated"]), abs(b["time_activated"] - c["time_activated"])
+    assert d1 < 0.02 and d2 < 0.7 * d1, (a["time_activated"], b["time_activated"], c["time_activated"])
     assert a["TOB_swing"] == pytest.approx(b["TOB_swing"], rel=0.03)

@@ -32,4 +32,4 @@ pub use outputs::{Outputs, Rates};
 pub use params::{Derived, MAX_OMEGA_N, PARAMETERS, ParamError, Parameter, Params};
 pub use scenario::{SCENARIOS, Scenario, scenario};
 pub use state::{Event, EventCounts, EventKind, ToolState};
-pub use tool::{IMPULSE_THRESHOLD, Memory, SolveError, Tool};
+pub use tool::{IMPULSE_THRESHOLD, Memory, SolveError, Stops, Tool};

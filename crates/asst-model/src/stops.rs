@@ -41,8 +41,14 @@ impl Tool {
     /// An impact at tau that changes dPhi' from `v` to `v_after`: its energy, and against a top
     /// of finite inertia (I_t, M_t) the jump of the top's speeds (module documentation).
     pub(crate) fn impact(&mut self, tau: f64, v: f64, v_after: f64) {
-        let jump = self.top_jump(v_after - v);
+        let dv = v_after - v;
+        let jump = self.top_jump(dv);
         self.tally_impact(tau, v, v_after, jump);
+        // The lower part's speeds jump by the top's less the relative ones (Eq 1).
+        self.stops.momentum[0] += self.p.I_b * (jump[0] - dv);
+        self.stops.momentum[1] += self.p.M_b * (jump[1] - self.d.alpha * dv);
+        self.stops.top_jump[0] += jump[0];
+        self.stops.top_jump[1] += jump[1];
         if jump != [0.0; 2] {
             self.jump_top(tau, jump);
         }

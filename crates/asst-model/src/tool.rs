@@ -111,6 +111,16 @@ pub struct Memory {
     pub energy: Energy,
 }
 
+/// What the stops' impacts did over an interval: the momentum the lower part took at them,
+/// [angular (N m s), axial (N s)] (I_b and M_b times its speeds' jumps), the impulsive part of
+/// what the tool passes up; and the jumps of the top's speeds against a top of finite inertia
+/// (src/stops.rs), [rad/s, m/s], which a master that keeps the momentum gives its body too.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stops {
+    pub momentum: [f64; 2],
+    pub top_jump: [f64; 2],
+}
+
 /// The anti stick-slip tool: parameters, the current inputs and the relative motion.
 #[derive(Clone, Debug)]
 pub struct Tool {
@@ -148,6 +158,8 @@ pub struct Tool {
     pub(crate) counts: EventCounts,
     pub(crate) events: Vec<Event>,
     pub(crate) energy: Energy,
+    /// What the stops' impacts did since the last [`Tool::take_stops`].
+    pub(crate) stops: Stops,
     /// sin_cos of the forcing's phase and of the free response's phase (pure caches).
     pub(crate) trig: SinCosMemo,
     pub(crate) trig_free: SinCosMemo,
@@ -201,6 +213,7 @@ impl Tool {
             counts: EventCounts::default(),
             events: Vec::new(),
             energy: Energy::default(),
+            stops: Stops::default(),
             trig: SinCosMemo::default(),
             trig_free: SinCosMemo::default(),
             #[cfg(test)]
@@ -258,6 +271,11 @@ impl Tool {
 
     pub fn counts(&self) -> EventCounts {
         self.counts
+    }
+
+    /// What the stops' impacts did since the last call, and forgets it.
+    pub fn take_stops(&mut self) -> Stops {
+        std::mem::take(&mut self.stops)
     }
 
     /// The events since the last drain, in time order.

@@ -17,7 +17,7 @@
 //! in which the tool follows the jump: a correction is not corrected again.
 
 use crate::table::{INPUTS, MODEL_INFO, REAL_OUTPUTS, vr};
-use drillstring_model::system::N_INPUTS;
+use drillstring_model::system::{N_INPUTS, System};
 use drillstring_model::{DrillString, Inputs, Linear, Params};
 use fmi2::variables::{ModelInfo, Variable};
 use fmi2::{FmuModel, StateReader, StateWriter, Taken};
@@ -31,9 +31,11 @@ pub const MAX_MAGNITUDE: f64 = 1e12;
 const WITH_RATE: usize = 6;
 /// The positions of T_top_mean and F_top_mean in [`INPUTS`].
 const MEANS: [usize; 2] = [10, 11];
+/// The positions of T_stops_mean and F_stops_mean in [`INPUTS`].
+const STOPS: [usize; 2] = [12, 13];
 
-/// Layout version of the serialized state.
-const STATE_VERSION: u32 = 1;
+/// Layout version of the serialized state (2: the stops' impulse applied since the last step).
+const STATE_VERSION: u32 = 2;
 
 /// The bound on the work of one step: no call may run for seconds. The exact step takes the
 /// matrix exponential of the input-augmented matrix M = [[A, B, 0], [0, 0, I], [0, 0, 0]] h by
@@ -79,6 +81,9 @@ pub struct StringFmu {
     given: Option<Given>,
     /// Whether T_top_mean or F_top_mean was set since the last step.
     means_set: bool,
+    /// The impulse of the tool's stops over the last step that the lowest element took at this
+    /// communication point: -h [T_stops_mean, F_stops_mean] (a set replaces it).
+    stops_taken: [f64; 2],
     t: f64,
     /// max(||A(J)||_1, ||B||_1, 1) of the string's state space for the last few J (by their bits):
     /// the step's bound on its work ([`WORK_BUDGET`]).
@@ -197,6 +202,22 @@ impl StringFmu {
         ))
     }
 
+    /// The lowest element takes the opposite of the tool's stops' impulses over the last step at
+    /// once and alone (the tool's top took it at the impacts, resolved against this element):
+    /// what it took before at this point is replaced. Nothing before the first step (there is
+    /// no last step).
+    fn take_stops(&mut self) -> Result<(), String> {
+        let (Some(g), Some(s)) = (self.given, self.string.as_mut()) else {
+            return Ok(());
+        };
+        let impulse = [-g.h * self.u[STOPS[0]], -g.h * self.u[STOPS[1]]];
+        let more = [impulse[0] - self.stops_taken[0], impulse[1] - self.stops_taken[1]];
+        s.apply_impulse(more, &[0.0; 4])?;
+        self.stops_taken = impulse;
+        self.view = None;
+        Ok(())
+    }
+
     /// Steps `next` over `h` with the inputs `u` (the momentum correction at its start, the
     /// bound on the work, the exact step, the outputs checked) and says what it gave the tool.
     fn step_string(&mut self, next: &mut DrillString, u: &Inputs, h: f64) -> Result<Given, String> {
@@ -205,9 +226,13 @@ impl StringFmu {
         let start = next.end(u);
         if let (Some(g), true) = (self.given, self.means_set) {
             // The momentum the tool took beyond what the string gave it, taken from the string
-            // and the tool together (M + J).
+            // and the tool together (M + J); of the stops' share, the lowest element took its
+            // part already (take_stops).
             let taken = [g.h * self.u[MEANS[0]], g.h * self.u[MEANS[1]]];
-            let impulse = [g.momentum[0] - taken[0], g.momentum[1] - taken[1]];
+            let impulse = [
+                g.momentum[0] - taken[0] - self.stops_taken[0],
+                g.momentum[1] - taken[1] - self.stops_taken[1],
+            ];
             next.apply_impulse(impulse, &u.J)?;
         }
         self.bound_work(next, &u.J, h)?;
@@ -252,6 +277,7 @@ impl FmuModel for StringFmu {
             started: false,
             given: None,
             means_set: false,
+            stops_taken: [0.0; 2],
             t: 0.0,
             norms: Vec::new(),
             view: None,
@@ -269,8 +295,15 @@ impl FmuModel for StringFmu {
             return Err(format!("absurd magnitude (|value| > {MAX_MAGNITUDE:e})"));
         }
         if let Some(i) = input_index(var) {
+            let was = self.u[i];
             self.u[i] = value;
             self.means_set |= MEANS.contains(&i);
+            if STOPS.contains(&i)
+                && let Err(e) = self.take_stops()
+            {
+                self.u[i] = was;
+                return Err(e);
+            }
         } else if var.vr == vr::OMEGA0 {
             self.omega0 = value;
         } else {
@@ -323,6 +356,15 @@ impl FmuModel for StringFmu {
         if var.vr == vr::OMEGA0 {
             return Ok(self.omega0);
         }
+        if matches!(var.vr, vr::I_LOW | vr::M_LOW) {
+            let sys = System::new(&self.params, false).map_err(|e| e.to_string())?;
+            let last = |m: &[f64]| m.last().copied().unwrap_or(0.0);
+            return Ok(if var.vr == vr::I_LOW {
+                last(&sys.torsion.m)
+            } else {
+                last(&sys.axial.m)
+            });
+        }
         self.params.get(var.name).ok_or_else(|| unknown(var))
     }
 
@@ -371,6 +413,7 @@ impl FmuModel for StringFmu {
                 self.started = true;
                 self.given = Some(given);
                 self.means_set = false;
+                self.stops_taken = [0.0; 2];
                 self.du = [None; WITH_RATE];
                 self.t = t_end;
                 self.view = None;
@@ -405,6 +448,8 @@ impl FmuModel for StringFmu {
         }
         w.bool(self.started);
         w.bool(self.means_set);
+        w.f64(self.stops_taken[0]);
+        w.f64(self.stops_taken[1]);
         match self.given {
             Some(g) => {
                 w.bool(true);
@@ -450,6 +495,7 @@ impl FmuModel for StringFmu {
         }
         fmu.started = r.bool()?;
         fmu.means_set = r.bool()?;
+        fmu.stops_taken = [r.finite()?, r.finite()?];
         if r.bool()? {
             let h = r.finite()?;
             if h <= 0.0 {

@@ -4,7 +4,8 @@
 //! declaration in the model (`drillstring_model::PARAMETERS`), with the value reference 100 + its
 //! index. build.rs compiles this very file as a module, so it uses nothing of this crate.
 //!
-//! Value references: inputs 0-11, Real outputs 20-28, parameters 100-, the FMU's own 200.
+//! Value references (tests/value_references.txt holds every released one): inputs 0-13, Real
+//! outputs 20-28, parameters 100-, the FMU's own parameter 200, calculated parameters 201-202.
 
 use drillstring_model::{DrillString, End, Inputs, PARAMETERS};
 use fmi2::variables::{Capabilities, ModelInfo, SimpleType, Unit, VarType, Variable, concat, names, parameters};
@@ -23,6 +24,8 @@ pub mod vr {
     pub const J_UU: u32 = 9;
     pub const T_TOP_MEAN: u32 = 10;
     pub const F_TOP_MEAN: u32 = 11;
+    pub const T_STOPS_MEAN: u32 = 12;
+    pub const F_STOPS_MEAN: u32 = 13;
     pub const PHI_END: u32 = 20;
     pub const OMEGA_END: u32 = 21;
     pub const U_END: u32 = 22;
@@ -33,6 +36,8 @@ pub mod vr {
     pub const OMEGA_DRIVE: u32 = 27;
     pub const F_HOOK_LOAD: u32 = 28;
     pub const OMEGA0: u32 = 200;
+    pub const I_LOW: u32 = 201;
+    pub const M_LOW: u32 = 202;
 }
 
 /// A Real output and how it is read: from the string, its lower end and the inputs now; and its
@@ -101,7 +106,7 @@ const NO_DEPS: &[&str] = &[];
 /// J_uu a, alpha and a the accelerations of the string's lower end; and, optionally, the means
 /// of T_top and F_top over the last step, which make the momentum exchanged with the tool exact.
 #[rustfmt::skip]
-pub const INPUTS: [Variable; 12] = [
+pub const INPUTS: [Variable; 14] = [
     Variable::input(vr::OMEGA_TD, "omega_td", "AngularVelocity", "rad/s", 5.0, "Top-drive speed, imposed when top_mode = 0"),
     Variable::input(vr::T_TD, "T_td", "Torque", "N.m", 0.0, "Top-drive motor torque on the top inertia, imposed when top_mode = 1"),
     Variable::input(vr::V_HOOK, "v_hook", "Velocity", "m/s", 0.0, "Hook speed, downwards, imposed when hook_mode = 0"),
@@ -114,6 +119,8 @@ pub const INPUTS: [Variable; 12] = [
     Variable::input(vr::J_UU, "J_uu", "Mass", "kg", 0.0, "Interface inertia of the tool dF_top/da, added to the lowest axial element (ASST output J_uu)"),
     Variable::input(vr::T_TOP_MEAN, "T_top_mean", "Torque", "N.m", 0.0, "The tool's torque averaged over the last step, its stops' impulses included (ASST output T_top_mean): where set after a step, the momentum it passed up beyond what the split form gave the string is given to the string at the start of the next step"),
     Variable::input(vr::F_TOP_MEAN, "F_top_mean", "Force", "N", 0.0, "The tool's force averaged over the last step, its stops' impulses included (ASST output F_top_mean), used as T_top_mean"),
+    Variable::input(vr::T_STOPS_MEAN, "T_stops_mean", "Torque", "N.m", 0.0, "The stops' share of the tool's T_top_mean (ASST output T_stops_mean): where set after a step, the lowest element takes the opposite of h T_stops_mean at once and alone, its speed jumping as the tool's top did at the impacts (the tool resolves them against this element, ASST parameter I_t = I_low); the rest of T_top_mean is shared with the tool as before"),
+    Variable::input(vr::F_STOPS_MEAN, "F_stops_mean", "Force", "N", 0.0, "The stops' share of the tool's F_top_mean (ASST output F_stops_mean), used as T_stops_mean (ASST parameter M_t = M_low)"),
 ];
 
 // Dependencies. The lower end's position and velocity are states: no direct feedthrough. Its
@@ -125,8 +132,14 @@ pub const INPUTS: [Variable; 12] = [
 /// The inputs before the means (their value references are their positions).
 const BEFORE_MEANS: usize = vr::T_TOP_MEAN as usize;
 const D_ALL: &[&str] = &names::<BEFORE_MEANS>(&[INPUTS.split_at(BEFORE_MEANS).0]);
-const D_DRIVE: &[&str] = &["omega_td", "T_td"];
-const D_HOOK: &[&str] = &["v_hook", "F_hook"];
+// The stops' impulses make the lowest element's speeds jump at the communication point: its
+// speeds, its accelerations (through the dampers) and, where the lowest element neighbours the
+// top, the loads of the drive and the hook follow them at once.
+const D_STOPS: &[&str] = &["T_stops_mean", "F_stops_mean"];
+const D_ALL_STOPS: &[&str] = &names::<{ BEFORE_MEANS + 2 }>(&[INPUTS.split_at(BEFORE_MEANS).0, D_STOPS_VARS]);
+const D_STOPS_VARS: &[Variable] = INPUTS.split_at(BEFORE_MEANS + 2).1;
+const D_DRIVE: &[&str] = &["omega_td", "T_td", "T_stops_mean"];
+const D_HOOK: &[&str] = &["v_hook", "F_hook", "F_stops_mean"];
 /// Every known the start depends on: the inputs but the means over a last step (there is none),
 /// the model's parameters and omega0.
 const KNOWNS: [&str; D_ALL.len() + PARAMETERS.len() + 1] =
@@ -152,11 +165,11 @@ const fn output(
 #[rustfmt::skip]
 pub const REAL_OUTPUTS: [RealOutput; 9] = [
     output(vr::PHI_END, "Phi_end", "Angle", "rad", "Angle of the string's lower end, the tool's top (to ASST Phi_t)", NO_DEPS, |_, e, _| e.Phi, |_, r, _| r.Phi),
-    output(vr::OMEGA_END, "omega_end", "AngularVelocity", "rad/s", "Angular speed of the lower end (the derivative of Phi_end)", NO_DEPS, |_, e, _| e.omega, |_, r, _| r.omega),
+    output(vr::OMEGA_END, "omega_end", "AngularVelocity", "rad/s", "Angular speed of the lower end (the derivative of Phi_end)", D_STOPS, |_, e, _| e.omega, |_, r, _| r.omega),
     output(vr::U_END, "U_end", "Length", "m", "Axial position of the lower end, downwards (to ASST U_t)", NO_DEPS, |_, e, _| e.U, |_, r, _| r.U),
-    output(vr::V_END, "v_end", "Velocity", "m/s", "Axial velocity of the lower end, downwards (the derivative of U_end)", NO_DEPS, |_, e, _| e.v, |_, r, _| r.v),
-    output(vr::ALPHA_END, "alpha_end", "AngularAcceleration", "rad/s2", "Angular acceleration of the lower end under the inputs now", D_ALL, |_, e, _| e.alpha, |_, r, _| r.alpha),
-    output(vr::A_END, "a_end", "Acceleration", "m/s2", "Axial acceleration of the lower end under the inputs now, downwards", D_ALL, |_, e, _| e.a, |_, r, _| r.a),
+    output(vr::V_END, "v_end", "Velocity", "m/s", "Axial velocity of the lower end, downwards (the derivative of U_end)", D_STOPS, |_, e, _| e.v, |_, r, _| r.v),
+    output(vr::ALPHA_END, "alpha_end", "AngularAcceleration", "rad/s2", "Angular acceleration of the lower end under the inputs now", D_ALL_STOPS, |_, e, _| e.alpha, |_, r, _| r.alpha),
+    output(vr::A_END, "a_end", "Acceleration", "m/s2", "Axial acceleration of the lower end under the inputs now, downwards", D_ALL_STOPS, |_, e, _| e.a, |_, r, _| r.a),
     output(vr::T_DRIVE, "T_drive", "Torque", "N.m", "Torque the top drive delivers: what imposing omega_td takes (top_mode = 0), or T_td (top_mode = 1)", D_DRIVE, |s, _, u| s.top_drive_torque(u), |s, _, u| s.top_drive_torque_rate(u)),
     output(vr::OMEGA_DRIVE, "omega_drive", "AngularVelocity", "rad/s", "Speed of the top drive now: omega_td as set (top_mode = 0), or that of the top inertia (top_mode = 1)", D_DRIVE, |s, _, u| s.top_drive_speed_with(u), |s, _, u| s.top_drive_speed_rate(u)),
     output(vr::F_HOOK_LOAD, "F_hook_load", "Force", "N", "Force in the hook, upwards: the weight the hook carries", D_HOOK, |s, _, u| s.hook_load(u), |s, _, u| s.hook_load_rate(u)),
@@ -184,9 +197,18 @@ const OUTPUTS: [Variable; REAL_OUTPUTS.len()] = {
     out
 };
 
+/// The lowest element's inertia and mass: the body the tool's stops resolve their impacts
+/// against (ASST parameters I_t and M_t).
+#[rustfmt::skip]
+pub const CALCULATED: [Variable; 2] = [
+    Variable::calculated(vr::I_LOW, "I_low", "Inertia", "kg.m2", "Inertia of the lowest torsional element, the string's lower end: what the tool below takes as I_t (its stops resolve their impacts against it)", &PARAM_NAMES),
+    Variable::calculated(vr::M_LOW, "M_low", "Mass", "kg", "Mass of the lowest axial element: what the tool below takes as M_t", &PARAM_NAMES),
+];
+const PARAM_NAMES: [&str; PARAMETERS.len()] = names(&[&PARAMS]);
+
 /// The variables, sorted by value reference.
-pub const VARIABLES: [Variable; INPUTS.len() + OUTPUTS.len() + PARAMS.len() + 1] =
-    concat(&[&INPUTS, &OUTPUTS, &PARAMS, &[OMEGA0]]);
+pub const VARIABLES: [Variable; INPUTS.len() + OUTPUTS.len() + PARAMS.len() + 1 + CALCULATED.len()] =
+    concat(&[&INPUTS, &OUTPUTS, &PARAMS, &[OMEGA0], &CALCULATED]);
 
 const _: () = assert!(
     PARAMETERS.len() < 100,

@@ -26,8 +26,8 @@ const MOTION: &[Motion] = &[
 
 /// The tool's means over the last step are not set: set, they give the string the momentum the
 /// tool took beyond what the split loads gave it (an impulse), which only the tool can say
-/// consistently (tests/python/test_coupling.py runs them coupled).
-const UNSET: &[&str] = &["T_top_mean", "F_top_mean"];
+/// consistently (tests/python/test_coupling.py runs them coupled); so do its stops' shares.
+const UNSET: &[&str] = &["T_top_mean", "F_top_mean", "T_stops_mean", "F_stops_mean"];
 
 /// Speed mode and torque/load mode of the pendulum (model 0), and the distributed string of 8
 /// elements (model 2).
