@@ -14,8 +14,9 @@ import pathlib
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from fmpy import extract, read_model_description
+from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
+from unpacked import Unpacked
 
 INPUTS = ("Phi_t", "U_t", "W_b", "T_b")
 REAL_OUTPUTS = ("Phi_b", "U_b", "omega_b", "v_b", "dPhi", "dU", "T_e", "T_i", "T_top", "F_top")
@@ -118,14 +119,28 @@ SCENARIOS = {
 
 
 class Model:
-    """An extracted FMU and its model description, shared by the instances made from it."""
+    """An extracted FMU and its model description, shared by the instances made from it. Without
+    `unzipdir` it unpacks the FMU into a temporary folder of its own, removed by `close()` or at
+    the end of a `with` block (and at the latest when the process exits)."""
 
     def __init__(self, fmu_path: str | pathlib.Path, unzipdir: str | pathlib.Path | None = None):
         self.path = str(fmu_path)
         self.md = read_model_description(self.path)
-        self.unzipdir = str(unzipdir) if unzipdir is not None else extract(self.path)
+        self._unpacked = None if unzipdir is not None else Unpacked([self.path], prefix="asst-")
+        self.unzipdir = str(unzipdir) if unzipdir is not None else self._unpacked[0]
         self.vars = {v.name: v for v in self.md.modelVariables}
         self.vr = {name: v.valueReference for name, v in self.vars.items()}
+
+    def close(self):
+        """Removes the folder it unpacked the FMU into (none when given one); free the instances first."""
+        if self._unpacked is not None:
+            self._unpacked.close()
+
+    def __enter__(self) -> "Model":
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
     def instance(self, name: str = "asst", logging: bool = False) -> "Instance":
         return Instance(self, name, logging)

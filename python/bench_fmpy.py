@@ -24,12 +24,13 @@ import time
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 
 import numpy as np  # noqa: E402
-from fmpy import extract, read_model_description, simulate_fmu  # noqa: E402
+from fmpy import read_model_description, simulate_fmu  # noqa: E402
 import fmpy.simulation as sim  # noqa: E402
 from fmpy.fmi2 import FMU2Slave  # noqa: E402
 
 from asst_fmu import SCENARIOS, paper_start_values  # noqa: E402
 from docs_section import write_section  # noqa: E402
+from unpacked import Unpacked  # noqa: E402
 
 H = 1e-3
 OUTPUTS = ["Phi_b", "U_b", "omega_b", "v_b", "dPhi", "dU", "T_e", "T_i", "state"]
@@ -129,7 +130,12 @@ def main():
     ap.add_argument("--write", help="write the results into this markdown file")
     args = ap.parse_args()
     md = read_model_description(args.fmu)
-    unzipdir = extract(args.fmu)
+    with Unpacked([args.fmu], prefix="bench-fmpy-") as files:
+        bench(args, md, files[0])
+
+
+def bench(args, md, unzipdir: str):
+    """The measurements of `main` on the FMU unpacked into `unzipdir`."""
     sc = SCENARIOS["figure7"]
     tab = table(sc)
     steps = int(round(sc.t_end / H))

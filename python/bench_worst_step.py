@@ -24,7 +24,11 @@ CASES = [
 
 
 def main(path="fmu/ASST.fmu"):
-    model = Model(path)
+    with Model(path) as model:
+        worst_steps(model)
+
+
+def worst_steps(model):
     for name, params, h, t_b in CASES:
         inst = model.instance("worst")
         inst.start(dict(TABLE2, **params), 0.0, None, {"Phi_t": (0.0,), "U_t": (0.0,), "W_b": (8e4,), "T_b": (t_b,)})

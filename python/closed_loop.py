@@ -207,14 +207,14 @@ def main(argv=None):
     ap.add_argument("--coupling", choices=["inertia", "textbook"], default="inertia")
     ap.add_argument("--P", type=float, default=None, help="pre-load of the tool [N] (1e8: a rigid tool)")
     a = ap.parse_args(argv)
-    model = Model(a.fmu)
-    if a.what == "table":
-        table(model)
-        return 0
-    drill = replace(Drill(), m=a.mass, omega_td=a.omega)
-    params = {} if a.P is None else {"P": a.P}
-    orders = 0 if a.values_only else 1 if a.velocities_only else 2
-    r = run(model, drill, a.h, a.t_end, orders, a.coupling, params)
+    with Model(a.fmu) as model:
+        if a.what == "table":
+            table(model)
+            return 0
+        drill = replace(Drill(), m=a.mass, omega_td=a.omega)
+        params = {} if a.P is None else {"P": a.P}
+        orders = 0 if a.values_only else 1 if a.velocities_only else 2
+        r = run(model, drill, a.h, a.t_end, orders, a.coupling, params)
     w = r["omega_b"]
     print(f"bit speed {w.min():.3f} .. {w.max():.3f} rad/s (drive {drill.omega_td}), "
           f"activations, turns, returns: {r['counts']}")

@@ -25,6 +25,7 @@ masters on the 2-DOF string and writes CSV and plots under out/drilling/.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import math
 import pathlib
@@ -32,8 +33,10 @@ import sys
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from fmpy import extract, read_model_description
+from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
+
+import unpacked
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -122,12 +125,33 @@ RECORD = [
 ]
 
 
-class Component:
-    """One FMU instance with name-based access."""
+class Unpacked:
+    """The FMUs of COMPONENTS, unpacked once into one temporary folder (removed at the end of the
+    `with` block, also when a run fails or is interrupted) and read: `files[c]` is (model
+    description, folder) of component c. The masters' instances are made from it."""
 
-    def __init__(self, fmu_path: pathlib.Path, name: str):
-        self.md = read_model_description(str(fmu_path))
-        self.unzip = extract(str(fmu_path))
+    def __init__(self, fmu_dir: pathlib.Path):
+        paths = [fmu_dir / f for f in COMPONENTS.values()]
+        self.mds = [read_model_description(str(f)) for f in paths]
+        self.files = unpacked.Unpacked(paths, prefix="drilling-system-")
+
+    def __getitem__(self, comp: str):
+        k = list(COMPONENTS).index(comp)
+        return self.mds[k], self.files[k]
+
+    def __enter__(self) -> "Unpacked":
+        return self
+
+    def __exit__(self, *exc):
+        self.files.close()
+
+
+class Component:
+    """One FMU instance with name-based access, made from an unpacked FMU (model description,
+    folder)."""
+
+    def __init__(self, unpacked_fmu, name: str):
+        self.md, self.unzip = unpacked_fmu
         self.vars = {v.name: v for v in self.md.modelVariables}
         self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzip,
                              modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
@@ -159,6 +183,25 @@ class Component:
             self.fmu.freeInstance()
 
 
+@contextlib.contextmanager
+def instances(files: Unpacked):
+    """An instance of every component, {component: Component}, all freed at the end of the block:
+    terminated and freed, or, when the block fails or is interrupted, freed only (an instance left
+    in initialization mode or in the error state refuses fmi2Terminate, which would hide why)."""
+    comps = {}
+    try:
+        for c in COMPONENTS:
+            comps[c] = Component(files[c], c)
+        yield comps
+    except BaseException:
+        for comp in comps.values():
+            comp.fmu.freeInstance()
+        raise
+    with contextlib.ExitStack() as stack:
+        for comp in comps.values():
+            stack.callback(comp.free)
+
+
 def start_parameters(case: Case) -> dict:
     """The parameters each component gets, the top drive's speed included."""
     return {
@@ -168,13 +211,15 @@ def start_parameters(case: Case) -> dict:
     }
 
 
-def initial_values(case: Case, fmu_dir: pathlib.Path = ROOT / "fmu") -> dict:
+def initial_values(case: Case, fmu_dir: pathlib.Path = ROOT / "fmu", files: Unpacked | None = None) -> dict:
     """The parameters and the consistent initial inputs of every component: the fixed point of the
     connections at the start, found in initialization mode (a few passes converge: the loads do
-    not depend on the angles at the start)."""
+    not depend on the angles at the start). With `files`, the FMUs it unpacked."""
+    if files is None:
+        with Unpacked(fmu_dir) as files:
+            return initial_values(case, fmu_dir, files)
     params = start_parameters(case)
-    comps = {c: Component(fmu_dir / f, c) for c, f in COMPONENTS.items()}
-    try:
+    with instances(files) as comps:
         inputs = {"string": {"omega_td": case.omega_td}, "tool": {}, "rock": {"omega_bit": case.omega0}}
         for c, values in case.inputs.items():
             inputs[c].update(values)
@@ -188,21 +233,24 @@ def initial_values(case: Case, fmu_dir: pathlib.Path = ROOT / "fmu") -> dict:
                 value = comps[src].get([out])[0]
                 inputs[dst][inp] = value
                 comps[dst].set({inp: value})
-        return {c: dict(params[c], **inputs[c]) for c in COMPONENTS}
-    finally:
         for comp in comps.values():
             comp.fmu.exitInitializationMode()
-            comp.free()
+        return {c: dict(params[c], **inputs[c]) for c in COMPONENTS}
 
 
 def run_fmpy(case: Case, scheme: str = "gauss-seidel", fmu_dir: pathlib.Path = ROOT / "fmu") -> dict:
-    """One run with this file's master; returns arrays over the communication points."""
-    start = initial_values(case, fmu_dir)
-    comps = {c: Component(fmu_dir / f, c) for c, f in COMPONENTS.items()}
+    """One run with this file's master; returns arrays over the communication points. The FMUs are
+    unpacked once for the run and removed after it, also when it fails or is interrupted."""
+    with Unpacked(fmu_dir) as files:
+        return master(case, scheme, files, initial_values(case, fmu_dir, files))
+
+
+def master(case: Case, scheme: str, files: Unpacked, start: dict) -> dict:
+    """The master of `run_fmpy` on the unpacked FMUs, from the initial values `start`."""
     n = int(round(case.t_end / case.h))
     rec = {col: np.empty(n + 1) for _, _, col in RECORD}
     rec["time"] = np.arange(n + 1) * case.h
-    try:
+    with instances(files) as comps:
         for c, comp in comps.items():
             comp.fmu.setupExperiment(startTime=0.0, stopTime=case.t_end)
             comp.fmu.enterInitializationMode()
@@ -215,6 +263,7 @@ def run_fmpy(case: Case, scheme: str = "gauss-seidel", fmu_dir: pathlib.Path = R
                 rec[col][k] = comps[src].get([var])[0]
 
         top = [tool.vr("Phi_t"), tool.vr("U_t")]
+
         for k in range(n + 1):
             t = k * case.h
             if scheme == "gauss-seidel":
@@ -241,14 +290,15 @@ def run_fmpy(case: Case, scheme: str = "gauss-seidel", fmu_dir: pathlib.Path = R
                 values = [(dst, inp, comps[src].get([out])[0]) for src, out, dst, inp in CONNECTIONS]
                 for dst, inp, value in values:
                     comps[dst].set({inp: value})
-    finally:
-        for comp in comps.values():
-            comp.free()
     return rec
 
 
 def run_libcosim(case: Case, ssp: pathlib.Path = ROOT / "fmu" / "DrillingSystem.ssp") -> dict:
-    """One run of the SSP in libcosim (fixed step), with the case's start values as overrides."""
+    """One run of the SSP in libcosim (fixed step), with the case's start values as overrides. The
+    recorded variables are read from a time-series observer whose buffer holds every step of the
+    run (libcosim's default keeps the last 10 000 only, silently); rec["step"] holds libcosim's own
+    step numbers, 1 to n after the n steps."""
+    from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
@@ -266,23 +316,38 @@ def run_libcosim(case: Case, ssp: pathlib.Path = ROOT / "fmu" / "DrillingSystem.
                 ex.integer_initial_value(idx[c], v.reference, int(value))
             else:
                 ex.real_initial_value(idx[c], v.reference, float(value))
-    observer = CosimObserver.create_last_value()
-    ex.add_observer(observer=observer)
     n = int(round(case.t_end / case.h))
-    rec = {col: np.empty(n + 1) for _, _, col in RECORD}
-    rec["time"] = np.arange(n + 1) * case.h
-    for col in rec:
-        if col != "time":
-            rec[col][0] = math.nan  # libcosim's observer holds values from the first step on
-    for k in range(1, n + 1):
-        assert ex.step(), f"libcosim step {k} failed"
-        for c, var, col in RECORD:
-            ref = variables[c][var].reference
-            if var in INTEGER_PARAMETERS:
-                rec[col][k] = observer.last_integer_values(idx[c], [ref])[0]
-            else:
-                rec[col][k] = observer.last_real_values(idx[c], [ref])[0]
+    # The samples of steps 0 (initialization) to n.
+    observer = CosimObserver.create_time_series(buffer_size=n + 1)
+    ex.add_observer(observer=observer)
+    kinds = {}
+    for c, var, col in RECORD:
+        kinds[col] = CosimVariableType.INTEGER if var in INTEGER_PARAMETERS else CosimVariableType.REAL
+        assert observer.start_time_series(idx[c], variables[c][var].reference, kinds[col]), (c, var)
+    assert ex.step(step_count=n), f"libcosim failed within {n} steps"
+    rec = {"time": np.arange(n + 1) * case.h, "step": np.full(n + 1, math.nan)}
+    for c, var, col in RECORD:
+        # Every sample of steps 1 to n (libcosim_samples checks it); step 0's is not read.
+        rec["step"][1:], values = libcosim_samples(observer, idx[c], variables[c][var].reference, kinds[col], n)
+        rec[col] = np.concatenate([[math.nan], values])
     return rec
+
+
+def libcosim_samples(observer, index: int, reference: int, kind, n: int):
+    """The samples of steps 1 to n of one variable of a libcosim time-series observer, as (step
+    numbers, values); an error if any is missing. Read from step 1: libcosimpy 0.0.6 trims the
+    samples it returns by counting the step numbers that are 0, so a read from step 0 drops the
+    last sample."""
+    from libcosimpy.CosimEnums import CosimVariableType
+
+    read = observer.time_series_integer_samples if kind == CosimVariableType.INTEGER else observer.time_series_real_samples
+    _, steps, values = read(index, reference, from_step=1, sample_count=n)
+    if list(steps) != list(range(1, n + 1)):
+        raise RuntimeError(
+            f"libcosim returned {len(steps)} samples of variable {reference} of slave {index} for {n} steps "
+            f"(steps {steps[:1]}..{steps[-1:]}): its buffer is smaller than the run"
+        )
+    return np.asarray(steps, dtype=float), np.asarray(values, dtype=float)
 
 
 def swing(x) -> float:

@@ -26,14 +26,14 @@ def main():
     sc = SCENARIOS[args.scenario]
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    model = Model(args.fmu)
-    inst = model.instance(args.scenario)
-    t0 = time.perf_counter()
-    try:
-        res = drive(inst, sc, args.dt, args.t_end)
-    finally:
-        inst.free()
-    wall = time.perf_counter() - t0
+    with Model(args.fmu) as model:
+        inst = model.instance(args.scenario)
+        t0 = time.perf_counter()
+        try:
+            res = drive(inst, sc, args.dt, args.t_end)
+        finally:
+            inst.free()
+        wall = time.perf_counter() - t0
     res["Phi_t"] = sc.loading.Omega_t * res["time"]
     csv_path = out / f"{args.scenario}_fmu.csv"
     write_csv(csv_path, res, ["time", "Phi_t"] + list(REAL_OUTPUTS) + list(INT_OUTPUTS))
