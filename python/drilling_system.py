@@ -9,7 +9,11 @@ masters:
   `scheme="gauss-seidel"` passes the string's end to the tool with its velocity and acceleration
   as input derivatives, then the bit's motion to the rock, the rock's loads to the tool and the
   tool's split loads (T_top0, F_top0, J) to the string, at every communication point, before any
-  FMU steps.
+  FMU steps. `"gauss-seidel-values"` and `"gauss-seidel-extrapolation"` are OMSimulator's
+  fixed-step master without and with `--inputExtrapolation=true`: the same order, every output
+  passed on as read, without or with its order-1 derivative; with it, each step is predicted
+  first from saved FMU states and the inputs' divided differences over the prediction are their
+  derivatives over the step (docs/importers.md).
 * `run_libcosim`: libcosim (libcosimpy) loading fmu/DrillingSystem.ssp, which `python/ssp.py`
   writes from the same declarations.
 
@@ -108,6 +112,20 @@ CASES = {
     "distributed": Case("distributed", DISTRIBUTED, TOOL, KARNOPP, h=2.5e-4),
     "distributed-rigid": Case("distributed-rigid", DISTRIBUTED, RIGID, KARNOPP, h=2.5e-4),
 }
+
+# The order in which OMSimulator (acb56d9) passes the connections on, from its dependency graph
+# (a topological order of ModelStructure's direct dependencies; read from a build that prints it):
+# the outputs without dependencies first, then the string's end to the tool, which moves the bit,
+# whose motion moves the rock's loads, which move the tool's split loads. With values only any
+# topological order passes the same values; an output's derivative may depend on input
+# derivatives set before it is read (omega_b's on the stated motion of the top), so with
+# derivatives the order is OMSimulator's own.
+OMSIMULATOR_ORDER = [
+    ("tool", "v_b"), ("tool", "omega_b"), ("tool", "F_top_mean"), ("tool", "T_top_mean"),
+    ("string", "U_end"), ("string", "Phi_end"), ("tool", "U_b"), ("tool", "Phi_b"), ("rock", "T_b"),
+    ("rock", "W_b"), ("tool", "J_uu"), ("tool", "J_ut"), ("tool", "J_tu"), ("tool", "J_tt"),
+    ("tool", "F_top0"), ("tool", "T_top0"),
+]
 
 INTEGER_PARAMETERS = {"model", "top_mode", "hook_mode", "N", "law", "n_blades", "state"}
 
@@ -264,8 +282,23 @@ def master(case: Case, scheme: str, files: Unpacked, start: dict) -> dict:
 
         top = [tool.vr("Phi_t"), tool.vr("U_t")]
 
+        def pass_on(connection, derivatives: bool):
+            src, out, dst, inp = connection
+            comps[dst].set({inp: comps[src].get([out])[0]})
+            if derivatives:
+                d = comps[src].fmu.getRealOutputDerivatives([comps[src].vr(out)], [1])
+                comps[dst].fmu.setRealInputDerivatives([comps[dst].vr(inp)], [1], d)
+
+        by_output = {(src, out): (src, out, dst, inp) for src, out, dst, inp in CONNECTIONS}
+        in_order = [by_output[o] for o in OMSIMULATOR_ORDER]
+
+        # OMSimulator keeps its time as a sum of steps and steps by the difference of two sums
+        # (the FMUs keep t0 + k h, within their tolerance of it); its predictor divides by it.
+        summed = scheme.startswith("gauss-seidel-")
+        t_sum = 0.0
         for k in range(n + 1):
-            t = k * case.h
+            t, h = (t_sum, (t_sum + case.h) - t_sum) if summed else (k * case.h, case.h)
+            t_sum += case.h
             if scheme == "gauss-seidel":
                 # The string's end to the tool, with its velocity and acceleration.
                 phi, w, alpha, u, v, a = string.get(["Phi_end", "omega_end", "alpha_end", "U_end", "v_end", "a_end"])
@@ -274,16 +307,38 @@ def master(case: Case, scheme: str, files: Unpacked, start: dict) -> dict:
                 tool.fmu.setRealInputDerivatives(top, [2, 2], [alpha, a])
                 # Then the bit's motion to the rock, its loads to the tool, the tool's loads up.
                 for pair in (("tool", "rock"), ("rock", "tool"), ("tool", "string")):
-                    for src, out, dst, inp in CONNECTIONS:
-                        if (src, dst) == pair:
-                            comps[dst].set({inp: comps[src].get([out])[0]})
+                    for connection in CONNECTIONS:
+                        if connection[0::2] == pair:
+                            pass_on(connection, False)
+                record(k)
+            elif scheme in ("gauss-seidel-values", "gauss-seidel-extrapolation"):
+                # OMSimulator's fixed-step master: the connections in the order of their
+                # dependencies, each output passed on as read, without or with its derivative.
+                for connection in in_order:
+                    pass_on(connection, scheme == "gauss-seidel-extrapolation")
                 record(k)
             elif k == 0:
                 record(0)
             if k == n:
                 break
+            if scheme == "gauss-seidel-extrapolation":
+                # OMSimulator's predictor: a step from saved states, the inputs it leads to, the
+                # states restored and each input's derivative set to its divided difference.
+                inputs = [(comps[dst], comps[dst].vr(inp)) for _, _, dst, inp in in_order]
+                saved = {c: comp.fmu.getFMUstate() for c, comp in comps.items()}
+                before = [comp.fmu.getReal([vr])[0] for comp, vr in inputs]
+                for comp in comps.values():
+                    comp.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+                for connection in in_order:
+                    pass_on(connection, True)
+                after = [comp.fmu.getReal([vr])[0] for comp, vr in inputs]
+                for c, comp in comps.items():
+                    comp.fmu.setFMUstate(saved[c])
+                    comp.fmu.freeFMUstate(saved[c])
+                for (comp, vr), a, b in zip(inputs, after, before):
+                    comp.fmu.setRealInputDerivatives([vr], [1], [(a - b) / h])
             for comp in comps.values():
-                comp.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=case.h)
+                comp.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
             if scheme == "jacobi":
                 # As libcosim: the outputs are read (and observed) after the step, then passed on.
                 record(k + 1)

@@ -233,3 +233,18 @@ def test_the_activated_tool_converges_with_the_step_when_the_stops_momentum_reac
     for key, tol in (("stick_fraction", 0.002), ("peak_bit_over_top", 0.005), ("time_activated", 0.005)):
         assert abs(a[key] - b[key]) <= tol, (key, a[key], b[key])
     assert a["TOB_swing"] == pytest.approx(b["TOB_swing"], rel=0.03)
+
+
+def test_omsimulators_master_with_input_extrapolation_runs_the_activated_tool():
+    """OMSimulator's fixed-step master with `--inputExtrapolation=true` (the replica of
+    python/drilling_system.py, which docs/importers.md shows equal to OMSimulator's own run bit for
+    bit): every output's derivative read and set on the input it feeds, every step predicted from
+    saved FMU states. Through the tool's activations and returns no FMU refuses a derivative (an
+    FMI error raises), and the tool is activated as long as under the Gauss-Seidel master with
+    derivatives: 4 s, measured 0.2214 against 0.2222 of the time (the tolerance of the
+    convergence test above)."""
+    case = replace(ds.CASES["pendulum"], t_end=4.0)
+    a = ds.run_fmpy(case, "gauss-seidel-extrapolation")
+    b = ds.run_fmpy(case, "gauss-seidel")
+    assert a["state"].max() > 0 and np.all(np.isfinite(a["T_top"]))
+    assert abs(np.mean(a["state"] != 0) - np.mean(b["state"] != 0)) <= 0.005
