@@ -53,13 +53,21 @@ pub struct Loads {
     pub d: f64,
 }
 
-/// The partial derivatives of the loads with respect to the bit's motion, at fixed state.
+/// The partial derivatives of the loads with respect to the bit's motion (Phi, omega, U, v), at
+/// fixed state: the loads near the bit's motion as a linear law, which a model of the bit's
+/// motion can integrate implicitly over a step (the ASST's slope inputs).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Derivatives {
+    /// dW_b/dPhi [N/rad] (law 1: the depth of cut grows as the bit turns ahead of the surface).
+    pub dW_b_dPhi: f64,
+    /// dW_b/domega [N s/rad]: 0 for both laws.
+    pub dW_b_domega: f64,
     /// dW_b/dU [N/m].
     pub dW_b_dU: f64,
     /// dW_b/dv [N s/m].
     pub dW_b_dv: f64,
+    /// dT_b/dPhi [N m/rad].
+    pub dT_b_dPhi: f64,
     /// dT_b/domega [N m s/rad].
     pub dT_b_domega: f64,
     /// dT_b/dU [N].
@@ -145,7 +153,8 @@ impl BitRock {
     }
 
     /// The partial derivatives of the loads at `bit` at time t. At the contact switch (law 0:
-    /// W_b = 0; law 1: d = 0, where W_f jumps) the values are those off bottom (zero).
+    /// W_b = 0; law 1: d = 0, where W_f jumps) the values are those off bottom (zero). Law 1's
+    /// angle derivatives are those of the bit turning ahead ([`Surface::depth_slopes`]).
     pub fn derivatives(&self, t: f64, bit: &Bit) -> Derivatives {
         let p = &self.p;
         match &self.surface {
@@ -155,26 +164,33 @@ impl BitRock {
                 let W_b = karnopp::W_b(p, self.t0, self.U_0, t, bit);
                 let dT_dW = karnopp::dT_b_dW_b(p, bit.omega);
                 Derivatives {
+                    dW_b_dPhi: 0.0,
+                    dW_b_domega: 0.0,
                     dW_b_dU,
                     dW_b_dv,
+                    dT_b_dPhi: 0.0,
                     dT_b_domega: karnopp::dT_b_domega(p, W_b, bit.omega),
                     dT_b_dU: dT_dW * dW_b_dU,
                     dT_b_dv: dT_dW * dW_b_dv,
                 }
             }
             Some(surface) => {
-                let (d, dd_dU) = surface.depth(bit.Phi, bit.U);
+                let (d, _) = surface.depth(bit.Phi, bit.U);
+                let (dd_dPhi, dd_dU) = surface.depth_slopes(bit.Phi, bit.U);
                 let on = d > 0.0;
                 let s = sign::s(bit.omega, p.omega_eps);
+                // W_c = a zeta epsilon d and T_c = a^2 epsilon d s / 2 follow the depth of cut;
+                // the wear flat's contact is constant on bottom.
+                let (w, t) = (p.a * p.zeta * p.epsilon, 0.5 * p.a * p.a * p.epsilon * s);
+                let on_bottom = |x: f64| if on { x } else { 0.0 };
                 Derivatives {
-                    dW_b_dU: if on { p.a * p.zeta * p.epsilon * dd_dU } else { 0.0 },
+                    dW_b_dPhi: on_bottom(w * dd_dPhi),
+                    dW_b_domega: 0.0,
+                    dW_b_dU: on_bottom(w * dd_dU),
                     dW_b_dv: 0.0,
+                    dT_b_dPhi: on_bottom(t * dd_dPhi),
                     dT_b_domega: rgd::dT_b_domega(p, d, bit.omega),
-                    dT_b_dU: if on {
-                        0.5 * p.a * p.a * p.epsilon * dd_dU * s
-                    } else {
-                        0.0
-                    },
+                    dT_b_dU: on_bottom(t * dd_dU),
                     dT_b_dv: 0.0,
                 }
             }

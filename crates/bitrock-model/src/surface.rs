@@ -187,9 +187,23 @@ impl Surface {
     /// (Phi - Phi_max); behind Phi_max (backward or standing) the depth is measured at Phi_max
     /// and does not change with Phi.
     pub fn depth_rate(&self, Phi: f64, U: f64, Phi_dot: f64, U_dot: f64) -> f64 {
+        let ahead = Phi > self.phi_max() || (Phi == self.phi_max() && Phi_dot > 0.0);
+        let (dd_dPhi, dd_dU) = self.slopes_on(Phi, U, ahead);
+        dd_dU * U_dot + dd_dPhi * Phi_dot
+    }
+
+    /// The partial derivatives (dd/dPhi, dd/dU) of the depth of cut at the bit's position, for a
+    /// bit turning ahead (at Phi = Phi_max the forward side, where the rate of [`Surface::depth_rate`]
+    /// would take it): behind the largest angle reached the depth does not change with Phi.
+    pub fn depth_slopes(&self, Phi: f64, U: f64) -> (f64, f64) {
+        self.slopes_on(Phi, U, Phi >= self.phi_max())
+    }
+
+    /// (dd/dPhi, dd/dU) on the side `ahead` (the bit at or beyond Phi_max, moving forward) or
+    /// behind it.
+    fn slopes_on(&self, Phi: f64, U: f64, ahead: bool) -> (f64, f64) {
         let phi_max = self.phi_max();
         let (d, dd_dU) = self.depth(Phi, U);
-        let ahead = Phi > phi_max || (Phi == phi_max && Phi_dot > 0.0);
         let dd_dPhi = if !ahead {
             0.0
         } else if Phi.max(phi_max) - self.pitch <= phi_max {
@@ -197,7 +211,7 @@ impl Surface {
         } else {
             -d / (Phi - phi_max)
         };
-        dd_dU * U_dot + dd_dPhi * Phi_dot
+        (dd_dPhi, dd_dU)
     }
 
     /// Records the bit at an accepted communication point: beyond Phi_max the surface grows by the

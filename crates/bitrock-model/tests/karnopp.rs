@@ -152,6 +152,12 @@ fn derivatives_against_finite_differences() {
         let dT_dU = fd(&|e| bit(1.0, w, 1.004 + e, 0.012));
         assert!((d.dT_b_dU - dT_dU).abs() < 1e-6 * dT_dU.abs().max(1.0));
         assert_eq!(r.dT_b_domega(1.0, &b), d.dT_b_domega);
+        let dT_dv = fd(&|e| bit(1.0, w, 1.004, 0.012 + e));
+        assert!((d.dT_b_dv - dT_dv).abs() < 1e-6 * dT_dv.abs().max(1.0), "{d:?} {dT_dv}");
+        // Neither load follows the angle, nor the weight the speed.
+        assert_eq!((d.dW_b_dPhi, d.dT_b_dPhi, d.dW_b_domega), (0.0, 0.0, 0.0));
+        let dT_dPhi = fd(&|e| bit(1.0 + e, w, 1.004, 0.012));
+        assert_eq!(dT_dPhi, 0.0);
     }
     // At 0 the slope is c_b + W R_b mu_sb / eps.
     let d0 = r.derivatives(0.0, &bit(0.0, 0.0, 1.0, p.rop)).dT_b_domega;

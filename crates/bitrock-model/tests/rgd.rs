@@ -339,7 +339,19 @@ fn derivatives_against_finite_differences() {
             (d.dT_b_domega - dT_dw).abs() < 1e-5 * dT_dw.abs() + 1e-4,
             "w {w}: {d:?} {dT_dw}"
         );
-        assert_eq!((d.dW_b_dv, d.dT_b_dv), (0.0, 0.0));
+        // The angle: the blade meets the rock a pitch behind, dd/dPhi = -n S'(Phi - 2 pi / n).
+        let dW_dPhi = (f(Bit { Phi: b.Phi + e, ..b }).W_b - f(Bit { Phi: b.Phi - e, ..b }).W_b) / (2.0 * e);
+        let dT_dPhi = (f(Bit { Phi: b.Phi + e, ..b }).T_b - f(Bit { Phi: b.Phi - e, ..b }).T_b) / (2.0 * e);
+        assert!(close(d.dW_b_dPhi, dW_dPhi, 1e-6), "{d:?} {dW_dPhi}");
+        assert!(
+            (d.dT_b_dPhi - dT_dPhi).abs() < 1e-6 * dT_dPhi.abs().max(1.0),
+            "{d:?} {dT_dPhi}"
+        );
+        assert!(
+            d.dW_b_dPhi < 0.0,
+            "turning ahead over a surface that rises behind cuts less: {d:?}"
+        );
+        assert_eq!((d.dW_b_dv, d.dT_b_dv, d.dW_b_domega), (0.0, 0.0, 0.0));
         // dW_b/dU = a zeta eps n = 1.5552e7 N/m (the note's 1.6e7).
         assert!(close(d.dW_b_dU, 0.108 * 0.6 * 60e6 * 4.0, 1e-12));
     }
@@ -347,5 +359,6 @@ fn derivatives_against_finite_differences() {
         U: 0.0,
         ..steady(Omega, V, t)
     };
-    assert_eq!(r.derivatives(t, &off).dW_b_dU, 0.0);
+    let d_off = r.derivatives(t, &off);
+    assert_eq!((d_off.dW_b_dU, d_off.dW_b_dPhi, d_off.dT_b_dPhi), (0.0, 0.0, 0.0));
 }

@@ -4,7 +4,7 @@
 //! (`bitrock_model::PARAMETERS`), with the value reference 100 + its index. build.rs compiles this
 //! very file as a module, so it uses nothing of this crate.
 //!
-//! Value references: inputs 0-3, Real outputs 10-13, parameters 100-.
+//! Value references: inputs 0-3, Real outputs 10-20, parameters 100-.
 
 use bitrock_model::{Bit, BitRock, LoadRates, Loads, PARAMETERS};
 use fmi2::variables::{Capabilities, ModelInfo, SimpleType, Unit, Variable, concat, names, parameters};
@@ -19,6 +19,13 @@ pub mod vr {
     pub const T_B: u32 = 11;
     pub const D_CUT: u32 = 12;
     pub const C_EQ: u32 = 13;
+    pub const DW_DPHI: u32 = 14;
+    pub const DW_DOMEGA: u32 = 15;
+    pub const DW_DU: u32 = 16;
+    pub const DW_DV: u32 = 17;
+    pub const DT_DPHI: u32 = 18;
+    pub const DT_DU: u32 = 19;
+    pub const DT_DV: u32 = 20;
 }
 
 /// A Real output and how it is read: from the law, its time, the bit's motion and the loads; and
@@ -32,7 +39,7 @@ pub struct RealOutput {
 }
 
 #[rustfmt::skip]
-pub const UNITS: [Unit; 10] = [
+pub const UNITS: [Unit; 14] = [
     Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1 },
     Unit { name: "rad/s", kg: 0, m: 0, s: -1, rad: 1 },
     Unit { name: "m", kg: 0, m: 1, s: 0, rad: 0 },
@@ -43,11 +50,15 @@ pub const UNITS: [Unit; 10] = [
     Unit { name: "N/m", kg: 1, m: 0, s: -2, rad: 0 },
     Unit { name: "N.s/m", kg: 1, m: 0, s: -1, rad: 0 },
     Unit { name: "Pa", kg: 1, m: -1, s: -2, rad: 0 },
+    Unit { name: "N/rad", kg: 1, m: 1, s: -2, rad: -1 },
+    Unit { name: "N.s/rad", kg: 1, m: 1, s: -1, rad: -1 },
+    Unit { name: "N.m/rad", kg: 1, m: 2, s: -2, rad: -1 },
+    Unit { name: "N.s", kg: 1, m: 1, s: -1, rad: 0 },
 ];
 
 /// Declared types; a parameter takes the first with its unit.
 #[rustfmt::skip]
-pub const TYPES: [SimpleType; 11] = [
+pub const TYPES: [SimpleType; 16] = [
     SimpleType::real("Angle", "Angle", "rad", "Rotation angle"),
     SimpleType::real("AngularVelocity", "AngularVelocity", "rad/s", "Angular velocity"),
     SimpleType::real("Length", "Length", "m", "Length or axial position"),
@@ -59,6 +70,11 @@ pub const TYPES: [SimpleType; 11] = [
     SimpleType::real("TranslationalDampingConstant", "TranslationalDampingConstant", "N.s/m", "Axial damping coefficient"),
     SimpleType::real("Stress", "Pressure", "Pa", "Specific energy or contact strength"),
     SimpleType::real("Coefficient", "", "", "Dimensionless coefficient"),
+    SimpleType::real("ForcePerAngle", "", "N/rad", "Axial force per radian of rotation"),
+    SimpleType::real("ForcePerAngularVelocity", "", "N.s/rad", "Axial force per unit angular velocity"),
+    SimpleType::real("RotationalSpringConstant", "RotationalSpringConstant", "N.m/rad", "Torque per radian of rotation"),
+    SimpleType::real("TorquePerLength", "", "N", "Torque per metre of axial displacement"),
+    SimpleType::real("TorquePerVelocity", "", "N.s", "Torque per unit axial velocity"),
 ];
 
 /// The inputs: the bit's motion (the ASST's outputs Phi_b, omega_b, U_b, v_b).
@@ -96,13 +112,24 @@ const fn output(
     }
 }
 
+/// The slopes' rates: the linear law of the loads about the bit's motion at a communication point
+/// is held over the step (the ASST integrates it implicitly), so their derivative is 0.
+const HELD: fn(&LoadRates) -> f64 = |_| 0.0;
+
 /// The Real outputs, sorted by value reference, each with its rate.
 #[rustfmt::skip]
-pub const REAL_OUTPUTS: [RealOutput; 4] = [
+pub const REAL_OUTPUTS: [RealOutput; 11] = [
     output(vr::W_B, "W_b", "Force", "N", "Weight on bit: the rock's axial load on the bit, pushing it up (to ASST W_b)", D_AXIAL, |_, _, _, l| l.W_b, |r| r.W_b),
     output(vr::T_B, "T_b", "Torque", "N.m", "Torque on bit: the rock's torque on the bit, resisting the rotation (to ASST T_b)", D_ALL, |_, _, _, l| l.T_b, |r| r.T_b),
     output(vr::D_CUT, "d_cut", "Length", "m", "Depth of cut per revolution (law 1; negative off bottom, where the bit is -d_cut / n above the rock the last blade left; 0 for law 0)", D_AXIAL, |_, _, _, l| l.d, |r| r.d),
-    output(vr::C_EQ, "dT_b_domega", "RotationalDampingConstant", "N.m.s/rad", "dT_b/domega_bit now: the damping the law acts with, which bounds the communication step of an explicit coupling (docs/coupling.md)", D_ALL, |r, t, b, _| r.dT_b_domega(t, b), |r| r.dT_b_domega),
+    output(vr::C_EQ, "dT_b_domega", "RotationalDampingConstant", "N.m.s/rad", "dT_b/domega_bit now: the damping the law acts with, which bounds the communication step of an explicit coupling (docs/coupling.md); with the six slopes below (to ASST dT_b_domega) the loads' linear law about the bit's motion", D_ALL, |r, t, b, _| r.dT_b_domega(t, b), |r| r.dT_b_domega),
+    output(vr::DW_DPHI, "dW_b_dPhi", "ForcePerAngle", "N/rad", "dW_b/dPhi_bit now (law 1: the depth of cut grows as the bit turns ahead; 0 for law 0). Held over a step, the linear law about the bit's motion at the communication point (to ASST dW_b_dPhi): Constant between communication points, its derivative is 0", D_ALL, |r, t, b, _| r.derivatives(t, b).dW_b_dPhi, HELD),
+    output(vr::DW_DOMEGA, "dW_b_domega", "ForcePerAngularVelocity", "N.s/rad", "dW_b/domega_bit now: 0 for both laws (the weight does not follow the speed). Held over a step (to ASST dW_b_domega): Constant between communication points, its derivative is 0", D_ALL, |r, t, b, _| r.derivatives(t, b).dW_b_domega, HELD),
+    output(vr::DW_DU, "dW_b_dU", "TranslationalSpringConstant", "N/m", "dW_b/dU_bit now: the rock's axial stiffness (law 0: k_rock in contact; law 1: a zeta epsilon dd/dU on bottom; 0 off bottom). Held over a step (to ASST dW_b_dU): Constant between communication points, its derivative is 0", D_ALL, |r, t, b, _| r.derivatives(t, b).dW_b_dU, HELD),
+    output(vr::DW_DV, "dW_b_dv", "TranslationalDampingConstant", "N.s/m", "dW_b/dv_bit now: the rock's axial damping (law 0: c_rock in contact; 0 for law 1). Held over a step (to ASST dW_b_dv): Constant between communication points, its derivative is 0", D_ALL, |r, t, b, _| r.derivatives(t, b).dW_b_dv, HELD),
+    output(vr::DT_DPHI, "dT_b_dPhi", "RotationalSpringConstant", "N.m/rad", "dT_b/dPhi_bit now (law 1: through the depth of cut; 0 for law 0). Held over a step (to ASST dT_b_dPhi): Constant between communication points, its derivative is 0", D_ALL, |r, t, b, _| r.derivatives(t, b).dT_b_dPhi, HELD),
+    output(vr::DT_DU, "dT_b_dU", "TorquePerLength", "N", "dT_b/dU_bit now: the torque's change with the weight the bit's axial position makes (law 0: dT_b/dW_b k_rock in contact). Held over a step (to ASST dT_b_dU): Constant between communication points, its derivative is 0", D_ALL, |r, t, b, _| r.derivatives(t, b).dT_b_dU, HELD),
+    output(vr::DT_DV, "dT_b_dv", "TorquePerVelocity", "N.s", "dT_b/dv_bit now (law 0: dT_b/dW_b c_rock in contact; 0 for law 1). Held over a step (to ASST dT_b_dv): Constant between communication points, its derivative is 0", D_ALL, |r, t, b, _| r.derivatives(t, b).dT_b_dv, HELD),
 ];
 
 /// The parameters of the law that are integers: Integer variables of the FMU.
