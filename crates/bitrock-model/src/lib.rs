@@ -29,7 +29,7 @@ pub use rates::LoadRates;
 pub use surface::Surface;
 
 /// The bit's motion.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Bit {
     /// Angle [rad], cumulative (not wrapped).
     pub Phi: f64,

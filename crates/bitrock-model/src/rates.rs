@@ -17,6 +17,8 @@ pub struct LoadRates {
     pub d: f64,
     /// d/dt dT_b/domega [N m/rad].
     pub dT_b_domega: f64,
+    /// The bit's motion's rates the loads' rates are along [rad/s, rad/s^2, m/s, m/s^2].
+    pub bit: Bit,
 }
 
 /// The side of omega = 0 the bit is on just after now: the sign of omega, or of its rate at 0.
@@ -59,6 +61,7 @@ impl BitRock {
                 };
                 let sigma = side(bit.omega, rate.omega);
                 LoadRates {
+                    bit: *rate,
                     W_b: W_rate,
                     T_b: karnopp::dT_b_domega(p, W_b, bit.omega) * rate.omega
                         + karnopp::dT_b_dW_b(p, bit.omega) * W_rate,
@@ -73,6 +76,7 @@ impl BitRock {
                 if d <= 0.0 {
                     return LoadRates {
                         d: d_rate,
+                        bit: *rate,
                         ..LoadRates::default()
                     };
                 }
@@ -81,6 +85,7 @@ impl BitRock {
                 let T_c_rate = 0.5 * p.a * p.a * p.epsilon * d_rate;
                 let (s, ds, dds) = (sign::s(bit.omega, e), sign::ds(bit.omega, e), sign::dds(bit.omega, e));
                 LoadRates {
+                    bit: *rate,
                     W_b: p.a * p.zeta * p.epsilon * d_rate,
                     T_b: T_c_rate * s + (T_c + T_f) * ds * rate.omega,
                     d: d_rate,

@@ -4,7 +4,7 @@
 //! (`bitrock_model::PARAMETERS`), with the value reference 100 + its index. build.rs compiles this
 //! very file as a module, so it uses nothing of this crate.
 //!
-//! Value references: inputs 0-3, Real outputs 10-20, parameters 100-.
+//! Value references: inputs 0-3, Real outputs 10-24, parameters 100-.
 
 use bitrock_model::{Bit, BitRock, LoadRates, Loads, PARAMETERS};
 use fmi2::variables::{Capabilities, ModelInfo, SimpleType, Unit, Variable, concat, names, parameters};
@@ -26,6 +26,10 @@ pub mod vr {
     pub const DT_DPHI: u32 = 18;
     pub const DT_DU: u32 = 19;
     pub const DT_DV: u32 = 20;
+    pub const PHI_EVAL: u32 = 21;
+    pub const OMEGA_EVAL: u32 = 22;
+    pub const U_EVAL: u32 = 23;
+    pub const V_EVAL: u32 = 24;
 }
 
 /// A Real output and how it is read: from the law, its time, the bit's motion and the loads; and
@@ -91,6 +95,10 @@ pub const INPUTS: [Variable; 4] = [
 // put it, so the loads depend on them and on every parameter.
 const D_AXIAL: &[&str] = &["Phi_bit", "U_bit", "v_bit"];
 const D_ALL: &[&str] = &["Phi_bit", "omega_bit", "U_bit", "v_bit"];
+const D_PHI: &[&str] = &["Phi_bit"];
+const D_OMEGA: &[&str] = &["omega_bit"];
+const D_U: &[&str] = &["U_bit"];
+const D_V: &[&str] = &["v_bit"];
 /// Every known of initialization: the inputs and the law's parameters.
 const KNOWNS: [&str; INPUTS.len() + PARAMETERS.len()] = names(&[&INPUTS, &PARAMS]);
 
@@ -118,7 +126,7 @@ const HELD: fn(&LoadRates) -> f64 = |_| 0.0;
 
 /// The Real outputs, sorted by value reference, each with its rate.
 #[rustfmt::skip]
-pub const REAL_OUTPUTS: [RealOutput; 11] = [
+pub const REAL_OUTPUTS: [RealOutput; 15] = [
     output(vr::W_B, "W_b", "Force", "N", "Weight on bit: the rock's axial load on the bit, pushing it up (to ASST W_b)", D_AXIAL, |_, _, _, l| l.W_b, |r| r.W_b),
     output(vr::T_B, "T_b", "Torque", "N.m", "Torque on bit: the rock's torque on the bit, resisting the rotation (to ASST T_b)", D_ALL, |_, _, _, l| l.T_b, |r| r.T_b),
     output(vr::D_CUT, "d_cut", "Length", "m", "Depth of cut per revolution (law 1; negative off bottom, where the bit is -d_cut / n above the rock the last blade left; 0 for law 0)", D_AXIAL, |_, _, _, l| l.d, |r| r.d),
@@ -130,6 +138,10 @@ pub const REAL_OUTPUTS: [RealOutput; 11] = [
     output(vr::DT_DPHI, "dT_b_dPhi", "RotationalSpringConstant", "N.m/rad", "dT_b/dPhi_bit now (law 1: through the depth of cut; 0 for law 0). Held over a step (to ASST dT_b_dPhi): Constant between communication points, its derivative is 0", D_ALL, |r, t, b, _| r.derivatives(t, b).dT_b_dPhi, HELD),
     output(vr::DT_DU, "dT_b_dU", "TorquePerLength", "N", "dT_b/dU_bit now: the torque's change with the weight the bit's axial position makes (law 0: dT_b/dW_b k_rock in contact). Held over a step (to ASST dT_b_dU): Constant between communication points, its derivative is 0", D_ALL, |r, t, b, _| r.derivatives(t, b).dT_b_dU, HELD),
     output(vr::DT_DV, "dT_b_dv", "TorquePerVelocity", "N.s", "dT_b/dv_bit now (law 0: dT_b/dW_b c_rock in contact; 0 for law 1). Held over a step (to ASST dT_b_dv): Constant between communication points, its derivative is 0", D_ALL, |r, t, b, _| r.derivatives(t, b).dT_b_dv, HELD),
+    output(vr::PHI_EVAL, "Phi_eval", "Angle", "rad", "The bit's angle the loads and their slopes are evaluated at: the input Phi_bit as the law holds it (to ASST Phi_b_rock: the point of the linear law, which a master that passes the bit's motion a step late, Jacobi, moves away from the tool's)", D_PHI, |_, _, b, _| b.Phi, |r| r.bit.Phi),
+    output(vr::OMEGA_EVAL, "omega_eval", "AngularVelocity", "rad/s", "The bit's speed the loads and their slopes are evaluated at: the input omega_bit (to ASST omega_b_rock)", D_OMEGA, |_, _, b, _| b.omega, |r| r.bit.omega),
+    output(vr::U_EVAL, "U_eval", "Length", "m", "The bit's axial position the loads and their slopes are evaluated at: the input U_bit (to ASST U_b_rock)", D_U, |_, _, b, _| b.U, |r| r.bit.U),
+    output(vr::V_EVAL, "v_eval", "Velocity", "m/s", "The bit's axial velocity the loads and their slopes are evaluated at: the input v_bit (to ASST v_b_rock)", D_V, |_, _, b, _| b.v, |r| r.bit.v),
 ];
 
 /// The parameters of the law that are integers: Integer variables of the FMU.

@@ -28,7 +28,7 @@ pub mod string;
 pub mod system;
 
 pub use params::{PARAMETERS, ParamError, Parameter, Params};
-pub use string::DrillString;
+pub use string::{DrillString, Implicit};
 
 /// An input over a step: its value at the step's start and its first derivative (constant over
 /// the step), u(t0 + s) = value + rate s.
@@ -72,6 +72,45 @@ pub struct Inputs {
     /// passes up T_top = T_top0 + J_tt alpha + J_tu a and F_top = F_top0 + J_ut alpha + J_uu a.
     /// Constant over a step.
     pub J: [f64; 4],
+}
+
+/// The tool's interface damping and stiffness over a step: how the loads it passes up follow the
+/// lower end's speeds and positions through the rock below while the tool moves as one body
+/// (ASST outputs C_tt ... K_uu): T_top = T_top0 + J_tt alpha + J_tu a + C_tt (omega - omega_0) +
+/// C_tu (v - v_0) + K_tt (Phi - Phi_0) + K_tu (U - U_0), F_top likewise, the index 0 the step's
+/// start. Taken implicitly over the step ([`DrillString::step_with`]).
+#[allow(non_snake_case)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Interface {
+    /// [C_tt, C_tu, C_ut, C_uu] [N m s/rad, N s, N s/rad, N s/m].
+    pub C: [f64; 4],
+    /// [K_tt, K_tu, K_ut, K_uu] [N m/rad, N, N/rad, N/m].
+    pub K: [f64; 4],
+}
+
+impl Interface {
+    /// No damping and no stiffness: the split loads as given.
+    pub const NONE: Self = Self {
+        C: [0.0; 4],
+        K: [0.0; 4],
+    };
+
+    /// Whether the torque's row (0) or the force's row (1) is all zero.
+    pub fn row_is_zero(&self, row: usize) -> bool {
+        let (c, k) = (&self.C[2 * row..2 * row + 2], &self.K[2 * row..2 * row + 2]);
+        c.iter().chain(k).all(|&v| v == 0.0)
+    }
+
+    /// The rate of the torque's row (0) or the force's row (1) along the lower end moving at
+    /// `end` now (its speeds and accelerations): C (alpha, a) + K (omega, v).
+    pub fn rate(&self, row: usize, end: &End) -> f64 {
+        let (c, k) = (&self.C[2 * row..2 * row + 2], &self.K[2 * row..2 * row + 2]);
+        c[0] * end.alpha + c[1] * end.a + k[0] * end.omega + k[1] * end.v
+    }
+
+    pub fn is_finite(&self) -> bool {
+        self.C.iter().chain(&self.K).all(|v| v.is_finite())
+    }
 }
 
 /// The string's lower end (the top of the tool).

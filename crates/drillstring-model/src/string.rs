@@ -2,8 +2,8 @@
 
 use crate::params::{ParamError, Params};
 use crate::propagate::Cache;
-use crate::system::{N_INPUTS, System};
-use crate::{End, Inputs, Linear};
+use crate::system::{F_TOP0, N_INPUTS, System, T_TOP0};
+use crate::{End, Inputs, Interface, Linear};
 
 /// A drill string (one of the three models of [`crate`]) and its state.
 ///
@@ -19,6 +19,13 @@ pub struct DrillString {
     /// Room for a step's intermediate vectors and for the state before it, reused.
     scratch: Vec<f64>,
     backup: Vec<f64>,
+}
+
+/// What [`DrillString::step_with`] added to the tool's loads over a step: the rates [N m/s,
+/// N/s] of T_top0 and F_top0 that the interface damping and stiffness gave them.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Implicit {
+    pub rates: [f64; 2],
 }
 
 /// The input values (at the step's start) and rates, in the order of [`crate::system`].
@@ -123,6 +130,78 @@ impl DrillString {
     /// constant). Err names the input and its value: a non-finite input, a J that makes the
     /// mass matrix singular or indefinite, a non-finite h or result.
     pub fn step(&mut self, u: &Inputs, h: f64) -> Result<(), String> {
+        self.step_with(u, &Interface::NONE, h).map(|_| ())
+    }
+
+    /// As [`DrillString::step`], with the tool's interface damping and stiffness taken
+    /// implicitly over the step: the tool's loads grow by the rates r = (C [omega, v] + K [Phi,
+    /// U]) / h over it, the bracket the lower end's changes over the step itself, so that the
+    /// damping force matches the end's motion at the step's end (a linear profile of the force,
+    /// like the trapezoidal rule: A-stable, second order in the interface's own terms).
+    /// The string is linear, so the end's changes are linear in r through the columns of the
+    /// propagator for the rates of T_top0 and F_top0: a 2x2 solve, no new matrix exponential.
+    /// Returns what was added ([`Implicit`]); with [`Interface::NONE`] this is `step`.
+    pub fn step_with(&mut self, u: &Inputs, interface: &Interface, h: f64) -> Result<Implicit, String> {
+        if !interface.is_finite() {
+            return Err(format!(
+                "the interface damping and stiffness {interface:?} are invalid: allowed finite values"
+            ));
+        }
+        if *interface == Interface::NONE {
+            self.propagate(u, h)?;
+            return Ok(Implicit::default());
+        }
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(format!("step size h = {h} is invalid: allowed a finite h > 0"));
+        }
+        self.sys.check_mass(&u.J).map_err(|e| e.message())?;
+        let prop = self.cache.get(&self.sys, &u.J, h);
+        let l = self.sys.layout;
+        let n = l.n_ode();
+        let (it, ia) = (l.nt - 1, l.na - 1);
+        // The lower end's speed, velocity, angle and position in a propagated state.
+        let end = |x: &[f64]| [x[l.speed(it)], x[l.velocity(ia)], x[l.angle(it)], x[l.position(ia)]];
+        // Its changes over the step under the inputs as they are, and per unit rate of T_top0
+        // and of F_top0 (Gamma1 of the propagator applied to the unit rates, from rest).
+        let (u0, u1) = vectors(u);
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let mut x = self.x[..n].to_vec();
+        prop.apply(&mut x, &u0, &u1, &mut scratch);
+        let (e0, e1) = (end(&self.x), end(&x));
+        let mut response = |input: usize| {
+            let mut rate = [0.0; N_INPUTS];
+            rate[input] = 1.0;
+            let mut z = vec![0.0; n];
+            prop.apply(&mut z, &[0.0; N_INPUTS], &rate, &mut scratch);
+            end(&z)
+        };
+        let (gt, gf) = (response(T_TOP0), response(F_TOP0));
+        self.scratch = scratch;
+        // h r_i = C_i . (d_omega, d_v) + K_i . (d_Phi, d_U) with d = e1 - e0 + gt r_T + gf r_F:
+        // (h I - S G) r = S (e1 - e0), S the rows of C and K on d, G the responses.
+        let on = |i: usize, d: &[f64; 4]| {
+            let (c, k) = (&interface.C[2 * i..2 * i + 2], &interface.K[2 * i..2 * i + 2]);
+            c[0] * d[0] + c[1] * d[1] + k[0] * d[2] + k[1] * d[3]
+        };
+        let d = [e1[0] - e0[0], e1[1] - e0[1], e1[2] - e0[2], e1[3] - e0[3]];
+        let (a11, a12, a21, a22) = (h - on(0, &gt), -on(0, &gf), -on(1, &gt), h - on(1, &gf));
+        let (b1, b2) = (on(0, &d), on(1, &d));
+        let det = a11 * a22 - a12 * a21;
+        let rates = [(b1 * a22 - a12 * b2) / det, (a11 * b2 - a21 * b1) / det];
+        if !(rates[0].is_finite() && rates[1].is_finite()) {
+            return Err(format!(
+                "the interface damping and stiffness {interface:?} give no finite load over the step h = {h}"
+            ));
+        }
+        let mut v = *u;
+        v.T_top0.rate += rates[0];
+        v.F_top0.rate += rates[1];
+        self.propagate(&v, h)?;
+        Ok(Implicit { rates })
+    }
+
+    /// The exact step under `u` (see [`DrillString::step`]), the state put back if it fails.
+    fn propagate(&mut self, u: &Inputs, h: f64) -> Result<(), String> {
         if !(h > 0.0 && h.is_finite()) {
             return Err(format!("step size h = {h} is invalid: allowed a finite h > 0"));
         }

@@ -15,13 +15,25 @@
 //! the tool through M + J, so that no momentum is lost between the two (issue 9; the split form
 //! alone misses the stops'). The tool's share J [jump] counts as given to it over that next step,
 //! in which the tool follows the jump: a correction is not corrected again.
+//!
+//! The tool's interface damping and stiffness (inputs C_tt ... K_uu: the rock's slopes while the
+//! tool moves as one body) are taken implicitly over the step ([`DrillString::step_with`]): the
+//! string gives the tool's loads the rates that make their damping match the end's motion at the
+//! step's end. That part the string gives itself and does not count as given to the tool when
+//! the master sets T_slopes_mean and F_slopes_mean, the share of the tool's means that the same
+//! damping and stiffness carried along the tool's own top: the correction then compares what is
+//! left on both sides (without them it counts it as given, momentum-exact but explicit in the
+//! damping). A stated rate of T_top0 or F_top0 is ignored while its row of C and K is not 0: the
+//! tool states it along its top's motion, through the same slopes.
 
 use crate::table::{INPUTS, MODEL_INFO, REAL_OUTPUTS, vr};
 use drillstring_model::system::{N_INPUTS, System};
-use drillstring_model::{DrillString, Inputs, Linear, Params};
+use drillstring_model::{DrillString, Inputs, Interface, Linear, Params};
 use fmi2::variables::{ModelInfo, Variable};
 use fmi2::{FmuModel, StateReader, StateWriter, Taken};
 use std::fmt;
+
+mod layout;
 
 /// Inputs and parameters beyond this magnitude are refused as absurd.
 pub const MAX_MAGNITUDE: f64 = 1e12;
@@ -33,9 +45,22 @@ const WITH_RATE: usize = 6;
 const MEANS: [usize; 2] = [10, 11];
 /// The positions of T_stops_mean and F_stops_mean in [`INPUTS`].
 const STOPS: [usize; 2] = [12, 13];
-
-/// Layout version of the serialized state (2: the stops' impulse applied since the last step).
-const STATE_VERSION: u32 = 2;
+/// The position of C_tt in [`INPUTS`] (C_tt, C_tu, C_ut, C_uu, K_tt, K_tu, K_ut, K_uu follow).
+const INTERFACE: usize = 14;
+/// The positions of T_slopes_mean and F_slopes_mean in [`INPUTS`].
+const SLOPES: [usize; 2] = [22, 23];
+/// The position of Phi_tool in [`INPUTS`] (omega_tool, U_tool, v_tool follow).
+const TOOL: usize = 24;
+const _: () = assert!(
+    fmi2::variables::same(INPUTS[INTERFACE].name, "C_tt")
+        && fmi2::variables::same(INPUTS[INTERFACE + 7].name, "K_uu")
+        && fmi2::variables::same(INPUTS[SLOPES[0]].name, "T_slopes_mean")
+        && fmi2::variables::same(INPUTS[STOPS[1]].name, "F_stops_mean")
+        && fmi2::variables::same(INPUTS[TOOL].name, "Phi_tool")
+        && fmi2::variables::same(INPUTS[TOOL + 3].name, "v_tool")
+        && INPUTS.len() == TOOL + 4,
+    "the input positions follow the table"
+);
 
 /// The bound on the work of one step: no call may run for seconds. The exact step takes the
 /// matrix exponential of the input-augmented matrix M = [[A, B, 0], [0, 0, I], [0, 0, 0]] h by
@@ -55,11 +80,16 @@ const BASE_PRODUCTS: f64 = 26.0;
 const MAX_SQUARINGS: f64 = 96.0;
 
 /// What the string gave the tool over the last step: its length, the momentum of the split
-/// loads h mean(T_top0) + J [omega_end] (angular) and likewise axially.
+/// loads h mean(T_top0) + J [omega_end] (angular) and likewise axially (T_top0 carried to the
+/// lower end's motion by the interface), what that carrying added to it, h times the shift, and
+/// what the interface added over the step, h^2 r / 2 for the rates r of
+/// [`DrillString::step_with`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Given {
     h: f64,
     momentum: [f64; 2],
+    shift: [f64; 2],
+    implicit: [f64; 2],
 }
 
 /// The DrillString FMU model.
@@ -81,6 +111,10 @@ pub struct StringFmu {
     given: Option<Given>,
     /// Whether T_top_mean or F_top_mean was set since the last step.
     means_set: bool,
+    /// Whether T_slopes_mean or F_slopes_mean was set since the last step.
+    slopes_set: bool,
+    /// Whether the master sets the tool's top motion (Phi_tool ... v_tool): once set, it is used.
+    tool_set: bool,
     /// The impulse of the tool's stops over the last step that the lowest element took at this
     /// communication point: -h [T_stops_mean, F_stops_mean] (a set replaces it).
     stops_taken: [f64; 2],
@@ -127,6 +161,58 @@ impl StringFmu {
         }
     }
 
+    /// The tool's interface damping and stiffness as set.
+    fn interface(&self) -> Interface {
+        let c = &self.u[INTERFACE..INTERFACE + 8];
+        Interface {
+            C: [c[0], c[1], c[2], c[3]],
+            K: [c[4], c[5], c[6], c[7]],
+        }
+    }
+
+    /// The inputs over the next step with the interface in force: the stated rate of a split
+    /// load whose row of the interface is not 0 ignored (the interface carries it).
+    fn inputs_with(&self, interface: &Interface) -> Inputs {
+        let mut u = self.inputs();
+        if !interface.row_is_zero(0) {
+            u.T_top0.rate = 0.0;
+        }
+        if !interface.row_is_zero(1) {
+            u.F_top0.rate = 0.0;
+        }
+        u
+    }
+
+    /// [`StringFmu::inputs_with`] with the split loads carried to the lower end's motion now
+    /// ([`StringFmu::shift`]): the loads the end's accelerations and rates are of.
+    fn inputs_shifted(&self, interface: &Interface) -> Inputs {
+        let mut u = self.inputs_with(interface);
+        if let Some(s) = self.string.as_ref() {
+            let shift = self.shift(s, interface);
+            u.T_top0.value += shift[0];
+            u.F_top0.value += shift[1];
+        }
+        u
+    }
+
+    /// What the interface damping and stiffness carry the tool's split loads by, from the tool's
+    /// top motion they are of (where the master set it since the last step) to the lower end's
+    /// now: C (omega_end - omega_tool, v_end - v_tool) + K (Phi_end - Phi_tool, U_end - U_tool),
+    /// per row; none without them or before the string is made.
+    fn shift(&self, s: &DrillString, interface: &Interface) -> [f64; 2] {
+        if !self.tool_set || *interface == Interface::NONE {
+            return [0.0; 2];
+        }
+        let e = s.end(&self.inputs());
+        let tool = &self.u[TOOL..TOOL + 4];
+        let d = [e.omega - tool[1], e.v - tool[3], e.Phi - tool[0], e.U - tool[2]];
+        let row = |r: usize| {
+            let (c, k) = (&interface.C[2 * r..2 * r + 2], &interface.K[2 * r..2 * r + 2]);
+            c[0] * d[0] + c[1] * d[1] + k[0] * d[2] + k[1] * d[3]
+        };
+        [row(0), row(1)]
+    }
+
     /// The string now, made in the steady state of the inputs before the first step.
     fn string(&mut self) -> Result<&mut DrillString, String> {
         if self.string.is_none() {
@@ -141,7 +227,8 @@ impl StringFmu {
     /// Every Real output now ([`StringFmu::view`]).
     fn view(&mut self) -> Result<&[f64; REAL_OUTPUTS.len()], String> {
         if self.view.is_none() {
-            let u = self.inputs();
+            self.string()?;
+            let u = self.inputs_shifted(&self.interface());
             let s = self.string()?;
             let end = s.end(&u);
             let mut out = [0.0; REAL_OUTPUTS.len()];
@@ -227,16 +314,34 @@ impl StringFmu {
         if let (Some(g), true) = (self.given, self.means_set) {
             // The momentum the tool took beyond what the string gave it, taken from the string
             // and the tool together (M + J); of the stops' share, the lowest element took its
-            // part already (take_stops).
-            let taken = [g.h * self.u[MEANS[0]], g.h * self.u[MEANS[1]]];
+            // part already (take_stops). What the interface carried the string gave itself and
+            // the tool reports as its slopes' share: neither counts, or, without that share,
+            // both do.
+            let mut taken = [g.h * self.u[MEANS[0]], g.h * self.u[MEANS[1]]];
+            let mut given = g.momentum;
+            for k in 0..2 {
+                if self.slopes_set {
+                    taken[k] -= g.h * self.u[SLOPES[k]];
+                    given[k] -= g.shift[k];
+                } else {
+                    given[k] += g.implicit[k];
+                }
+            }
             let impulse = [
-                g.momentum[0] - taken[0] - self.stops_taken[0],
-                g.momentum[1] - taken[1] - self.stops_taken[1],
+                given[0] - taken[0] - self.stops_taken[0],
+                given[1] - taken[1] - self.stops_taken[1],
             ];
             next.apply_impulse(impulse, &u.J)?;
         }
+        // The split loads carried to the lower end's motion as the step starts.
+        let interface = self.interface();
+        let shift = self.shift(next, &interface);
+        let mut v = *u;
+        v.T_top0.value += shift[0];
+        v.F_top0.value += shift[1];
+        let u = &v;
         self.bound_work(next, &u.J, h)?;
-        next.step(u, h)?;
+        let implicit = next.step_with(u, &interface, h)?;
         let end = next.end(u);
         let mean = |l: &Linear| l.value + l.rate * h / 2.0;
         let [j_tt, j_tu, j_ut, j_uu] = u.J;
@@ -247,6 +352,8 @@ impl StringFmu {
                 h * mean(&u.T_top0) + j_tt * dw + j_tu * dv,
                 h * mean(&u.F_top0) + j_ut * dw + j_uu * dv,
             ],
+            shift: shift.map(|s| h * s),
+            implicit: implicit.rates.map(|r| h * h * r / 2.0),
         };
         if let Some(r) = REAL_OUTPUTS.iter().find(|r| !(r.get)(next, &end, u).is_finite()) {
             return Err(format!(
@@ -277,6 +384,8 @@ impl FmuModel for StringFmu {
             started: false,
             given: None,
             means_set: false,
+            slopes_set: false,
+            tool_set: false,
             stops_taken: [0.0; 2],
             t: 0.0,
             norms: Vec::new(),
@@ -298,6 +407,8 @@ impl FmuModel for StringFmu {
             let was = self.u[i];
             self.u[i] = value;
             self.means_set |= MEANS.contains(&i);
+            self.slopes_set |= SLOPES.contains(&i);
+            self.tool_set |= i >= TOOL;
             if STOPS.contains(&i)
                 && let Err(e) = self.take_stops()
             {
@@ -390,8 +501,14 @@ impl FmuModel for StringFmu {
             .iter()
             .find(|r| r.var.vr == var.vr)
             .ok_or_else(|| unknown(var))?;
-        let u = self.inputs();
+        // The rates along the lower end's motion: the split loads' with the interface's.
+        self.string()?;
+        let interface = self.interface();
+        let mut u = self.inputs_shifted(&interface);
         let s = self.string()?;
+        let end = s.end(&u);
+        u.T_top0.rate += interface.rate(0, &end);
+        u.F_top0.rate += interface.rate(1, &end);
         Ok((out.rate)(s, &s.end_rate(&u), &u))
     }
 
@@ -400,7 +517,8 @@ impl FmuModel for StringFmu {
     }
 
     fn do_step(&mut self, t: f64, t_end: f64) -> Result<(), String> {
-        let u = self.inputs();
+        // The split loads as set: step_string carries them to the lower end's motion.
+        let u = self.inputs_with(&self.interface());
         self.string()?;
         let Some(mut next) = self.string.take() else {
             return Err("no string (inconsistent adapter state)".into());
@@ -413,6 +531,7 @@ impl FmuModel for StringFmu {
                 self.started = true;
                 self.given = Some(given);
                 self.means_set = false;
+                self.slopes_set = false;
                 self.stops_taken = [0.0; 2];
                 self.du = [None; WITH_RATE];
                 self.t = t_end;
@@ -432,93 +551,10 @@ impl FmuModel for StringFmu {
     }
 
     fn write_state(&self, w: &mut StateWriter) {
-        w.u32(STATE_VERSION);
-        for name in Params::NAMES {
-            w.f64(self.params.get(name).unwrap_or(f64::NAN));
-        }
-        w.f64(self.omega0);
-        w.f64(self.t0);
-        w.f64(self.t);
-        for v in self.u {
-            w.f64(v);
-        }
-        for d in self.du {
-            w.bool(d.is_some());
-            w.f64(d.unwrap_or(0.0));
-        }
-        w.bool(self.started);
-        w.bool(self.means_set);
-        w.f64(self.stops_taken[0]);
-        w.f64(self.stops_taken[1]);
-        match self.given {
-            Some(g) => {
-                w.bool(true);
-                w.f64(g.h);
-                w.f64(g.momentum[0]);
-                w.f64(g.momentum[1]);
-            }
-            None => w.bool(false),
-        }
-        match &self.string {
-            Some(s) => {
-                w.bool(true);
-                w.u64(s.state().len() as u64);
-                for &x in s.state() {
-                    w.f64(x);
-                }
-            }
-            None => w.bool(false),
-        }
+        layout::write(self, w);
     }
 
     fn read_state(r: &mut StateReader<'_>) -> Result<Self, String> {
-        r.version("DrillString", STATE_VERSION)?;
-        let mut fmu = Self::new();
-        for name in Params::NAMES {
-            let v = r.finite()?;
-            fmu.params.set(name, v);
-        }
-        fmu.params.validate().map_err(|e| format!("FMU state: {e}"))?;
-        fmu.omega0 = r.finite()?;
-        fmu.t0 = r.finite()?;
-        fmu.t = r.finite()?;
-        for x in &mut fmu.u {
-            *x = r.finite()?;
-            if x.abs() > MAX_MAGNITUDE {
-                return Err(format!("FMU state: an input of absurd magnitude {x:e}"));
-            }
-        }
-        for d in &mut fmu.du {
-            let set = r.bool()?;
-            let v = r.finite()?;
-            *d = set.then_some(v);
-        }
-        fmu.started = r.bool()?;
-        fmu.means_set = r.bool()?;
-        fmu.stops_taken = [r.finite()?, r.finite()?];
-        if r.bool()? {
-            let h = r.finite()?;
-            if h <= 0.0 {
-                return Err(format!("FMU state: a last step of length {h}"));
-            }
-            fmu.given = Some(Given {
-                h,
-                momentum: [r.finite()?, r.finite()?],
-            });
-        }
-        if r.bool()? {
-            let n = r.u64()?;
-            if n > 1 << 16 {
-                return Err(format!("FMU state: a string of {n} state variables"));
-            }
-            let mut x = Vec::with_capacity(n as usize);
-            for _ in 0..n {
-                x.push(r.finite()?);
-            }
-            fmu.string = Some(DrillString::with_state(&fmu.params, &x).map_err(|e| format!("FMU state: {e}"))?);
-        } else if fmu.started {
-            return Err("FMU state: stepped, but without a string".into());
-        }
-        Ok(fmu)
+        layout::read(r)
     }
 }

@@ -4,11 +4,14 @@
 //! declaration in the model (`drillstring_model::PARAMETERS`), with the value reference 100 + its
 //! index. build.rs compiles this very file as a module, so it uses nothing of this crate.
 //!
-//! Value references (tests/value_references.txt holds every released one): inputs 0-13, Real
-//! outputs 20-28, parameters 100-, the FMU's own parameter 200, calculated parameters 201-202.
+//! Value references (tests/value_references.txt holds every released one): inputs 0-13 and
+//! 30-43, Real outputs 20-28, parameters 100-, the FMU's own parameter 200, calculated
+//! parameters 201-202.
 
 use drillstring_model::{DrillString, End, Inputs, PARAMETERS};
-use fmi2::variables::{Capabilities, ModelInfo, SimpleType, Unit, VarType, Variable, concat, names, parameters};
+use fmi2::variables::{
+    Capabilities, ModelInfo, SimpleType, Unit, VarType, Variable, concat, names, parameters, sorted,
+};
 
 /// Value references, by variable.
 pub mod vr {
@@ -26,6 +29,20 @@ pub mod vr {
     pub const F_TOP_MEAN: u32 = 11;
     pub const T_STOPS_MEAN: u32 = 12;
     pub const F_STOPS_MEAN: u32 = 13;
+    pub const C_TT: u32 = 30;
+    pub const C_TU: u32 = 31;
+    pub const C_UT: u32 = 32;
+    pub const C_UU: u32 = 33;
+    pub const K_TT: u32 = 34;
+    pub const K_TU: u32 = 35;
+    pub const K_UT: u32 = 36;
+    pub const K_UU: u32 = 37;
+    pub const T_SLOPES_MEAN: u32 = 38;
+    pub const F_SLOPES_MEAN: u32 = 39;
+    pub const PHI_TOOL: u32 = 40;
+    pub const OMEGA_TOOL: u32 = 41;
+    pub const U_TOOL: u32 = 42;
+    pub const V_TOOL: u32 = 43;
     pub const PHI_END: u32 = 20;
     pub const OMEGA_END: u32 = 21;
     pub const U_END: u32 = 22;
@@ -51,7 +68,7 @@ pub struct RealOutput {
 }
 
 #[rustfmt::skip]
-pub const UNITS: [Unit; 19] = [
+pub const UNITS: [Unit; 22] = [
     Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1 },
     Unit { name: "rad/s", kg: 0, m: 0, s: -1, rad: 1 },
     Unit { name: "rad/s2", kg: 0, m: 0, s: -2, rad: 1 },
@@ -71,11 +88,14 @@ pub const UNITS: [Unit; 19] = [
     Unit { name: "kg/m3", kg: 1, m: -3, s: 0, rad: 0 },
     Unit { name: "N.m.s/rad/m", kg: 1, m: 1, s: -1, rad: -1 },
     Unit { name: "N.s/m2", kg: 1, m: -1, s: -1, rad: 0 },
+    Unit { name: "N/rad", kg: 1, m: 1, s: -2, rad: -1 },
+    Unit { name: "N.s/rad", kg: 1, m: 1, s: -1, rad: -1 },
+    Unit { name: "N.s", kg: 1, m: 1, s: -1, rad: 0 },
 ];
 
 /// Declared types; a parameter takes the first with its unit.
 #[rustfmt::skip]
-pub const TYPES: [SimpleType; 20] = [
+pub const TYPES: [SimpleType; 24] = [
     SimpleType::real("Angle", "Angle", "rad", "Rotation angle"),
     SimpleType::real("AngularVelocity", "AngularVelocity", "rad/s", "Angular velocity"),
     SimpleType::real("AngularAcceleration", "AngularAcceleration", "rad/s2", "Angular acceleration"),
@@ -96,9 +116,27 @@ pub const TYPES: [SimpleType; 20] = [
     SimpleType::real("RotationalDampingPerLength", "", "N.m.s/rad/m", "Torsional damping per unit length"),
     SimpleType::real("TranslationalDampingPerLength", "", "N.s/m2", "Axial damping per unit length"),
     SimpleType::real("Coefficient", "", "", "Dimensionless coefficient"),
+    SimpleType::real("ForcePerAngle", "", "N/rad", "Axial force per radian of rotation"),
+    SimpleType::real("ForcePerAngularVelocity", "", "N.s/rad", "Axial force per unit angular velocity"),
+    SimpleType::real("TorquePerVelocity", "", "N.s", "Torque per unit axial velocity"),
+    SimpleType::real("TorquePerLength", "", "N", "Torque per metre of axial displacement"),
 ];
 
 const NO_DEPS: &[&str] = &[];
+
+/// What the descriptions of the tool's top motion share.
+macro_rules! tool_top {
+    ($what:literal) => {
+        concat!("The tool's top section's ", $what, " that its split loads are of: once the master sets it, the interface damping and stiffness carry T_top0 and F_top0 from it to the lower end's motion (a tool whose top runs ahead of or behind the string, Jacobi, or one that keeps its top's speed continuous). Held over a step")
+    };
+}
+
+/// What the descriptions of the interface damping and stiffness share.
+macro_rules! interface {
+    ($what:literal) => {
+        concat!($what, ": over a step the tool's loads follow the lower end's speeds and positions by C (omega - omega_0, v - v_0) + K (Phi - Phi_0), taken implicitly (their rates matched to the end's motion at the step's end); a stated rate of T_top0 or F_top0 is ignored while its row is not 0. Held over a step; 0: none")
+    };
+}
 
 /// The inputs: the top drive's speed or torque and the hook's speed or load (which of each the
 /// parameters `top_mode` and `hook_mode` say), and the loads the tool below passes up in split
@@ -106,7 +144,7 @@ const NO_DEPS: &[&str] = &[];
 /// J_uu a, alpha and a the accelerations of the string's lower end; and, optionally, the means
 /// of T_top and F_top over the last step, which make the momentum exchanged with the tool exact.
 #[rustfmt::skip]
-pub const INPUTS: [Variable; 14] = [
+pub const INPUTS: [Variable; 28] = [
     Variable::input(vr::OMEGA_TD, "omega_td", "AngularVelocity", "rad/s", 5.0, "Top-drive speed, imposed when top_mode = 0"),
     Variable::input(vr::T_TD, "T_td", "Torque", "N.m", 0.0, "Top-drive motor torque on the top inertia, imposed when top_mode = 1"),
     Variable::input(vr::V_HOOK, "v_hook", "Velocity", "m/s", 0.0, "Hook speed, downwards, imposed when hook_mode = 0"),
@@ -121,6 +159,20 @@ pub const INPUTS: [Variable; 14] = [
     Variable::input(vr::F_TOP_MEAN, "F_top_mean", "Force", "N", 0.0, "The tool's force averaged over the last step, its stops' impulses included (ASST output F_top_mean), used as T_top_mean"),
     Variable::input(vr::T_STOPS_MEAN, "T_stops_mean", "Torque", "N.m", 0.0, "The stops' share of the tool's T_top_mean (ASST output T_stops_mean): where set after a step, the lowest element takes the opposite of h T_stops_mean at once and alone, its speed jumping as the tool's top did at the impacts (the tool resolves them against this element, ASST parameter I_t = I_low); the rest of T_top_mean is shared with the tool as before"),
     Variable::input(vr::F_STOPS_MEAN, "F_stops_mean", "Force", "N", 0.0, "The stops' share of the tool's F_top_mean (ASST output F_stops_mean), used as T_stops_mean (ASST parameter M_t = M_low)"),
+    Variable::input(vr::C_TT, "C_tt", "RotationalDampingConstant", "N.m.s/rad", 0.0, interface!("Interface damping of the tool dT_top/domega (ASST output C_tt, the rock's dT_b/domega_b while the tool moves as one body)")),
+    Variable::input(vr::C_TU, "C_tu", "TorquePerVelocity", "N.s", 0.0, interface!("Interface damping of the tool dT_top/dv (ASST output C_tu)")),
+    Variable::input(vr::C_UT, "C_ut", "ForcePerAngularVelocity", "N.s/rad", 0.0, interface!("Interface damping of the tool dF_top/domega (ASST output C_ut)")),
+    Variable::input(vr::C_UU, "C_uu", "TranslationalDampingConstant", "N.s/m", 0.0, interface!("Interface damping of the tool dF_top/dv (ASST output C_uu, the rock's damping)")),
+    Variable::input(vr::K_TT, "K_tt", "RotationalSpringConstant", "N.m/rad", 0.0, interface!("Interface stiffness of the tool dT_top/dPhi (ASST output K_tt)")),
+    Variable::input(vr::K_TU, "K_tu", "TorquePerLength", "N", 0.0, interface!("Interface stiffness of the tool dT_top/dU (ASST output K_tu)")),
+    Variable::input(vr::K_UT, "K_ut", "ForcePerAngle", "N/rad", 0.0, interface!("Interface stiffness of the tool dF_top/dPhi (ASST output K_ut)")),
+    Variable::input(vr::K_UU, "K_uu", "TranslationalSpringConstant", "N/m", 0.0, interface!("Interface stiffness of the tool dF_top/dU (ASST output K_uu, the rock's stiffness)")),
+    Variable::input(vr::T_SLOPES_MEAN, "T_slopes_mean", "Torque", "N.m", 0.0, "The share of the tool's T_top_mean that its interface damping and stiffness carried over the last step along its own top (ASST output T_slopes_mean): where set after a step, the string leaves that share, and what it gave itself through C and K, out of the momentum correction (they are one load, taken implicitly by the string); unset, both count"),
+    Variable::input(vr::F_SLOPES_MEAN, "F_slopes_mean", "Force", "N", 0.0, "The share of the tool's F_top_mean that its interface damping and stiffness carried over the last step (ASST output F_slopes_mean), used as T_slopes_mean"),
+    Variable::input(vr::PHI_TOOL, "Phi_tool", "Angle", "rad", 0.0, tool_top!("angle (ASST output Phi_top)")),
+    Variable::input(vr::OMEGA_TOOL, "omega_tool", "AngularVelocity", "rad/s", 0.0, tool_top!("angular velocity (ASST output omega_top)")),
+    Variable::input(vr::U_TOOL, "U_tool", "Length", "m", 0.0, tool_top!("axial position (ASST output U_top)")),
+    Variable::input(vr::V_TOOL, "v_tool", "Velocity", "m/s", 0.0, tool_top!("axial velocity (ASST output v_top)")),
 ];
 
 // Dependencies. The lower end's position and velocity are states: no direct feedthrough. Its
@@ -137,7 +189,7 @@ const D_ALL: &[&str] = &names::<BEFORE_MEANS>(&[INPUTS.split_at(BEFORE_MEANS).0]
 // top, the loads of the drive and the hook follow them at once.
 const D_STOPS: &[&str] = &["T_stops_mean", "F_stops_mean"];
 const D_ALL_STOPS: &[&str] = &names::<{ BEFORE_MEANS + 2 }>(&[INPUTS.split_at(BEFORE_MEANS).0, D_STOPS_VARS]);
-const D_STOPS_VARS: &[Variable] = INPUTS.split_at(BEFORE_MEANS + 2).1;
+const D_STOPS_VARS: &[Variable] = INPUTS.split_at(BEFORE_MEANS + 2).1.split_at(2).0;
 const D_DRIVE: &[&str] = &["omega_td", "T_td", "T_stops_mean"];
 const D_HOOK: &[&str] = &["v_hook", "F_hook", "F_stops_mean"];
 /// Every known the start depends on: the inputs but the means over a last step (there is none),
@@ -208,7 +260,7 @@ const PARAM_NAMES: [&str; PARAMETERS.len()] = names(&[&PARAMS]);
 
 /// The variables, sorted by value reference.
 pub const VARIABLES: [Variable; INPUTS.len() + OUTPUTS.len() + PARAMS.len() + 1 + CALCULATED.len()] =
-    concat(&[&INPUTS, &OUTPUTS, &PARAMS, &[OMEGA0], &CALCULATED]);
+    sorted(concat(&[&INPUTS, &OUTPUTS, &PARAMS, &[OMEGA0], &CALCULATED]));
 
 const _: () = assert!(
     PARAMETERS.len() < 100,
