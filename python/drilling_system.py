@@ -47,6 +47,19 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 # The components and their FMUs (fmu/ of the repository; resources/ of the SSP).
 COMPONENTS = {"string": "DrillString.fmu", "tool": "ASST.fmu", "rock": "BitRock.fmu"}
 
+# The rock's slopes, BitRock's outputs and ASST's inputs of the same names: the partial
+# derivatives of W_b and T_b with respect to the bit's angle, speed, axial position and velocity.
+# Each linear law travels with the motion it is about, so that a master that passes a value a
+# step late (Jacobi) moves it to the receiver's motion instead of holding it.
+ROCK_SLOPES = [f"d{load}_d{var}" for load in ("W_b", "T_b") for var in ("Phi", "omega", "U", "v")]
+# The bit's motion the rock's loads and slopes are of: BitRock's outputs and ASST's inputs.
+ROCK_POINT = [(f"{q}_eval", f"{q}_b_rock") for q in ("Phi", "omega", "U", "v")]
+# The tool's interface damping and stiffness and the share of its means they carried, ASST's
+# outputs and DrillString's inputs of the same names.
+INTERFACE = [f"{m}_{ij}" for m in ("C", "K") for ij in ("tt", "tu", "ut", "uu")] + ["T_slopes_mean", "F_slopes_mean"]
+# The tool's top motion its split loads are of: ASST's outputs and DrillString's inputs.
+TOOL_TOP = [(f"{q}_top", f"{q}_tool") for q in ("Phi", "omega", "U", "v")]
+
 # (from component, output, to component, input): the string's end is the tool's top, the tool
 # passes its loads up in split form (and their means over the last step, which make the momentum
 # exchanged exact), the bit's motion goes to the rock and its loads come back.
@@ -69,6 +82,15 @@ CONNECTIONS = [
     ("tool", "v_b", "rock", "v_bit"),
     ("rock", "W_b", "tool", "W_b"),
     ("rock", "T_b", "tool", "T_b"),
+    # The rock's slopes: its loads as a linear law about the bit's motion (and that motion),
+    # which the tool integrates over the step with its relative motion; while the tool moves as
+    # one body it passes them up as its interface damping and stiffness (about its top's motion),
+    # which the string takes implicitly, and says which share of its means they carried
+    # (docs/coupling.md, "The rock's slopes").
+    *[("rock", name, "tool", name) for name in ROCK_SLOPES],
+    *[("rock", out, "tool", inp) for out, inp in ROCK_POINT],
+    *[("tool", name, "string", name) for name in INTERFACE],
+    *[("tool", out, "string", inp) for out, inp in TOOL_TOP],
 ]
 
 # Outputs that are time derivatives of other outputs of the same component: (component, output,
@@ -134,10 +156,19 @@ CASES = {
 # topological order passes the same values; an output's derivative may depend on input
 # derivatives set before it is read (omega_b's on the stated motion of the top), so with
 # derivatives the order is OMSimulator's own.
+# The connections of the rock's slopes and the tool's interface (not in the build that printed the
+# order) are placed as its rule places them: the slopes' shares of the means, without
+# dependencies, with the other means; the rock's slopes, which depend on the bit's motion as T_b
+# does, after the loads; the interface damping and stiffness, which depend on the slopes, with
+# the split loads.
 OMSIMULATOR_ORDER = [
-    ("tool", "v_b"), ("tool", "omega_b"), ("tool", "F_stops_mean"), ("tool", "T_stops_mean"), ("tool", "F_top_mean"), ("tool", "T_top_mean"),
-    ("string", "U_end"), ("string", "Phi_end"), ("tool", "U_b"), ("tool", "Phi_b"), ("rock", "T_b"),
-    ("rock", "W_b"), ("tool", "J_uu"), ("tool", "J_ut"), ("tool", "J_tu"), ("tool", "J_tt"),
+    ("tool", "v_b"), ("tool", "omega_b"), ("tool", "v_top"), ("tool", "omega_top"), ("tool", "F_slopes_mean"),
+    ("tool", "T_slopes_mean"), ("tool", "F_stops_mean"), ("tool", "T_stops_mean"), ("tool", "F_top_mean"),
+    ("tool", "T_top_mean"), ("string", "U_end"), ("string", "Phi_end"), ("tool", "U_top"), ("tool", "Phi_top"),
+    ("tool", "U_b"), ("tool", "Phi_b"), ("rock", "v_eval"), ("rock", "omega_eval"), ("rock", "U_eval"),
+    ("rock", "Phi_eval"), ("rock", "T_b"), ("rock", "W_b"), *[("rock", name) for name in reversed(ROCK_SLOPES)],
+    ("tool", "J_uu"), ("tool", "J_ut"), ("tool", "J_tu"), ("tool", "J_tt"),
+    *[("tool", name) for name in reversed(INTERFACE[:8])],
     ("tool", "F_top0"), ("tool", "T_top0"),
 ]
 

@@ -7,8 +7,8 @@
 //! it uses nothing of this crate.
 //!
 //! Value references are unique over all types and never move (tests/value_references.rs): inputs
-//! 0-3, Real outputs 10-36, the model's parameters 100-113 and 116-117, the FMU's own 114-115,
-//! calculated parameters 200-205, Integer outputs 300-307.
+//! 0-3 and the rock's slopes and their point 400-411, Real outputs 10-50, the model's parameters 100-113 and
+//! 116-117, the FMU's own 114-115, calculated parameters 200-205, Integer outputs 300-307.
 
 use asst_model::{Derived, EventCounts, Outputs, PARAMETERS, Tool, ToolState};
 pub use fmi2::variables::same;
@@ -21,6 +21,18 @@ pub mod vr {
     pub const U_T: u32 = 1;
     pub const W_B: u32 = 2;
     pub const T_B: u32 = 3;
+    pub const DW_DPHI: u32 = 400;
+    pub const DW_DOMEGA: u32 = 401;
+    pub const DW_DU: u32 = 402;
+    pub const DW_DV: u32 = 403;
+    pub const DT_DPHI: u32 = 404;
+    pub const DT_DOMEGA: u32 = 405;
+    pub const DT_DU: u32 = 406;
+    pub const DT_DV: u32 = 407;
+    pub const PHI_B_ROCK: u32 = 408;
+    pub const OMEGA_B_ROCK: u32 = 409;
+    pub const U_B_ROCK: u32 = 410;
+    pub const V_B_ROCK: u32 = 411;
     pub const PHI_B: u32 = 10;
     pub const U_B: u32 = 11;
     pub const OMEGA_B: u32 = 12;
@@ -48,6 +60,20 @@ pub mod vr {
     pub const D_IMPACT: u32 = 34;
     pub const T_STOPS_MEAN: u32 = 35;
     pub const F_STOPS_MEAN: u32 = 36;
+    pub const C_TT: u32 = 37;
+    pub const C_TU: u32 = 38;
+    pub const C_UT: u32 = 39;
+    pub const C_UU: u32 = 40;
+    pub const K_TT: u32 = 41;
+    pub const K_TU: u32 = 42;
+    pub const K_UT: u32 = 43;
+    pub const K_UU: u32 = 44;
+    pub const T_SLOPES_MEAN: u32 = 45;
+    pub const F_SLOPES_MEAN: u32 = 46;
+    pub const PHI_TOP: u32 = 47;
+    pub const OMEGA_TOP: u32 = 48;
+    pub const U_TOP: u32 = 49;
+    pub const V_TOP: u32 = 50;
     pub const M_B: u32 = super::parameter_vr("M_b");
     pub const I_B: u32 = super::parameter_vr("I_b");
     pub const K_B: u32 = super::parameter_vr("K_b");
@@ -75,13 +101,17 @@ pub mod vr {
     pub const N_FLANKS: u32 = 307;
 }
 
+/// The means over the last step that outputs show: [T_top_mean, F_top_mean, T_stops_mean,
+/// F_stops_mean, T_slopes_mean, F_slopes_mean].
+pub type Means = [f64; 6];
+
 /// A Real output and how it is read: from the tool's outputs at the communication point and
-/// [T_top_mean, F_top_mean, T_stops_mean, F_stops_mean], the means over the last step; and its first time derivative
-/// (fmi2GetRealOutputDerivatives), which every Real output has.
+/// the [`Means`] over the last step; and its first time derivative (fmi2GetRealOutputDerivatives),
+/// which every Real output has.
 #[derive(Clone, Copy)]
 pub struct RealOutput {
     pub var: Variable,
-    pub get: fn(&Outputs, &[f64; 4]) -> f64,
+    pub get: fn(&Outputs, &Means) -> f64,
     pub rate: Rate,
 }
 
@@ -106,7 +136,7 @@ pub struct IntOutput {
 
 /// Units of the UnitDefinitions.
 #[rustfmt::skip]
-pub const UNITS: [Unit; 14] = [
+pub const UNITS: [Unit; 19] = [
     Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1 },
     Unit { name: "m", kg: 0, m: 1, s: 0, rad: 0 },
     Unit { name: "N", kg: 1, m: 1, s: -2, rad: 0 },
@@ -121,11 +151,16 @@ pub const UNITS: [Unit; 14] = [
     Unit { name: "m/rad", kg: 0, m: 1, s: 0, rad: -1 },
     Unit { name: "kg.m", kg: 1, m: 1, s: 0, rad: 0 },
     Unit { name: "J", kg: 1, m: 2, s: -2, rad: 0 },
+    Unit { name: "N/rad", kg: 1, m: 1, s: -2, rad: -1 },
+    Unit { name: "N.s/rad", kg: 1, m: 1, s: -1, rad: -1 },
+    Unit { name: "N.m/rad", kg: 1, m: 2, s: -2, rad: -1 },
+    Unit { name: "N.m.s/rad", kg: 1, m: 2, s: -1, rad: -1 },
+    Unit { name: "N.s", kg: 1, m: 1, s: -1, rad: 0 },
 ];
 
 /// Declared types of the TypeDefinitions.
 #[rustfmt::skip]
-pub const TYPES: [SimpleType; 16] = [
+pub const TYPES: [SimpleType; 22] = [
     SimpleType::real("Angle", "Angle", "rad", "Rotation angle"),
     SimpleType::real("Length", "Length", "m", "Length or axial displacement"),
     SimpleType::real("Force", "Force", "N", "Force"),
@@ -141,6 +176,12 @@ pub const TYPES: [SimpleType; 16] = [
     SimpleType::real("Coefficient", "", "", "Dimensionless coefficient"),
     SimpleType::real("InertiaCoupling", "", "kg.m", "Load per unit acceleration between the angular and the axial motion"),
     SimpleType::real("Energy", "Energy", "J", "Work or energy"),
+    SimpleType::real("ForcePerAngle", "", "N/rad", "Axial force per radian of rotation"),
+    SimpleType::real("ForcePerAngularVelocity", "", "N.s/rad", "Axial force per unit angular velocity"),
+    SimpleType::real("RotationalSpringConstant", "RotationalSpringConstant", "N.m/rad", "Torque per radian of rotation"),
+    SimpleType::real("RotationalDampingConstant", "RotationalDampingConstant", "N.m.s/rad", "Torque per unit angular velocity"),
+    SimpleType::real("TorquePerVelocity", "", "N.s", "Torque per unit axial velocity"),
+    SimpleType::real("TorquePerLength", "", "N", "Torque per metre of axial displacement"),
     SimpleType {
         name: "ToolStateCode",
         ty: VarType::Integer,
@@ -163,7 +204,7 @@ const fn output(
     description: &'static str,
     output_deps: &'static [&'static str],
     initial_deps: &'static [&'static str],
-    get: fn(&Outputs, &[f64; 4]) -> f64,
+    get: fn(&Outputs, &Means) -> f64,
     rate: Rate,
 ) -> RealOutput {
     let var = Variable::output(vr, name, ty, unit, description, output_deps, initial_deps);
@@ -283,6 +324,19 @@ const fn calculated(
 const D_PHI_T: &[&str] = &["Phi_t"];
 const D_U_T: &[&str] = &["U_t"];
 const D_ALL: &[&str] = &["Phi_t", "U_t", "W_b", "T_b"];
+// The interface damping and stiffness are the rock's slopes while the lower part moves with the
+// top, zero while it slides: each its slope and the state (D_ALL, as the interface inertia).
+const fn and(slope: &'static str) -> [&'static str; 5] {
+    ["Phi_t", "U_t", "W_b", "T_b", slope]
+}
+const D_C_TT: &[&str] = &and("dT_b_domega");
+const D_C_TU: &[&str] = &and("dT_b_dv");
+const D_C_UT: &[&str] = &and("dW_b_domega");
+const D_C_UU: &[&str] = &and("dW_b_dv");
+const D_K_TT: &[&str] = &and("dT_b_dPhi");
+const D_K_TU: &[&str] = &and("dT_b_dU");
+const D_K_UT: &[&str] = &and("dW_b_dPhi");
+const D_K_UU: &[&str] = &and("dW_b_dU");
 // At initialization the tool is at rest (dPhi = dPhi_dot = 0) and the knowns are the inputs and
 // the parameters. r_i = r_s tan(theta - atan mu) (Eq 8), alpha = r_s tan theta (Eq 1),
 // M_eq = M_b alpha r_i + I_b (Eq 9), T_a = r_i (P + M_b g) (Eq 13), T_e of Eq (11) with the top
@@ -312,30 +366,90 @@ const I_ACT: &[&str] = &[
 // The interface inertia: I_b, M_b, alpha, r_i and M_eq in the state holding, which T_e against T_a
 // decides (a threshold, as for the Integer unknowns).
 const I_J: &[&str] = I_ACT;
+// The interface damping and stiffness: a slope at rest, in the state T_e against T_a decides.
+const fn at_start(slope: &'static str) -> [&'static str; 11] {
+    [
+        "W_b",
+        "T_b",
+        slope,
+        "M_b",
+        "I_b",
+        "theta",
+        "P",
+        "r_s",
+        "mu",
+        "g",
+        "friction_model",
+    ]
+}
+const I_C_TT: &[&str] = &at_start("dT_b_domega");
+const I_C_TU: &[&str] = &at_start("dT_b_dv");
+const I_C_UT: &[&str] = &at_start("dW_b_domega");
+const I_C_UU: &[&str] = &at_start("dW_b_dv");
+const I_K_TT: &[&str] = &at_start("dT_b_dPhi");
+const I_K_TU: &[&str] = &at_start("dT_b_dU");
+const I_K_UT: &[&str] = &at_start("dW_b_dPhi");
+const I_K_UU: &[&str] = &at_start("dW_b_dU");
 
-/// The inputs: Phi_t and U_t, the top's motion; W_b and T_b, the rock's loads on the bit.
+/// What the slope inputs' descriptions share: their use and default.
+macro_rules! slope {
+    ($what:literal) => {
+        concat!($what, " at the communication point (BitRock's output of the same name): over the next step the tool takes W_b and T_b as their values plus the slopes times the change of the lower part's motion, integrated with the relative motion (docs/coupling.md, \"The rock's slopes\"). Held over the step: an input derivative is ignored. 0 (the default): the load as set, held or with its derivatives")
+    };
+}
+
+/// What the descriptions of the rock's point share.
+macro_rules! point {
+    ($what:literal) => {
+        concat!("The lower part's ", $what, " at which the rock evaluated W_b, T_b and their slopes: once the master sets it, the linear law is about this motion rather than the lower part's at the communication point (a master that passes the bit's motion a step late, Jacobi, gives the loads of the motion before). Held over the step: an input derivative is ignored")
+    };
+}
+
+/// The inputs: Phi_t and U_t, the top's motion; W_b and T_b, the rock's loads on the bit; the
+/// rock's slopes, the partial derivatives of W_b and T_b with respect to the lower part's motion,
+/// and the motion they are of.
 #[rustfmt::skip]
-pub const INPUTS: [Variable; 4] = [
+pub const INPUTS: [Variable; 16] = [
     Variable::input(vr::PHI_T, "Phi_t", "Angle", "rad", 0.0, "Rotation of the top section Phi_t, positive in the sense of drilling rotation"),
     Variable::input(vr::U_T, "U_t", "Length", "m", 0.0, "Axial displacement of the top section U_t, positive downwards"),
     Variable::input(vr::W_B, "W_b", "Force", "N", 8e4, "Weight on bit W_b: axial load of the rock on the bit, positive when it pushes the bit upwards (start: 8e4 N, the mean load of Section 4.1)"),
     Variable::input(vr::T_B, "T_b", "Torque", "N.m", 8e3, "Torque on bit T_b: the rock's resisting torque, positive against the rotation (start: 8e3 N.m, the mean load of Section 4.1)"),
+    Variable::input(vr::DW_DPHI, "dW_b_dPhi", "ForcePerAngle", "N/rad", 0.0, slope!("dW_b/dPhi_b, the weight on bit's slope with the lower part's angle,")),
+    Variable::input(vr::DW_DOMEGA, "dW_b_domega", "ForcePerAngularVelocity", "N.s/rad", 0.0, slope!("dW_b/domega_b, with its angular velocity,")),
+    Variable::input(vr::DW_DU, "dW_b_dU", "TranslationalSpringConstant", "N/m", 0.0, slope!("dW_b/dU_b, with its axial position (the rock's axial stiffness),")),
+    Variable::input(vr::DW_DV, "dW_b_dv", "TranslationalDampingConstant", "N.s/m", 0.0, slope!("dW_b/dv_b, with its axial velocity (the rock's axial damping),")),
+    Variable::input(vr::DT_DPHI, "dT_b_dPhi", "RotationalSpringConstant", "N.m/rad", 0.0, slope!("dT_b/dPhi_b, the torque on bit's slope with the lower part's angle,")),
+    Variable::input(vr::DT_DOMEGA, "dT_b_domega", "RotationalDampingConstant", "N.m.s/rad", 0.0, slope!("dT_b/domega_b, with its angular velocity (the friction's damping; negative where it weakens with speed),")),
+    Variable::input(vr::DT_DU, "dT_b_dU", "TorquePerLength", "N", 0.0, slope!("dT_b/dU_b, with its axial position,")),
+    Variable::input(vr::DT_DV, "dT_b_dv", "TorquePerVelocity", "N.s", 0.0, slope!("dT_b/dv_b, with its axial velocity,")),
+    Variable::input(vr::PHI_B_ROCK, "Phi_b_rock", "Angle", "rad", 0.0, point!("angle Phi_b (BitRock's Phi_eval)")),
+    Variable::input(vr::OMEGA_B_ROCK, "omega_b_rock", "AngularVelocity", "rad/s", 0.0, point!("angular velocity omega_b (BitRock's omega_eval)")),
+    Variable::input(vr::U_B_ROCK, "U_b_rock", "Length", "m", 0.0, point!("axial position U_b (BitRock's U_eval)")),
+    Variable::input(vr::V_B_ROCK, "v_b_rock", "Velocity", "m/s", 0.0, point!("axial velocity v_b (BitRock's v_eval)")),
 ];
+
+/// What the descriptions of the interface damping and stiffness share.
+macro_rules! interface {
+    ($what:literal) => {
+        concat!($what, " over the step from the communication point, from the rock's slopes while the lower part moves with the top (at rest, or held), 0 while it slides (the tool integrates the slopes with the relative motion): a master may take it on the body that drives the top over the step, implicitly (DrillString's input of the same name), and T_slopes_mean, F_slopes_mean then say what of it the tool passed up. Constant in the state holding: its derivative is 0")
+    };
+}
 
 /// The Real outputs, sorted by value reference, each with its rate: omega_b = Phi_t' - dPhi',
 /// v_b likewise (Eq 1), T_i of Eq (12) and T_e of Eq (11) differentiated (the FMU's inputs are
 /// quadratic over a step, so Phi_t''' and U_t''' vanish), T_top, F_top, T_top0, F_top0 and the
 /// energy tallies' powers from the model; 0 for the means over the last step (constant until the
-/// next), the interface inertia (constant in a state) and the impacts' tally (it only jumps).
+/// next), the interface inertia, damping and stiffness (constant in a state) and the impacts'
+/// tally (it only jumps).
 #[rustfmt::skip]
-pub const REAL_OUTPUTS: [RealOutput; 27] = [
+pub const REAL_OUTPUTS: [RealOutput; 41] = [
     output(vr::PHI_B, "Phi_b", "Angle", "rad", "Rotation of the lower part (BHA below the tool) Phi_b = Phi_t - dPhi", D_PHI_T, D_PHI_T, |o, _| o.Phi_b, |o, _| o.omega_b),
     output(vr::U_B, "U_b", "Length", "m", "Axial displacement of the lower part U_b = U_t - dU, positive downwards", D_U_T, D_U_T, |o, _| o.U_b, |o, _| o.v_b),
     output(vr::OMEGA_B, "omega_b", "AngularVelocity", "rad/s", "Angular velocity of the lower part, dPhi_b/dt", NO_DEPS, &["omega_t_start"], |o, _| o.omega_b, |o, t| t.inputs_now().Phi_t.eval(0.0)[2] - o.dPhi_ddot),
     output(vr::V_B, "v_b", "Velocity", "m/s", "Axial velocity of the lower part dU_b/dt, positive downwards", NO_DEPS, &["v_t_start"], |o, _| o.v_b, |o, t| t.inputs_now().U_t.eval(0.0)[2] - t.derived().alpha * o.dPhi_ddot),
     output(vr::D_PHI, "dPhi", "Angle", "rad", "Relative rotation dPhi = Phi_t - Phi_b >= 0: the lag of the bit behind the top (Eq 1)", NO_DEPS, NO_DEPS, |o, _| o.dPhi, |o, _| o.dPhi_dot),
     output(vr::D_U, "dU", "Length", "m", "Axial contraction of the tool dU = U_t - U_b = alpha dPhi >= 0 (Eq 1): the bit retracts by dU", NO_DEPS, NO_DEPS, |o, _| o.dU, |o, _| o.dU_dot),
-    output(vr::T_E, "T_e", "Torque", "N.m", "External torque compressing the tool, T_e = r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b (Eq 11), with the radius of the law in force (r_c at rest and compressing, r_e expanding, with friction_model = 1)", D_ALL, I_T_E, |o, _| o.T_e, |_, t| t.derived().r_i * t.inputs_now().W_b.eval(0.0)[1] + t.inputs_now().T_b.eval(0.0)[1]),
+    output(vr::T_E, "T_e", "Torque", "N.m", "External torque compressing the tool, T_e = r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b (Eq 11), with the radius of the law in force (r_c at rest and compressing, r_e expanding, with friction_model = 1)", D_ALL, I_T_E, |o, _| o.T_e, |o, t| t.derived().r_i * o.W_b_rate + o.T_b_rate),
     output(vr::T_I, "T_i", "Torque", "N.m", "Internal torque that expands the tool, T_i = T_a + D_b alpha r_i dPhi' + K_b alpha r_i dPhi (Eq 12), with the radius of the law in force (r_c or r_e with friction_model = 1)", NO_DEPS, I_T_I, |o, _| o.T_i, |o, t| t.derived().c * o.dPhi_ddot + t.derived().k * o.dPhi_dot),
     output(vr::T_TOP, "T_top", "Torque", "N.m", "Torque the top section passes to the lower part, I_b Phi_b'' + T_b (Eq 7), positive in the sense of rotation; the lower part acts on the top with its opposite", D_ALL, I_ACT, |o, _| o.T_top, |o, _| o.T_top_rate),
     output(vr::F_TOP, "F_top", "Force", "N", "Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6), positive downwards; the lower part acts on the top with its opposite", D_ALL, I_ACT, |o, _| o.F_top, |o, _| o.F_top_rate),
@@ -356,6 +470,20 @@ pub const REAL_OUTPUTS: [RealOutput; 27] = [
     output(vr::D_IMPACT, "D_impact", "Energy", "J", "Energy taken by the impacts at the return stop and the end stop since the start (0 unless energy = 1); it changes only at an impact: its derivative is 0", NO_DEPS, NO_DEPS, |o, _| o.energy.D_impact, |_, _| 0.0),
     output(vr::T_STOPS_MEAN, "T_stops_mean", "Torque", "N.m", "The stops' share of T_top_mean: the angular momentum the lower part took at the impacts of the last step, over h (0 without one). Against a top of inertia I_t the top took the opposite at once: a master gives it to the body of inertia I_t alone (DrillString's T_stops_mean), the rest of T_top_mean as before. Constant between communication points: its derivative is 0", NO_DEPS, NO_DEPS, |_, m| m[2], |_, _| 0.0),
     output(vr::F_STOPS_MEAN, "F_stops_mean", "Force", "N", "The stops' share of F_top_mean: the axial momentum the lower part took at the impacts of the last step, over h (0 without one); against a top of mass M_t, for the body of mass M_t alone (DrillString's F_stops_mean). Constant between communication points: its derivative is 0", NO_DEPS, NO_DEPS, |_, m| m[3], |_, _| 0.0),
+    output(vr::C_TT, "C_tt", "RotationalDampingConstant", "N.m.s/rad", interface!("Interface damping dT_top/dPhi_t': dT_b/domega_b"), D_C_TT, I_C_TT, |o, _| o.C[0], |_, _| 0.0),
+    output(vr::C_TU, "C_tu", "TorquePerVelocity", "N.s", interface!("Interface damping dT_top/dU_t': dT_b/dv_b"), D_C_TU, I_C_TU, |o, _| o.C[1], |_, _| 0.0),
+    output(vr::C_UT, "C_ut", "ForcePerAngularVelocity", "N.s/rad", interface!("Interface damping dF_top/dPhi_t': dW_b/domega_b"), D_C_UT, I_C_UT, |o, _| o.C[2], |_, _| 0.0),
+    output(vr::C_UU, "C_uu", "TranslationalDampingConstant", "N.s/m", interface!("Interface damping dF_top/dU_t': dW_b/dv_b"), D_C_UU, I_C_UU, |o, _| o.C[3], |_, _| 0.0),
+    output(vr::K_TT, "K_tt", "RotationalSpringConstant", "N.m/rad", interface!("Interface stiffness dT_top/dPhi_t: dT_b/dPhi_b"), D_K_TT, I_K_TT, |o, _| o.K[0], |_, _| 0.0),
+    output(vr::K_TU, "K_tu", "TorquePerLength", "N", interface!("Interface stiffness dT_top/dU_t: dT_b/dU_b"), D_K_TU, I_K_TU, |o, _| o.K[1], |_, _| 0.0),
+    output(vr::K_UT, "K_ut", "ForcePerAngle", "N/rad", interface!("Interface stiffness dF_top/dPhi_t: dW_b/dPhi_b"), D_K_UT, I_K_UT, |o, _| o.K[2], |_, _| 0.0),
+    output(vr::K_UU, "K_uu", "TranslationalSpringConstant", "N/m", interface!("Interface stiffness dF_top/dU_t: dW_b/dU_b"), D_K_UU, I_K_UU, |o, _| o.K[3], |_, _| 0.0),
+    output(vr::T_SLOPES_MEAN, "T_slopes_mean", "Torque", "N.m", "The share of T_top_mean that the interface damping and stiffness of the last step's start carry along the tool's own top over the step: the mean of C_tt dPhi_t' + C_tu dU_t' + K_tt dPhi_t + K_tu dU_t, each the change since the step's start (0 when the step started sliding). A master that takes C and K on its body over the step (DrillString's input of the same name) has given that much already. Constant between communication points: its derivative is 0", NO_DEPS, NO_DEPS, |_, m| m[4], |_, _| 0.0),
+    output(vr::F_SLOPES_MEAN, "F_slopes_mean", "Force", "N", "The share of F_top_mean that the interface damping and stiffness of the last step's start carry along the tool's own top over the step: the mean of C_ut dPhi_t' + C_uu dU_t' + K_ut dPhi_t + K_uu dU_t (DrillString's input of the same name). Constant between communication points: its derivative is 0", NO_DEPS, NO_DEPS, |_, m| m[5], |_, _| 0.0),
+    output(vr::PHI_TOP, "Phi_top", "Angle", "rad", "The top section's angle as the tool has it now, the one its loads are of: Phi_t as set, or after a step the tool's own (DrillString's Phi_tool: the interface stiffness carries the loads to the string's own)", D_PHI_T, D_PHI_T, |o, _| o.Phi_t, |o, _| o.omega_t),
+    output(vr::OMEGA_TOP, "omega_top", "AngularVelocity", "rad/s", "The top section's angular velocity as the tool has it now, the one its loads are of: its own, continuous (DrillString's omega_tool: the interface damping carries the loads to the string's own)", NO_DEPS, &["omega_t_start"], |o, _| o.omega_t, |_, t| t.inputs_now().Phi_t.eval(0.0)[2]),
+    output(vr::U_TOP, "U_top", "Length", "m", "The top section's axial position as the tool has it now (DrillString's U_tool)", D_U_T, D_U_T, |o, _| o.U_t, |o, _| o.v_t),
+    output(vr::V_TOP, "v_top", "Velocity", "m/s", "The top section's axial velocity as the tool has it now, its own (DrillString's v_tool)", NO_DEPS, &["v_t_start"], |o, _| o.v_t, |_, t| t.inputs_now().U_t.eval(0.0)[2]),
 ];
 
 /// The FMU's own parameters: the top's velocity at the start, when no input derivative gives it.

@@ -669,7 +669,9 @@ fn outputs_now(i: &Inst, outs: &[(&'static str, bool)]) -> Vec<f64> {
 
 /// The ModelStructure is exact at communication points: perturbing an input changes exactly
 /// the outputs that list it (an unlisted input never changes an output; a listed one changes it
-/// somewhere along Figure 7).
+/// somewhere along Figure 7). The rock's slopes are set (a stiff, damped rock under the bit's
+/// friction) and perturbed too: the interface damping and stiffness follow each its slope while
+/// the tool rests, and the state (activation) through the others.
 #[test]
 fn output_dependencies_are_the_true_direct_feedthrough() {
     let outs: Vec<(&'static str, bool)> = VARIABLES
@@ -677,8 +679,22 @@ fn output_dependencies_are_the_true_direct_feedthrough() {
         .filter(|v| v.causality == fmi2::variables::Causality::Output)
         .map(|v| (v.name, v.ty == fmi2::variables::VarType::Integer))
         .collect();
-    let inputs = ["Phi_t", "U_t", "W_b", "T_b"];
-    let delta = [1e-3, 1e-4, 2e4, 2e3];
+    let inputs = [
+        "Phi_t",
+        "U_t",
+        "W_b",
+        "T_b",
+        "dW_b_dPhi",
+        "dW_b_domega",
+        "dW_b_dU",
+        "dW_b_dv",
+        "dT_b_dPhi",
+        "dT_b_domega",
+        "dT_b_dU",
+        "dT_b_dv",
+    ];
+    let delta = [1e-3, 1e-4, 2e4, 2e3, 1e3, 50.0, 1e6, 1e4, 30.0, 1e3, 1e5, 1e3];
+    let slopes = [-2e4, 500.0, 5e7, 1e5, 300.0, 2.5e3, 6.2e6, 1.2e4];
     let i = fresh();
     unsafe {
         fmi2SetupExperiment(i.c, 0, 0.0, 0.0, 1, 5.0);
@@ -687,18 +703,20 @@ fn output_dependencies_are_the_true_direct_feedthrough() {
     i.set("omega_t_start", std::f64::consts::PI);
     unsafe { fmi2ExitInitializationMode(i.c) };
     let loading = asst_model::HarmonicLoading::paper();
-    let mut seen = vec![[false; 4]; outs.len()];
+    let mut seen = vec![[false; 12]; outs.len()];
     let dt = 1e-3;
     for k in 0..5000 {
         let t = k as f64 * dt;
         use asst_model::Loading;
         let inp = loading.inputs_at(t);
-        let v = [
+        let mut v = [0.0; 12];
+        v[..4].copy_from_slice(&[
             inp.Phi_t.eval(0.0)[0],
             inp.U_t.eval(0.0)[0],
             inp.W_b.eval(0.0)[0],
             inp.T_b.eval(0.0)[0],
-        ];
+        ]);
+        v[4..].copy_from_slice(&slopes);
         for (n, x) in inputs.iter().zip(v) {
             assert_eq!(i.set(n, x), fmi2Status::fmi2OK);
         }
@@ -791,8 +809,10 @@ fn initial_dependencies_are_exact() {
         for (u, (a, b)) in unknowns.iter().zip(base.iter().zip(&now)) {
             let listed = u.initial_deps.contains(&k.name);
             // The interface inertia J is constant in each state: like the Integer unknowns, it
-            // changes only where T_e crosses T_a, which 1 % does not.
-            if u.ty == VarType::Real && !u.name.starts_with("J_") {
+            // changes only where T_e crosses T_a, which 1 % does not; so are the interface
+            // damping and stiffness, 0 in this activated start whatever the slopes (they follow
+            // their slopes at rest: output_dependencies_are_the_true_direct_feedthrough).
+            if u.ty == VarType::Real && !["J_", "C_", "K_"].iter().any(|p| u.name.starts_with(p)) {
                 assert_eq!(
                     a != b,
                     listed,

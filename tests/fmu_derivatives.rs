@@ -24,7 +24,27 @@ const MOTION: &[Motion] = &[
     Motion::new("W_b", 8e4, 1e4, -3e3),
     Motion::new("T_b", 8e3, 1.5e3, 200.0),
 ];
-const STILL: &[&str] = &["J_tt", "J_tu", "J_ut", "J_uu", "D_impact"];
+const STILL: &[&str] = &[
+    "J_tt", "J_tu", "J_ut", "J_uu", "D_impact", "C_tt", "C_tu", "C_ut", "C_uu", "K_tt", "K_tu", "K_ut", "K_uu",
+];
+
+/// The same with the rock's slopes (a stiff, damped rock, a torque that follows the speed, the
+/// weight and the angle): the relative motion carries them, the interface damping and stiffness
+/// stay 0 while the tool slides. The loads' own derivatives are ignored with slopes, so the
+/// differences are taken under the FMU's own input model.
+const SLOPES: &[Motion] = &[
+    Motion::new("Phi_t", 0.0, 3.0, 0.8),
+    Motion::new("U_t", 0.0, 0.002, 0.01),
+    Motion::new("W_b", 8e4, 0.0, 0.0),
+    Motion::new("T_b", 8e3, 0.0, 0.0),
+    Motion::new("dW_b_dPhi", -2e4, 0.0, 0.0),
+    Motion::new("dW_b_dU", 5e7, 0.0, 0.0),
+    Motion::new("dW_b_dv", 1e5, 0.0, 0.0),
+    Motion::new("dT_b_dPhi", 300.0, 0.0, 0.0),
+    Motion::new("dT_b_domega", 2.5e3, 0.0, 0.0),
+    Motion::new("dT_b_dU", 6.2e6, 0.0, 0.0),
+    Motion::new("dT_b_dv", 1.2e4, 0.0, 0.0),
+];
 
 #[test]
 fn every_real_input_takes_a_first_derivative() {
@@ -49,6 +69,15 @@ fn every_output_derivative_is_the_rate_along_the_inputs() {
         for (name, rate, fd) in report {
             println!("orders {orders}, reset {reset}: {name:>12} derivative {rate:+.9e} finite difference {fd:+.9e}");
         }
+    }
+    let drive = Drive {
+        params: PARAMS,
+        motion: SLOPES,
+        orders: 2,
+        unset: &[],
+    };
+    for (name, rate, fd) in output_derivatives_are_the_rates_along_the_inputs(&drive, 300, 1e-6, STILL, false) {
+        println!("with slopes: {name:>12} derivative {rate:+.9e} finite difference {fd:+.9e}");
     }
 }
 

@@ -112,7 +112,8 @@ fn deserialize_state_seeds() {
 }
 
 /// Writes real serialized FMU states (after 0, 1, 50 and 2000 steps of Figure 7, in
-/// Initialization Mode, terminated, in error, with input derivatives set) into
+/// Initialization Mode, terminated, in error, with input derivatives set, with the rock's slopes
+/// set from step 1200 on) into
 /// fuzz/seeds/deserialize_state/, prefixed with the byte 1 (framing fixed up after mutation), as
 /// starting points for the deserializer fuzzer. Run by hand:
 /// `cargo test --test fuzz_replay -- --ignored write_deserialize_seeds`.
@@ -197,6 +198,13 @@ fn write_deserialize_seeds() {
                     0
                 );
                 save(c, "derivatives-set");
+            }
+            if i == 1200 {
+                // The rock's slopes from here on (a stiff, damped rock under the bit's friction):
+                // the states after it hold them in the inputs and in the tools' memories.
+                let (s, v) = ([402u32, 403, 405, 406], [5e7, 1e5, 1.2e4, 3.1e6]);
+                assert_eq!(fmi2SetReal(c, s.as_ptr(), 4, v.as_ptr()), 0);
+                save(c, "slopes-set");
             }
             assert_eq!(fmi2DoStep(c, t, 1e-3, 1), 0);
             if [0, 49, 700, 1999].contains(&i) {

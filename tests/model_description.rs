@@ -23,7 +23,27 @@ fn committed_copy_is_current() {
 fn table_keeps_the_fmi_rules_and_the_agreed_names() {
     check_table(&VARIABLES).unwrap();
     let names = |c: Causality| -> Vec<&str> { VARIABLES.iter().filter(|v| v.causality == c).map(|v| v.name).collect() };
-    assert_eq!(names(Causality::Input), ["Phi_t", "U_t", "W_b", "T_b"]);
+    assert_eq!(
+        names(Causality::Input),
+        [
+            "Phi_t",
+            "U_t",
+            "W_b",
+            "T_b",
+            "dW_b_dPhi",
+            "dW_b_domega",
+            "dW_b_dU",
+            "dW_b_dv",
+            "dT_b_dPhi",
+            "dT_b_domega",
+            "dT_b_dU",
+            "dT_b_dv",
+            "Phi_b_rock",
+            "omega_b_rock",
+            "U_b_rock",
+            "v_b_rock"
+        ]
+    );
     assert_eq!(
         names(Causality::Output),
         [
@@ -54,6 +74,20 @@ fn table_keeps_the_fmi_rules_and_the_agreed_names() {
             "D_impact",
             "T_stops_mean",
             "F_stops_mean",
+            "C_tt",
+            "C_tu",
+            "C_ut",
+            "C_uu",
+            "K_tt",
+            "K_tu",
+            "K_ut",
+            "K_uu",
+            "T_slopes_mean",
+            "F_slopes_mean",
+            "Phi_top",
+            "omega_top",
+            "U_top",
+            "v_top",
             "state",
             "n_activations",
             "n_turns",

@@ -5,15 +5,17 @@
 //! not have written is refused with the field and its value.
 
 use super::input::Sample;
-use super::{Held, MAX_MAGNITUDE, ToolFmu, checked_derived, param_error};
-use asst_model::{Energy, EventCounts, Inputs, Memory, Params, Signal, Tool};
+use super::{Held, MAX_MAGNITUDE, Split, ToolFmu, checked_derived, param_error};
+use asst_model::{Energy, EventCounts, Inputs, Memory, Params, Signal, Slopes, Tool};
 use fmi2::{FmuModel, StateReader, StateWriter};
 
 /// Layout version (2: the previous sample without impulse flags, and the means over the last
 /// step; 3: the tool's hold and law, the counts of the new events and the energy tallies; 4: the
 /// top's inertia I_t and mass M_t among the parameters, the stops' shares of the means, the top's
-/// jump over the last step).
-const STATE_VERSION: u32 = 4;
+/// jump over the last step; 5: the rock's slopes and their point among the inputs, the slopes in
+/// each tool's memory and their shares of the means, the split loads read at the last step's
+/// start).
+const STATE_VERSION: u32 = 5;
 
 fn write_signal(w: &mut StateWriter, s: &Signal) {
     for v in s.c {
@@ -68,6 +70,9 @@ fn write_memory(w: &mut StateWriter, m: &Memory) {
     for v in [e.W_top, e.W_bit, e.W_g, e.D_friction, e.D_damper, e.D_impact, e.E_start] {
         w.f64(v);
     }
+    for v in m.slopes.W_b.iter().chain(&m.slopes.T_b).chain(&m.rock_anchor) {
+        w.f64(*v);
+    }
 }
 
 fn read_memory(r: &mut StateReader<'_>) -> Result<Memory, String> {
@@ -106,6 +111,16 @@ fn read_memory(r: &mut StateReader<'_>) -> Result<Memory, String> {
         D_impact: r.finite()?,
         E_start: r.finite()?,
     };
+    let mut slopes = Slopes::ZERO;
+    for v in slopes.W_b.iter_mut().chain(&mut slopes.T_b) {
+        *v = r.finite()?;
+        if v.abs() > MAX_MAGNITUDE {
+            return Err(format!(
+                "FMU state: a slope of the rock's loads of absurd magnitude {v:e}"
+            ));
+        }
+    }
+    let rock_anchor = [r.finite()?, r.finite()?];
     if t < t_in {
         return Err("FMU state: tool time before its input anchor".into());
     }
@@ -126,6 +141,8 @@ fn read_memory(r: &mut StateReader<'_>) -> Result<Memory, String> {
         law_c,
         counts,
         energy,
+        slopes,
+        rock_anchor,
     })
 }
 
@@ -224,6 +241,12 @@ pub(super) fn write(m: &ToolFmu, w: &mut StateWriter) {
     }
     w.f64(m.jump[0]);
     w.f64(m.jump[1]);
+    w.bool(m.split_read.is_some());
+    let s = m.split_read.unwrap_or_default();
+    for v in s.loads.iter().chain(&s.J).chain(&s.C).chain(&s.top) {
+        w.f64(*v);
+    }
+    w.bool(m.rock_point_set);
     let (flags, tool, base) = flags(&m.held);
     for f in flags {
         w.bool(f);
@@ -257,9 +280,19 @@ pub(super) fn read(r: &mut StateReader<'_>) -> Result<ToolFmu, String> {
     };
     m.prev = has_prev.then_some(prev);
     let has_means = r.bool()?;
-    let means = [r.finite()?, r.finite()?, r.finite()?, r.finite()?];
+    let mut means = [0.0; 6];
+    for v in &mut means {
+        *v = r.finite()?;
+    }
     m.means = has_means.then_some(means);
     m.jump = [r.finite()?, r.finite()?];
+    let has_split = r.bool()?;
+    let mut s = Split::default();
+    for v in s.loads.iter_mut().chain(&mut s.J).chain(&mut s.C).chain(&mut s.top) {
+        *v = r.finite()?;
+    }
+    m.split_read = has_split.then_some(s);
+    m.rock_point_set = r.bool()?;
     let flags = [r.bool()?, r.bool()?, r.bool()?, r.bool()?];
     let tool = read_tool(r, m.params)?;
     let base = read_tool(r, m.params)?;

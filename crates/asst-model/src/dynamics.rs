@@ -1,6 +1,6 @@
 //! Eqs (9)-(14): the torques on the tool and the forcing of the activated oscillator.
 
-use crate::inputs::{Harmonic, Inputs, SinCosMemo};
+use crate::inputs::{Harmonic, Inputs, SinCosMemo, polynomial_integral};
 use crate::params::{Derived, Params};
 
 /// The most harmonic terms a forcing can hold: one per input.
@@ -127,6 +127,12 @@ impl Forcing {
         r
     }
 
+    /// The integral of F from tau_a to tau_b.
+    pub fn integral(&self, tau_a: f64, tau_b: f64) -> f64 {
+        let harmonics: f64 = self.harmonics().iter().map(|h| h.integral(tau_a, tau_b)).sum();
+        polynomial_integral(&self.poly, tau_a, tau_b) + harmonics
+    }
+
     /// The shortest period of the harmonic terms, or infinity.
     pub fn shortest_period(&self) -> f64 {
         self.harmonics()
@@ -139,11 +145,22 @@ impl Forcing {
 
 /// The relative acceleration of Eq (14), dPhi'' = (F - c dPhi' - k dPhi) / M_eq with
 /// F = T_e - T_a, c = D_b alpha r_i and k = K_b alpha r_i: Eq (9) solved for the acceleration.
+/// With the rock's slopes F is T_e - T_a with the loads' free parts and c, k take the loads'
+/// share linear in the relative motion (`c_eq`, `k_eq`; [`crate::rock`]).
 /// Differentiated n times, Eq (9) keeps this form in the next derivatives, so the same function
 /// gives the jerk from (F', dPhi', dPhi'') and every term of the Taylor series of a stretch.
 #[allow(non_snake_case)]
 #[inline(always)]
 pub fn dPhi_ddot(d: &Derived, F: f64, dPhi: f64, dPhi_dot: f64) -> f64 {
+    (F - d.c_eq * dPhi_dot - d.k_eq * dPhi) / d.M_eq
+}
+
+/// Eq (14) with the tool's own c and k, for F = T_e - T_a with the rock's loads as they are at
+/// the motion (dPhi, dPhi'): the same relative acceleration as [`dPhi_ddot`] with the loads'
+/// free parts and c_eq, k_eq; and without slopes the same expression.
+#[allow(non_snake_case)]
+#[inline(always)]
+pub fn dPhi_ddot_own(d: &Derived, F: f64, dPhi: f64, dPhi_dot: f64) -> f64 {
     (F - d.c * dPhi_dot - d.k * dPhi) / d.M_eq
 }
 

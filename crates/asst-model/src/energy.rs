@@ -90,6 +90,7 @@ const GL4: [(f64, f64); 4] = on_unit(
 const GL4_REACH: f64 = 0.1;
 
 /// The motion over a piece: sliding on a segment, or held at a fixed dPhi.
+#[derive(Clone, Copy)]
 pub(crate) enum Piece<'a> {
     Slide(&'a Segment),
     Held(f64),
@@ -164,11 +165,39 @@ impl Tool {
     }
 
     /// Integrates the powers over (tau_a, tau_b) of one piece of motion (nothing without
-    /// accounting: the test is inlined into the solver, the work is not).
+    /// accounting: the test is inlined into the solver, the work is not), and with the rock's
+    /// slopes the loads ([`Tool::take_load_integrals`]).
     #[inline(always)]
     pub(crate) fn tally(&mut self, tau_a: f64, tau_b: f64, piece: Piece<'_>) {
+        if self.rock_on && tau_b > tau_a {
+            self.integrate_loads(tau_a, tau_b, piece);
+        }
         if self.accounting() && tau_b > tau_a {
             self.integrate(tau_a, tau_b, piece);
+        }
+    }
+
+    /// Adds int W_b and int T_b over one piece of motion to the tallies of the loads: the free
+    /// parts' integrals less k int (x - x(0)) + c int (x' - x'(0)) ([`crate::rock`]). Sliding, int x follows from
+    /// Eq (9) integrated over the piece, M_eq [x'] + c_eq [x] + k_eq int x = int F, exact (x is
+    /// continuous, x' too inside a piece; k_eq > 0).
+    #[inline(never)]
+    fn integrate_loads(&mut self, tau_a: f64, tau_b: f64, piece: Piece<'_>) {
+        let (int_x, dx) = match piece {
+            Piece::Held(x) => (x * (tau_b - tau_a), 0.0),
+            Piece::Slide(seg) => {
+                let (a, b) = (self.eval_segment(seg, tau_a), self.eval_segment(seg, tau_b));
+                let d = &self.d;
+                let int_f = self.forcing.integral(tau_a, tau_b);
+                let dx = b[0] - a[0];
+                ((int_f - d.M_eq * (b[1] - a[1]) - d.c_eq * dx) / d.k_eq, dx)
+            }
+        };
+        let [x0, v0] = self.rock_anchor;
+        let span = tau_b - tau_a;
+        for (i, s) in [self.inputs.W_b, self.inputs.T_b].iter().enumerate() {
+            let relative = self.rel.k[i] * (int_x - x0 * span) + self.rel.c[i] * (dx - v0 * span);
+            self.load_integrals[i] += s.integral(tau_a, tau_b) - relative;
         }
     }
 
@@ -208,7 +237,8 @@ impl Tool {
         let (p, a) = (&self.p, self.d.alpha);
         let at = |s: &Signal| s.eval_with(tau, &self.trig);
         let ([_, omega_t, acc_t], [_, v_t, a_t]) = (at(&self.inputs.Phi_t), at(&self.inputs.U_t));
-        let (w_b, t_b) = (at(&self.inputs.W_b)[0], at(&self.inputs.T_b)[0]);
+        let (w_b, t_b) = self.loads_at(tau, x);
+        let (w_b, t_b) = (w_b[0], t_b[0]);
         let [dphi, v, acc, _] = x;
         let (omega_b, v_b) = (omega_t - v, v_t - a * v);
         let (ddphi_b, ddu_b) = (acc_t - acc, a_t - a * acc);

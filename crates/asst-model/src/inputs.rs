@@ -121,6 +121,21 @@ impl Harmonic {
         [f, df, -w * w * f, -w * w * df]
     }
 
+    /// The integral of the term from tau_a to tau_b: (a sin + b (1 - cos)) / omega at each end,
+    /// a (tau_b - tau_a) for a term of frequency 0.
+    pub fn integral(&self, tau_a: f64, tau_b: f64) -> f64 {
+        if self.is_zero() {
+            return 0.0;
+        }
+        let w = self.omega;
+        if w == 0.0 {
+            return self.a * (tau_b - tau_a);
+        }
+        let (sa, ca) = (w * tau_a).sin_cos();
+        let (sb, cb) = (w * tau_b).sin_cos();
+        (self.a * (sb - sa) - self.b * (cb - ca)) / w
+    }
+
     /// The same term re-anchored at tau0 (so that it reads a' cos(omega s) + b' sin(omega s), s = tau - tau0).
     pub fn shifted(&self, tau0: f64) -> Self {
         let [f, df, ..] = self.eval(tau0);
@@ -184,6 +199,11 @@ impl Signal {
         ]
     }
 
+    /// The integral of the signal from tau_a to tau_b.
+    pub fn integral(&self, tau_a: f64, tau_b: f64) -> f64 {
+        polynomial_integral(&self.c, tau_a, tau_b) + self.harmonic.integral(tau_a, tau_b)
+    }
+
     /// The same signal re-anchored at tau0.
     pub fn shifted(&self, tau0: f64) -> Self {
         let p = Signal {
@@ -204,6 +224,12 @@ impl Signal {
         let h = &self.harmonic;
         z(self.c[0]) + z(self.c[1]) + z(self.c[2]) + z(h.omega) + z(h.a) + z(h.b) == 0.0
     }
+}
+
+/// The integral from tau_a to tau_b of c0 + c1 tau + c2 tau^2 / 2.
+pub(crate) fn polynomial_integral(c: &[f64; 3], tau_a: f64, tau_b: f64) -> f64 {
+    let primitive = |t: f64| t * (c[0] + t * (c[1] / 2.0 + t * c[2] / 6.0));
+    primitive(tau_b) - primitive(tau_a)
 }
 
 /// The four inputs of the tool over an interval starting at the anchor time.

@@ -100,9 +100,9 @@ impl Tool {
     /// rates, for (the law in force, the other one).
     pub(crate) fn drives_held(&self, tau: f64, x: f64) -> ([f64; 3], [f64; 3]) {
         let held = |f: [f64; 3], k: f64| [f[0] - k * x, f[1], f[2]];
-        let own = held(self.forcing.eval_with(tau, &self.trig), self.d.k);
+        let own = held(self.forcing.eval_with(tau, &self.trig), self.d.k_eq);
         match self.alt.as_deref() {
-            Some(alt) => (own, held(alt.forcing.eval_with(tau, &self.trig), alt.d.k)),
+            Some(alt) => (own, held(alt.forcing.eval_with(tau, &self.trig), alt.d.k_eq)),
             None => (own, own),
         }
     }
@@ -115,7 +115,7 @@ impl Tool {
         let u = &self.inputs;
         let m = &self.trig;
         let (phi_t, u_t) = (derivatives(&u.Phi_t, tau, m), derivatives(&u.U_t, tau, m));
-        let (w_b, t_b) = (u.W_b.eval_with(tau, m), u.T_b.eval_with(tau, m));
+        let (w_b, t_b) = self.loads_at(tau, x);
         let l0 = [
             p.P + p.K_b * a * x[0] + p.D_b * a * x[1] + p.M_b * p.g - w_b[0] - p.M_b * u_t[2],
             p.K_b * a * x[1] + p.D_b * a * x[2] - w_b[1] - p.M_b * u_t[3],

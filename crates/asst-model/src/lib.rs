@@ -4,6 +4,8 @@
 //! * [`params`]: Table 2, each parameter declared once, and the derived constants;
 //!   [`state`]: the states of Table 1 and the events; [`inputs`]: inputs over an interval and the
 //!   paper's loading; [`dynamics`]: Eqs (9)-(14).
+//! * [`rock`]: the rock's loads as a linear law of the bit's motion (their slopes), integrated
+//!   with the relative motion.
 //! * The solver: [`oscillator`] (the closed form of Eq 9), [`roots`] (the root search),
 //!   [`segment`] (one activated stretch), [`tool`] (the event driver, [`Tool`]) and [`outputs`].
 //! * [`drive`]: the one driving loop; [`scenario`]: the scenarios of Section 4.
@@ -17,6 +19,7 @@ pub mod law;
 pub mod oscillator;
 pub mod outputs;
 pub mod params;
+pub mod rock;
 pub mod roots;
 pub mod scenario;
 pub mod segment;
@@ -30,6 +33,7 @@ pub use energy::Energy;
 pub use inputs::{Harmonic, HarmonicLoading, Inputs, Loading, Signal};
 pub use outputs::{Outputs, Rates};
 pub use params::{Derived, MAX_OMEGA_N, PARAMETERS, ParamError, Parameter, Params};
+pub use rock::{Relative, Slopes};
 pub use scenario::{SCENARIOS, Scenario, scenario};
 pub use state::{Event, EventCounts, EventKind, ToolState};
 pub use tool::{IMPULSE_THRESHOLD, Memory, SolveError, Stops, Tool};

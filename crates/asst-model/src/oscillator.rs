@@ -50,7 +50,7 @@ impl Particular {
     /// Becomes the particular solution for `f`, in place (no struct built and copied each step),
     /// keeping the frequency responses of the harmonics whose frequency has not changed.
     pub(crate) fn update(&mut self, d: &Derived, f: &Forcing) {
-        let (m, c, k) = (d.M_eq, d.c, d.k);
+        let (m, c, k) = (d.M_eq, d.c_eq, d.k_eq);
         let [f0, f1, f2] = f.poly;
         let q2 = f2 / k;
         let q1 = (f1 - c * q2) / k;
@@ -88,9 +88,14 @@ impl Particular {
         self.n = f.harmonics().len();
     }
 
+    /// Forgets the frequency responses kept for reuse: the oscillator's constants changed.
+    pub(crate) fn forget_gains(&mut self) {
+        self.n = 0;
+    }
+
     /// The oscillator's response to a harmonic of frequency w: 1 / (k - m w^2 + i c w).
     fn gain(d: &Derived, w: f64) -> Gain {
-        let (m, c, k) = (d.M_eq, d.c, d.k);
+        let (m, c, k) = (d.M_eq, d.c_eq, d.k_eq);
         let kk = k - m * w * w;
         let cc = c * w;
         let det = kk * kk + cc * cc;
@@ -144,17 +149,28 @@ pub(crate) struct Free {
     pub(crate) lambda: f64,
     /// sqrt(|lambda|).
     pub(crate) root: f64,
+    /// The undamped natural frequency sqrt(k / M_eq) of the oscillator integrated (the tool's
+    /// own, [`Derived::omega_n`], without the rock's slopes).
+    pub(crate) omega_0: f64,
 }
 
 impl Free {
+    /// The free response of Eq (9) with the constants it integrates, c_eq and k_eq (> 0); a
+    /// negative c_eq (the rock's velocity weakening) makes sigma < 0, a response that grows.
     pub(crate) fn new(d: &Derived) -> Self {
-        let sigma = d.c / (2.0 * d.M_eq);
-        let lambda = d.k / d.M_eq - sigma * sigma;
+        let sigma = d.c_eq / (2.0 * d.M_eq);
+        let lambda = d.k_eq / d.M_eq - sigma * sigma;
         Self {
             sigma,
             lambda,
             root: lambda.abs().sqrt(),
+            omega_0: (d.k_eq / d.M_eq).sqrt(),
         }
+    }
+
+    /// The fastest rate of the free response [1/s or rad/s]: |sigma| + sqrt(|lambda|).
+    pub(crate) fn fastest(&self) -> f64 {
+        self.sigma.abs() + self.root
     }
 
     /// (e^{-sigma s} C(s), e^{-sigma s} S(s)), without overflow in the over-damped case.
@@ -191,10 +207,11 @@ impl Free {
         }
     }
 
-    /// The shortest time scale of the free response: its period, or 2 pi / omega_n when it does
-    /// not oscillate.
-    pub(crate) fn period(&self, d: &Derived) -> f64 {
-        std::f64::consts::TAU / if self.lambda > 0.0 { self.root } else { d.omega_n }
+    /// The shortest time scale of the free response: its period, or 2 pi / omega_0 when it does
+    /// not oscillate. (An over-damped response's fast mode, e^(-(sigma + root) s), is monotone
+    /// and dies out: the cells follow the natural frequency, which the rock's stiffness raises.)
+    pub(crate) fn period(&self) -> f64 {
+        std::f64::consts::TAU / if self.lambda > 0.0 { self.root } else { self.omega_0 }
     }
 }
 

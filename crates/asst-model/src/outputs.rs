@@ -16,6 +16,9 @@ pub struct Outputs {
     pub t: f64,
     pub Phi_t: f64,
     pub U_t: f64,
+    /// The top's velocities Phi_t' [rad/s] and U_t' [m/s].
+    pub omega_t: f64,
+    pub v_t: f64,
     pub W_b: f64,
     pub T_b: f64,
     /// Rotation of the lower part Phi_b = Phi_t - dPhi [rad].
@@ -54,6 +57,18 @@ pub struct Outputs {
     /// The interface inertia: how T_top and F_top depend on the top's angular and axial
     /// accelerations, [J_tt, J_tu, J_ut, J_uu] [kg m^2, kg m, kg m, kg] ([`interface_inertia`]).
     pub J: [f64; 4],
+    /// The interface damping and stiffness: how T_top and F_top follow the top's speeds and
+    /// positions through the rock's slopes over a step from now while the lower part moves with
+    /// the top (at rest, or held), T_top = T_top0 + J_tt Phi_t'' + J_tu U_t'' + C_tt (Phi_t' -
+    /// Phi_t'(now)) + C_tu (U_t' - U_t'(now)) + K_tt (Phi_t - Phi_t(now)) + K_tu (U_t - U_t(now)),
+    /// F_top likewise: [C_tt, C_tu, C_ut, C_uu] = [dT_b/domega_b, dT_b/dv_b, dW_b/domega_b,
+    /// dW_b/dv_b] and K with the angle and position slopes; zero while sliding, where the
+    /// relative motion carries them.
+    pub C: [f64; 4],
+    pub K: [f64; 4],
+    /// The rates of the rock's loads W_b and T_b now [N/s, N m/s].
+    pub W_b_rate: f64,
+    pub T_b_rate: f64,
     /// dT_top/dt and dF_top/dt just after the current time, under the inputs in force [N m/s, N/s].
     pub T_top_rate: f64,
     pub F_top_rate: f64,
@@ -135,10 +150,13 @@ impl Tool {
         let o = self.outputs();
         let tau = self.t - self.t_in;
         let (d, p) = (&self.d, &self.p);
-        let [_, w_b_rate, _] = signal_at(&self.inputs.W_b, tau);
-        let [_, t_b_rate, _] = signal_at(&self.inputs.T_b, tau);
+        let [_, w_free_rate, _] = signal_at(&self.inputs.W_b, tau);
+        let [_, t_free_rate, _] = signal_at(&self.inputs.T_b, tau);
+        let (w_b_rate, t_b_rate) = (o.W_b_rate, o.T_b_rate);
         let (T_top0, F_top0) = if self.active && !self.held {
-            let rest_rate = dynamics::dPhi_ddot(d, d.r_i * w_b_rate + t_b_rate, o.dPhi_dot, o.dPhi_ddot);
+            // R with the loads' free parts and the constants c_eq, k_eq of Eq (9) with the
+            // rock's share ([`crate::rock`]), the same R.
+            let rest_rate = dynamics::dPhi_ddot(d, d.r_i * w_free_rate + t_free_rate, o.dPhi_dot, o.dPhi_ddot);
             (t_b_rate - p.I_b * rest_rate, w_b_rate - p.M_b * d.alpha * rest_rate)
         } else {
             (t_b_rate, w_b_rate)
@@ -166,6 +184,12 @@ impl Tool {
         [omega_t - self.v, v_t - self.d.alpha * self.v]
     }
 
+    /// Whether the lower part slides relative to the top now (activated and not held): what
+    /// decides the interface inertia, damping and stiffness.
+    pub fn slides(&self) -> bool {
+        self.active && !self.held
+    }
+
     /// The top's velocities [Phi_t', U_t'] at the current time, under the inputs in force.
     pub fn top_velocity(&self) -> [f64; 2] {
         let tau = self.t - self.t_in;
@@ -182,21 +206,46 @@ impl Tool {
         let signal = |s: &Signal| signal_at(s, tau);
         let [phi_t, omega_t, alpha_t] = signal(&self.inputs.Phi_t);
         let [u_t, v_t, a_t] = signal(&self.inputs.U_t);
-        let [w_b, w_b_rate, _] = signal(&self.inputs.W_b);
-        let [t_b, t_b_rate, _] = signal(&self.inputs.T_b);
+        // The loads' free parts (the loads themselves without the rock's slopes).
+        let [w_free, w_free_rate, _] = signal(&self.inputs.W_b);
+        let [t_free, t_free_rate, _] = signal(&self.inputs.T_b);
         let [f, f_rate, _] = self.forcing.eval_with(tau, &self.trig);
         let d = &self.d;
         let p = &self.p;
         let (x, v) = (self.x, self.v);
         // Held (at rest, stuck or riding the end stop) the lower part moves with the top.
         let sliding = self.active && !self.held;
-        let (acc, jerk) = if sliding {
-            // Eq (14) and its derivative.
-            let acc = dynamics::dPhi_ddot(d, f, x, v);
-            (acc, dynamics::dPhi_ddot(d, f_rate, v, acc))
+        let (acc, jerk, w, t, f_b) = if self.rock_on {
+            // The loads: the free parts less the share linear in the relative motion since the
+            // anchor; T_e of Eq (11) with them and Eq (14) with the tool's own c and k, so that
+            // at the anchor every value is that of the loads as given, bit for bit.
+            let at_rest = [x, v, 0.0, 0.0];
+            let w0 = self.less_relative([w_free, w_free_rate, 0.0], 0, &at_rest)[0];
+            let t0 = self.less_relative([t_free, t_free_rate, 0.0], 1, &at_rest)[0];
+            let f_b = d.r_i * p.M_b * a_t + p.I_b * alpha_t + d.r_i * w0 + t0 - d.T_a;
+            let (acc, jerk) = if sliding {
+                let (k, c) = self.rel.on_spline(d.r_i);
+                let acc = dynamics::dPhi_ddot_own(d, f_b, x, v);
+                (acc, dynamics::dPhi_ddot_own(d, f_rate - k * v - c * acc, v, acc))
+            } else {
+                (0.0, 0.0)
+            };
+            let motion = [x, v, acc, jerk];
+            let w = self.less_relative([w_free, w_free_rate, 0.0], 0, &motion);
+            let t = self.less_relative([t_free, t_free_rate, 0.0], 1, &motion);
+            (acc, jerk, w, t, f_b)
         } else {
-            (0.0, 0.0)
+            let (acc, jerk) = if sliding {
+                // Eq (14) and its derivative.
+                let acc = dynamics::dPhi_ddot(d, f, x, v);
+                (acc, dynamics::dPhi_ddot(d, f_rate, v, acc))
+            } else {
+                (0.0, 0.0)
+            };
+            let (w, t) = ([w_free, w_free_rate, 0.0], [t_free, t_free_rate, 0.0]);
+            (acc, jerk, w, t, f)
         };
+        let ([w_b, w_b_rate, _], [t_b, t_b_rate, _]) = (w, t);
         let J = if sliding {
             self.j_slide
         } else {
@@ -205,15 +254,19 @@ impl Tool {
         // The loads passed up without the top's accelerations: Eqs (7) and (6) with Eq (14), the
         // forcing taken without its acceleration terms r_i M_b U_t'' + I_b Phi_t'' (Eq 11).
         let (T_top0, F_top0) = if sliding {
-            let rest = dynamics::dPhi_ddot(d, d.r_i * w_b + t_b - d.T_a, x, v);
+            // R of Eq (14) with the loads (their free parts without the rock's slopes).
+            let rest = dynamics::dPhi_ddot_own(d, d.r_i * w_b + t_b - d.T_a, x, v);
             (t_b - p.I_b * rest, w_b - p.M_b * p.g - p.M_b * d.alpha * rest)
         } else {
             (t_b, w_b - p.M_b * p.g)
         };
+        let (C, K) = self.interface_slopes();
         Outputs {
             t: self.t,
             Phi_t: phi_t,
             U_t: u_t,
+            omega_t,
+            v_t,
             W_b: w_b,
             T_b: t_b,
             Phi_b: phi_t - x,
@@ -225,7 +278,7 @@ impl Tool {
             dPhi_dot: v,
             dU_dot: d.alpha * v,
             dPhi_ddot: acc,
-            T_e: f + d.T_a,
+            T_e: f_b + d.T_a,
             T_i: dynamics::T_i(d, x, v),
             T_a: d.T_a,
             T_top: self.p.I_b * (alpha_t - acc) + t_b,
@@ -233,6 +286,10 @@ impl Tool {
             T_top0,
             F_top0,
             J,
+            C,
+            K,
+            W_b_rate: w_b_rate,
+            T_b_rate: t_b_rate,
             // The inputs are at most quadratic plus harmonic terms; the top's third derivatives
             // enter through the harmonic part only.
             T_top_rate: p.I_b * (self.inputs.Phi_t.harmonic.eval(tau)[3] - jerk) + t_b_rate,

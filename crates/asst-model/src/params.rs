@@ -91,6 +91,12 @@ pub struct Derived {
     pub c: f64,
     /// Rotational stiffness of Eq (9): K_b alpha r_i [N m/rad].
     pub k: f64,
+    /// The damping and stiffness the oscillator of Eq (9) integrates: c and k plus the share of
+    /// the rock's loads linear in the relative motion (their slopes, [`crate::Slopes`]; none
+    /// from the parameters alone, so c and k) [N m s/rad, N m/rad]. T_i of Eq (12) and the
+    /// damper's dissipation keep the tool's own c and k.
+    pub c_eq: f64,
+    pub k_eq: f64,
     /// Activation torque T_a = r_i (P + M_b g) [N m] (Eq 13).
     pub T_a: f64,
     /// Undamped natural frequency of the activated tool sqrt(k / M_eq) [rad/s].
@@ -123,6 +129,8 @@ impl Derived {
             M_eq,
             c,
             k,
+            c_eq: c,
+            k_eq: k,
             T_a: r * (p.P + p.M_b * p.g),
             omega_n: (k / M_eq).sqrt(),
             zeta: c / (2.0 * (k * M_eq).sqrt()),

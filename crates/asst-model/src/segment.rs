@@ -91,8 +91,8 @@ impl Tool {
         let y = c.y0 * ec + c.w * es;
         let dy = c.w * ec - self.free.lambda * c.y0 * es - self.free.sigma * y;
         let m = self.d.M_eq;
-        let ddy = -(self.d.c * dy + self.d.k * y) / m;
-        let dddy = -(self.d.c * ddy + self.d.k * dy) / m;
+        let ddy = -(self.d.c_eq * dy + self.d.k_eq * y) / m;
+        let dddy = -(self.d.c_eq * ddy + self.d.k_eq * dy) / m;
         let p = self.part.eval_with(tau, &self.trig);
         [p[0] + y, p[1] + dy, p[2] + ddy, p[3] + dddy]
     }
@@ -118,7 +118,7 @@ impl Tool {
             Closed {
                 y0,
                 w,
-                scale: p[0].abs() + y0.abs() + w.abs() / self.d.omega_n,
+                scale: p[0].abs() + y0.abs() + w.abs() / self.free.omega_0,
             }
         })
     }

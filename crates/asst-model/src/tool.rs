@@ -14,6 +14,7 @@ use crate::inputs::{Inputs, Signal, SinCosMemo};
 use crate::law::Law;
 use crate::oscillator::{Free, Particular};
 use crate::params::{Derived, ParamError, Params};
+use crate::rock::{Relative, Slopes};
 use crate::roots::sign_after;
 use crate::state::{Event, EventCounts, EventKind, ToolState};
 
@@ -109,6 +110,11 @@ pub struct Memory {
     pub law_c: bool,
     pub counts: EventCounts,
     pub energy: Energy,
+    /// The rock's slopes as given with the inputs ([`Tool::set_inputs_with`]); `inputs.W_b` and
+    /// `inputs.T_b` are then the loads' free parts ([`crate::rock`]), and `rock_anchor` the
+    /// relative motion [dPhi, dPhi'] where they were given.
+    pub slopes: Slopes,
+    pub rock_anchor: [f64; 2],
 }
 
 /// What the stops' impacts did over an interval: the momentum the lower part took at them,
@@ -160,6 +166,17 @@ pub struct Tool {
     pub(crate) energy: Energy,
     /// What the stops' impacts did since the last [`Tool::take_stops`].
     pub(crate) stops: Stops,
+    /// The rock's slopes as given, and the share linear in the relative motion the tool
+    /// integrates ([`Slopes::relative_share`]); `rock_on` when any slope is not 0. `inputs.W_b` and
+    /// `inputs.T_b` hold the loads' free parts (the loads with the relative motion held at 0).
+    pub(crate) slopes: Slopes,
+    pub(crate) rel: Relative,
+    pub(crate) rock_on: bool,
+    /// The relative motion [dPhi, dPhi'] where the loads' law was given (the inputs' anchor):
+    /// the loads are their free parts less the relative share of the motion since then.
+    pub(crate) rock_anchor: [f64; 2],
+    /// int W_b dt and int T_b dt since the last [`Tool::take_load_integrals`] (with slopes only).
+    pub(crate) load_integrals: [f64; 2],
     /// sin_cos of the forcing's phase and of the free response's phase (pure caches).
     pub(crate) trig: SinCosMemo,
     pub(crate) trig_free: SinCosMemo,
@@ -214,6 +231,11 @@ impl Tool {
             events: Vec::new(),
             energy: Energy::default(),
             stops: Stops::default(),
+            slopes: Slopes::ZERO,
+            rel: Relative::default(),
+            rock_on: false,
+            rock_anchor: [0.0; 2],
+            load_integrals: [0.0; 2],
             trig: SinCosMemo::default(),
             trig_free: SinCosMemo::default(),
             #[cfg(test)]
@@ -228,6 +250,11 @@ impl Tool {
     /// Restores a tool from its [`Memory`].
     pub fn restore(p: Params, m: &Memory) -> Result<Self, ParamError> {
         let mut tool = Self::new(p, m.t_in, m.inputs)?;
+        // The inputs hold the loads' free parts already: the slopes change the oscillator only.
+        if tool.use_slopes(m.slopes) {
+            tool.rock_anchor = m.rock_anchor;
+            tool.load_inputs(m.inputs);
+        }
         tool.events.clear();
         tool.t = m.t;
         tool.active = m.active;
@@ -254,6 +281,8 @@ impl Tool {
             law_c: self.law_c,
             counts: self.counts,
             energy: self.energy,
+            slopes: self.slopes,
+            rock_anchor: self.rock_anchor,
         }
     }
 
@@ -287,7 +316,8 @@ impl Tool {
         self.events.drain(..)
     }
 
-    /// The inputs currently in force, anchored at the current time.
+    /// The inputs currently in force, anchored at the current time (with slopes, W_b and T_b
+    /// are the loads' free parts: [`Outputs`](crate::Outputs) has the loads).
     pub fn inputs_now(&self) -> Inputs {
         if self.t == self.t_in {
             // Anchored now already (as just after set_inputs): the inputs as given.
@@ -312,6 +342,9 @@ impl Tool {
         let previous_n = self.forcing.n_harmonics;
         let previous_omegas = self.forcing.harmonics.map(|h| h.omega);
         self.forcing.rebuild(&self.p, &self.d, &inputs);
+        if self.rock_on {
+            self.forcing.poly[0] += self.anchor_share(&self.d);
+        }
         let forcing = &self.forcing;
         let same_frequencies = forcing.n_harmonics == previous_n
             && forcing
@@ -320,23 +353,25 @@ impl Tool {
                 .zip(&previous_omegas)
                 .all(|(a, &w)| a.omega == w);
         if !same_frequencies || self.cell == 0.0 {
-            let mut period = self.free.period(&self.d).min(forcing.shortest_period());
+            let mut period = self.free.period().min(forcing.shortest_period());
             let fastest_forcing = forcing.harmonics().iter().map(|h| h.omega.abs()).fold(0.0, f64::max);
-            self.omega_max = (self.free.sigma + self.free.root)
-                .max(self.d.omega_n)
-                .max(fastest_forcing);
+            self.omega_max = self.free.fastest().max(self.free.omega_0).max(fastest_forcing);
             if let Some(alt) = self.alt.as_deref() {
                 // Cells and rates that serve both laws.
                 let other = &alt.free;
-                period = period.min(other.period(&alt.d));
-                self.omega_max = self.omega_max.max(other.sigma + other.root).max(alt.d.omega_n);
+                period = period.min(other.period());
+                self.omega_max = self.omega_max.max(other.fastest()).max(other.omega_0);
             }
             self.cell = period / CELLS_PER_PERIOD;
         }
         self.part.update(&self.d, &self.forcing);
-        if let Some(alt) = self.alt.as_deref_mut() {
+        if let Some(mut alt) = self.alt.take() {
             alt.forcing.rebuild(&self.p, &alt.d, &inputs);
+            if self.rock_on {
+                alt.forcing.poly[0] += self.anchor_share(&alt.d);
+            }
             alt.part.update(&alt.d, &alt.forcing);
+            self.alt = Some(alt);
         }
     }
 
@@ -354,12 +389,42 @@ impl Tool {
     // Inline: the caller's inputs (192 bytes) are then not copied twice.
     #[inline]
     pub fn set_inputs(&mut self, inputs: Inputs, impulse: bool) -> Result<(), SolveError> {
-        if !inputs.is_finite() {
+        self.set_inputs_with(inputs, Slopes::ZERO, impulse)
+    }
+
+    /// New inputs from the current time on, as [`Tool::set_inputs`], with the rock's loads a
+    /// linear law of the bit's motion about its motion now: W_b(tau) = inputs.W_b(tau) +
+    /// slopes.W_b . (q_b(tau) - q_b(now)), q_b = (Phi_b, omega_b, U_b, v_b), T_b likewise,
+    /// integrated implicitly (exactly) with the relative motion (module [`crate::rock`]).
+    /// `Slopes::ZERO` gives the loads as the inputs hold them.
+    #[inline]
+    pub fn set_inputs_with(&mut self, inputs: Inputs, slopes: Slopes, impulse: bool) -> Result<(), SolveError> {
+        if !(inputs.is_finite() && slopes.is_finite()) {
             return Err(SolveError::NonFiniteInputs);
         }
         // The top's velocities before: all an impulse needs of the old inputs.
         let old = if impulse { self.top_velocity() } else { [0.0; 2] };
         let stored = if self.accounting() { self.stored_energy() } else { 0.0 };
+        self.use_slopes(slopes);
+        let inputs = if self.rock_on {
+            // The loads' free parts, about the relative motion now (at rest none).
+            self.rock_anchor = if self.active { [self.x, self.v] } else { [0.0; 2] };
+            let u = &inputs;
+            let (w_b, t_b) = self
+                .slopes
+                .free_loads(&u.W_b, &u.T_b, &u.Phi_t, &u.U_t)
+                .ok_or(SolveError::NonFiniteInputs)?;
+            Inputs {
+                W_b: w_b,
+                T_b: t_b,
+                ..inputs
+            }
+        } else {
+            inputs
+        };
+        if !inputs.is_finite() {
+            return Err(SolveError::NonFiniteInputs);
+        }
         self.load_inputs(inputs);
         if impulse {
             let (omega_t, v_t) = (inputs.Phi_t.eval(0.0)[1], inputs.U_t.eval(0.0)[1]);
@@ -382,11 +447,17 @@ impl Tool {
 
     /// The top's speeds jump by `jump` at tau (an impact against a top of finite inertia): the
     /// inputs Phi_t and U_t over the rest of the interval get the linear term jump (tau' - tau).
-    /// Only speeds change: the accelerations, so the forcing of Eq (9), do not.
+    /// Only speeds change: the accelerations, so the forcing of Eq (9), do not, but for the
+    /// rock's slopes: the loads' free parts follow the top's motion, W_b by dW_b/domega_b
+    /// jump_omega + dW_b/dv_b jump_v at once and by the angle and position slopes times
+    /// jump (tau' - tau) after it, T_b likewise.
     pub(crate) fn jump_top(&mut self, tau: f64, jump: [f64; 2]) {
         for (signal, j) in [(&mut self.inputs.Phi_t, jump[0]), (&mut self.inputs.U_t, jump[1])] {
             signal.c[0] -= j * tau;
             signal.c[1] += j;
+        }
+        if self.rock_on {
+            self.loads_follow_top_jump(tau, jump);
         }
     }
 
