@@ -1,5 +1,6 @@
 //! Writing a `.fmu` archive (feature `package`), the same way for every FMU of the workspace:
-//! modelDescription.xml, `binaries/linux64/<modelIdentifier>.so` and `documentation/`.
+//! modelDescription.xml, one binary per platform (`binaries/linux64/<modelIdentifier>.so`,
+//! `binaries/win64/<modelIdentifier>.dll`, ...) and `documentation/`.
 
 use crate::variables::ModelInfo;
 use crate::xml::esc;
@@ -7,14 +8,95 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 
+/// A platform of the archive's `binaries/` folder: its directory, the file name extension of its
+/// library and the object format the library must have.
+pub struct Platform {
+    pub dir: &'static str,
+    pub extension: &'static str,
+    format: Format,
+}
+
+impl Platform {
+    const fn new(dir: &'static str, extension: &'static str, format: Format) -> Self {
+        Self { dir, extension, format }
+    }
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Format {
+    ElfX86_64,
+    ElfAarch64,
+    PeX86_64,
+    /// A Mach-O dylib, thin or universal (one binary for x86_64 and arm64).
+    MachO,
+}
+
+impl Format {
+    fn name(self) -> &'static str {
+        match self {
+            Format::ElfX86_64 => "an x86-64 ELF",
+            Format::ElfAarch64 => "an AArch64 ELF",
+            Format::PeX86_64 => "an x86-64 PE",
+            Format::MachO => "a Mach-O",
+        }
+    }
+}
+
+/// The platforms an archive can carry: the FMI 2.0 standard's names, and `aarch64-linux`, the name
+/// of FMI 3.0 that FMPy also looks for in an FMI 2.0 archive.
+pub const PLATFORMS: [Platform; 4] = [
+    Platform::new("linux64", "so", Format::ElfX86_64),
+    Platform::new("win64", "dll", Format::PeX86_64),
+    Platform::new("darwin64", "dylib", Format::MachO),
+    Platform::new("aarch64-linux", "so", Format::ElfAarch64),
+];
+
+/// The platform named `dir` (`linux64`, `win64`, `darwin64`, `aarch64-linux`).
+pub fn platform(dir: &str) -> Option<&'static Platform> {
+    PLATFORMS.iter().find(|p| p.dir == dir)
+}
+
+/// The object format of a library from its header, if it is that of one of the [`PLATFORMS`].
+fn format_of(bytes: &[u8]) -> Option<Format> {
+    let u16_le = |at: usize| bytes.get(at..at + 2).map(|b| u16::from_le_bytes([b[0], b[1]]));
+    let u32_le = |at: usize| {
+        bytes
+            .get(at..at + 4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    };
+    match bytes.get(..4)? {
+        // ELF, 64-bit, little-endian; e_machine 62 (x86-64) or 183 (AArch64).
+        [0x7f, b'E', b'L', b'F'] if bytes.get(4..6)? == [2, 1] => match u16_le(18)? {
+            62 => Some(Format::ElfX86_64),
+            183 => Some(Format::ElfAarch64),
+            _ => None,
+        },
+        // MS-DOS stub, then at e_lfanew the PE signature and the machine 0x8664 (x86-64).
+        [b'M', b'Z', ..] => {
+            let pe = u32_le(0x3c)? as usize;
+            (bytes.get(pe..pe + 4)? == b"PE\0\0" && u16_le(pe + 4)? == 0x8664).then_some(Format::PeX86_64)
+        }
+        // A universal binary (big-endian magic) or a 64-bit little-endian Mach-O.
+        [0xca, 0xfe, 0xba, 0xbe] | [0xcf, 0xfa, 0xed, 0xfe] => Some(Format::MachO),
+        _ => None,
+    }
+}
+
+/// One platform's library in an archive.
+pub struct Binary<'a> {
+    pub platform: &'static Platform,
+    /// The cdylib, which must have been built from the same table: it holds the GUID.
+    pub bytes: &'a [u8],
+}
+
 /// What goes into one archive.
 pub struct Fmu<'a> {
     pub info: &'a ModelInfo,
     /// The text of modelDescription.xml, with `guid` in it.
     pub model_description: &'a str,
     pub guid: &'a str,
-    /// The cdylib, which must have been built from the same table: it holds `guid`.
-    pub binary: &'a [u8],
+    /// One library per platform, at least one.
+    pub binaries: &'a [Binary<'a>],
     /// The documentation directory; without an index.html in it, [`minimal_index`] is shipped.
     pub documentation: Option<&'a Path>,
 }
@@ -59,15 +141,35 @@ fn contains(haystack: &[u8], needle: &[u8]) -> bool {
     haystack.windows(needle.len()).any(|w| w == needle)
 }
 
-/// Writes the archive to `out` (its directory created if missing). Entries are deflated with a
-/// fixed timestamp, so the same inputs give the same bytes. Refuses a binary without the GUID.
-pub fn write(fmu: &Fmu<'_>, out: &Path) -> Result<(), String> {
-    if !contains(fmu.binary, fmu.guid.as_bytes()) {
-        return Err(format!(
-            "the binary does not contain the GUID {} of this modelDescription.xml: built from other sources?",
-            fmu.guid
-        ));
+/// Refuses a set of binaries that is empty, names a platform twice, or holds a library that is
+/// not of its platform's format or lacks the GUID.
+fn check_binaries(fmu: &Fmu<'_>) -> Result<(), String> {
+    if fmu.binaries.is_empty() {
+        return Err("no binary to ship".into());
     }
+    for (i, b) in fmu.binaries.iter().enumerate() {
+        let dir = b.platform.dir;
+        if fmu.binaries[..i].iter().any(|o| o.platform.dir == dir) {
+            return Err(format!("two binaries for {dir}"));
+        }
+        if format_of(b.bytes) != Some(b.platform.format) {
+            return Err(format!("the {dir} binary is not {} library", b.platform.format.name()));
+        }
+        if !contains(b.bytes, fmu.guid.as_bytes()) {
+            return Err(format!(
+                "the {dir} binary does not contain the GUID {} of this modelDescription.xml: built from other sources?",
+                fmu.guid
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Writes the archive to `out` (its directory created if missing). Entries are deflated with a
+/// fixed timestamp, so the same inputs give the same bytes. Refuses a binary without the GUID or
+/// not of its platform's format.
+pub fn write(fmu: &Fmu<'_>, out: &Path) -> Result<(), String> {
+    check_binaries(fmu)?;
     let mut docs = Vec::new();
     if let Some(dir) = fmu.documentation {
         files_under(dir, "documentation/", &mut docs).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
@@ -85,9 +187,14 @@ pub fn write(fmu: &Fmu<'_>, out: &Path) -> Result<(), String> {
     let io = |e: std::io::Error| e.to_string();
     zip.start_file("modelDescription.xml", opts).map_err(err)?;
     zip.write_all(fmu.model_description.as_bytes()).map_err(io)?;
-    let so = format!("binaries/linux64/{}.so", fmu.info.model_identifier);
-    zip.start_file(so, opts.unix_permissions(0o755)).map_err(err)?;
-    zip.write_all(fmu.binary).map_err(io)?;
+    for b in fmu.binaries {
+        let name = format!(
+            "binaries/{}/{}.{}",
+            b.platform.dir, fmu.info.model_identifier, b.platform.extension
+        );
+        zip.start_file(name, opts.unix_permissions(0o755)).map_err(err)?;
+        zip.write_all(b.bytes).map_err(io)?;
+    }
     if docs.iter().any(|(n, _)| n == "documentation/index.html") {
         for (name, path) in &docs {
             let bytes = std::fs::read(path).map_err(io)?;
@@ -117,16 +224,19 @@ pub struct Packager<'a> {
     pub documentation: Option<&'a str>,
 }
 
-const USAGE: &str = "usage: package-fmu [--binary PATH] [--out PATH] [--doc DIR]
-  --binary PATH  the cdylib to ship as binaries/linux64/<modelIdentifier>.so (default: build it
-                 with `cargo build --release -p <package> --lib` and ship target/release/<library>)
+const USAGE: &str = "usage: package-fmu [--binary [PLATFORM=]PATH]... [--out PATH] [--doc DIR]
+  --binary PLATFORM=PATH  the cdylib to ship for PLATFORM, one of linux64, win64, darwin64 (a
+                 universal x86_64 + arm64 dylib) and aarch64-linux, as
+                 binaries/PLATFORM/<modelIdentifier>.{so,dll,dylib}; repeat it for each platform
+  --binary PATH  the same as --binary linux64=PATH (default: build the cdylib with `cargo build
+                 --release -p <package> --lib` and ship target/release/<library> for linux64)
   --out PATH     the archive to write (default fmu/<modelIdentifier>.fmu)
   --doc DIR      the documentation directory (default: the model's, if it holds index.html)";
 
-/// `package-fmu [--binary PATH] [--out PATH] [--doc DIR]`: writes the model's `.fmu`. Without
-/// `--binary` it runs `cargo build --release -p <package> --lib` first (cargo does not rebuild a
-/// cdylib for `cargo run --bin`). The binary must be built from the same sources: it has to
-/// contain the GUID of the XML. Returns the process exit code, the message printed.
+/// `package-fmu [--binary [PLATFORM=]PATH]... [--out PATH] [--doc DIR]`: writes the model's `.fmu`.
+/// Without `--binary` it runs `cargo build --release -p <package> --lib` first (cargo does not
+/// rebuild a cdylib for `cargo run --bin`). Every binary must be built from the same sources: it
+/// has to contain the GUID of the XML. Returns the process exit code, the message printed.
 pub fn command_line(p: &Packager<'_>, args: impl IntoIterator<Item = String>) -> i32 {
     match package(p, args) {
         Ok(msg) => {
@@ -140,9 +250,20 @@ pub fn command_line(p: &Packager<'_>, args: impl IntoIterator<Item = String>) ->
     }
 }
 
+/// The platform and path of a `--binary` value: `PLATFORM=PATH`, or a bare path for linux64.
+fn binary_arg(value: &str) -> Result<(&'static Platform, PathBuf), String> {
+    match value.split_once('=') {
+        Some((name, path)) if !name.contains(['/', '\\']) => match platform(name) {
+            Some(p) => Ok((p, PathBuf::from(path))),
+            None => Err(format!("unknown platform {name} in --binary {value}\n{USAGE}")),
+        },
+        _ => Ok((&PLATFORMS[0], PathBuf::from(value))),
+    }
+}
+
 fn package(p: &Packager<'_>, args: impl IntoIterator<Item = String>) -> Result<String, String> {
     let id = p.info.model_identifier;
-    let mut binary = None;
+    let mut binaries = Vec::new();
     let mut out = p.root.join(format!("fmu/{id}.fmu"));
     let mut doc = p
         .documentation
@@ -152,34 +273,43 @@ fn package(p: &Packager<'_>, args: impl IntoIterator<Item = String>) -> Result<S
     while let Some(a) = it.next() {
         let mut value = || it.next().ok_or_else(|| format!("{a} needs a value\n{USAGE}"));
         match a.as_str() {
-            "--binary" => binary = Some(PathBuf::from(value()?)),
+            "--binary" => binaries.push(binary_arg(&value()?)?),
             "--out" => out = PathBuf::from(value()?),
             "--doc" => doc = Some(PathBuf::from(value()?)),
             "-h" | "--help" => return Err(USAGE.to_string()),
             _ => return Err(format!("unknown argument {a}\n{USAGE}")),
         }
     }
-    let binary = match binary {
-        Some(b) => b,
-        None => {
-            build_release(p)?;
-            p.root.join("target/release").join(p.library)
-        }
-    };
-    let so = std::fs::read(&binary).map_err(|e| format!("cannot read {}: {e}", binary.display()))?;
+    if binaries.is_empty() {
+        build_release(p)?;
+        binaries.push((&PLATFORMS[0], p.root.join("target/release").join(p.library)));
+    }
+    let bytes = binaries
+        .iter()
+        .map(|(_, path)| std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display())))
+        .collect::<Result<Vec<_>, _>>()?;
+    let shipped: Vec<Binary<'_>> = binaries
+        .iter()
+        .zip(&bytes)
+        .map(|((platform, _), bytes)| Binary { platform, bytes })
+        .collect();
     let fmu = Fmu {
         info: p.info,
         model_description: p.model_description,
         guid: p.guid,
-        binary: &so,
+        binaries: &shipped,
         documentation: doc.as_deref(),
     };
-    write(&fmu, &out).map_err(|e| format!("{}: {e}", binary.display()))?;
+    write(&fmu, &out)?;
+    let list: Vec<String> = binaries
+        .iter()
+        .map(|(platform, path)| format!("{} {}", platform.dir, path.display()))
+        .collect();
     Ok(format!(
-        "wrote {} (GUID {}, binary {})",
+        "wrote {} (GUID {}, binaries: {})",
         out.display(),
         p.guid,
-        binary.display()
+        list.join(", ")
     ))
 }
 
