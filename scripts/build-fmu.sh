@@ -3,8 +3,21 @@
 # release cdylibs cross-built with cargo-zigbuild for glibc 2.17, so that they load on enterprise
 # Linux back to glibc 2.17), each packaged by its package-fmu bin; ASST.fmu with the documentation
 # page generated from its modelDescription.xml. Then the coupled system fmu/DrillingSystem.ssp.
+#
+#   scripts/build-fmu.sh                   # binaries/linux64 only
+#   scripts/build-fmu.sh --all-platforms   # also win64, darwin64 (universal) and aarch64-linux,
+#                                          # cross-built by scripts/cross-build.sh (docs/fmu.md)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+platforms=()
+case ${1:-} in
+    "") ;;
+    --all-platforms) platforms=(win64 darwin64 aarch64-linux) ;;
+    *)
+        echo "usage: scripts/build-fmu.sh [--all-platforms]" >&2
+        exit 1
+        ;;
+esac
 scripts/setup-venv.sh
 export PATH="$PWD/.venv/bin:$PATH"
 target=x86_64-unknown-linux-gnu.2.17
@@ -16,8 +29,25 @@ cargo build --locked --quiet -p asst --bin package-fmu
 cargo build --locked --quiet -p drillstring --bin package-fmu-drillstring
 cargo build --locked --quiet -p bitrock --bin package-fmu-bitrock
 python python/gen_docs.py
-target/debug/package-fmu --binary "$lib/libasst.so"
-target/debug/package-fmu-drillstring --binary "$lib/libdrillstring.so"
-target/debug/package-fmu-bitrock --binary "$lib/libbitrock.so"
+if [[ ${#platforms[@]} -gt 0 ]]; then
+    scripts/cross-build.sh "${platforms[@]}"
+fi
+# The --binary arguments of one FMU: linux64, then each cross-built platform's library.
+binaries() {
+    local id=$1 so=$2 p
+    echo "--binary linux64=$so"
+    for p in "${platforms[@]}"; do
+        local ext=so
+        [[ $p == win64 ]] && ext=dll
+        [[ $p == darwin64 ]] && ext=dylib
+        echo "--binary $p=target/cross/fmu/$p/$id.$ext"
+    done
+}
+# shellcheck disable=SC2046 # the paths hold no spaces
+target/debug/package-fmu $(binaries ASST "$lib/libasst.so")
+# shellcheck disable=SC2046
+target/debug/package-fmu-drillstring $(binaries DrillString "$lib/libdrillstring.so")
+# shellcheck disable=SC2046
+target/debug/package-fmu-bitrock $(binaries BitRock "$lib/libbitrock.so")
 python python/ssp.py
 echo "built fmu/ASST.fmu, fmu/DrillString.fmu, fmu/BitRock.fmu and fmu/DrillingSystem.ssp"
