@@ -3,12 +3,14 @@
  * is built natively (Linux, dlopen), with mingw-w64 (Windows, LoadLibrary; run under wine) and for
  * aarch64 Linux (run under qemu-aarch64).
  *
- *   run_host LIBRARY GUID T_END H [--derivatives] [--real VR=VALUE]... [--input VR=A,C,B,W,P]...
+ *   run_host LIBRARY GUID T_END H [--derivatives ORDER] [--real VR=VALUE]... [--int VR=VALUE]...
+ *            [--input VR=A,C,B,W,P]...
  *            [--get-real VR,VR,...] [--get-int VR,VR,...]
  *
- * --real     a parameter's start value, set before initialization
+ * --real, --int  a Real or Integer parameter's start value, set before initialization
  * --input    an input u(t) = A + C t + B sin(W t + P), set at every communication point;
- *            with --derivatives also its first and second derivatives (fmi2SetRealInputDerivatives)
+ *            with --derivatives 1 or 2 also its derivatives up to that order
+ *            (fmi2SetRealInputDerivatives)
  * --get-real, --get-int  the outputs printed after initialization and after every step
  *
  * Prints one line per communication point: the time, then the Real and the Integer outputs, each
@@ -50,6 +52,7 @@ typedef fmi2Status (*comp_t)(fmi2Component);
 typedef fmi2Status (*set_real_t)(fmi2Component, const fmi2ValueReference *, size_t, const double *);
 typedef fmi2Status (*get_real_t)(fmi2Component, const fmi2ValueReference *, size_t, double *);
 typedef fmi2Status (*get_int_t)(fmi2Component, const fmi2ValueReference *, size_t, int *);
+typedef fmi2Status (*set_int_t)(fmi2Component, const fmi2ValueReference *, size_t, const int *);
 typedef fmi2Status (*set_derivatives_t)(fmi2Component, const fmi2ValueReference *, size_t, const int *,
                                         const double *);
 typedef fmi2Status (*do_step_t)(fmi2Component, double, double, int);
@@ -108,29 +111,30 @@ static size_t parse_vrs(const char *text, fmi2ValueReference *vrs) {
     return n;
 }
 
-/* Sets every input (and with set_derivatives its first two derivatives) at time t. */
-static void set_inputs(fmi2Component c, set_real_t set_real, set_derivatives_t set_derivatives, const Input *inputs,
-                       size_t n, double t) {
+/* Sets every input, and its derivatives up to the given order, at time t. */
+static void set_inputs(fmi2Component c, set_real_t set_real, set_derivatives_t set_derivatives, int order,
+                       const Input *inputs, size_t n, double t) {
     for (size_t i = 0; i < n; i++) {
         const Input *u = &inputs[i];
         double s = sin(u->w * t + u->p), co = cos(u->w * t + u->p);
         double value = u->a + u->c * t + u->b * s;
         check(set_real(c, &u->vr, 1, &value), "fmi2SetReal (input)");
-        if (set_derivatives) {
-            int order[2] = {1, 2};
+        if (order > 0) {
+            int orders[2] = {1, 2};
             fmi2ValueReference vr2[2] = {u->vr, u->vr};
             double d[2] = {u->c + u->b * u->w * co, -u->b * u->w * u->w * s};
-            check(set_derivatives(c, vr2, 2, order, d), "fmi2SetRealInputDerivatives");
+            check(set_derivatives(c, vr2, (size_t)order, orders, d), "fmi2SetRealInputDerivatives");
         }
     }
 }
 
 int main(int argc, char **argv) {
-    fmi2ValueReference real_vr[MAX_VARS], int_vr[MAX_VARS], param_vr[MAX_VARS];
+    fmi2ValueReference real_vr[MAX_VARS], int_vr[MAX_VARS], param_vr[MAX_VARS], int_param_vr[MAX_VARS];
     double param_value[MAX_VARS];
+    int int_param_value[MAX_VARS];
     Input inputs[MAX_VARS];
-    size_t n_real = 0, n_int = 0, n_param = 0, n_inputs = 0;
-    int derivatives = 0;
+    size_t n_real = 0, n_int = 0, n_param = 0, n_int_param = 0, n_inputs = 0;
+    int order = 0;
     if (argc < 5) fail("usage: run_host LIBRARY GUID T_END H [options]");
     const char *library = argv[1];
     const char *guid = argv[2];
@@ -139,20 +143,24 @@ int main(int argc, char **argv) {
     for (int i = 5; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "--derivatives")) {
-            derivatives = 1;
-            continue;
-        }
         if (!v) fail("an option without its value");
         i++;
-        if (!strcmp(a, "--get-real")) {
+        if (!strcmp(a, "--derivatives")) {
+            order = atoi(v);
+            if (order < 1 || order > 2) fail("--derivatives takes 1 or 2");
+        } else if (!strcmp(a, "--get-real")) {
             n_real = parse_vrs(v, real_vr);
         } else if (!strcmp(a, "--get-int")) {
             n_int = parse_vrs(v, int_vr);
         } else if (!strcmp(a, "--real")) {
-            unsigned vr;
+            unsigned vr = 0;
             if (n_param == MAX_VARS || sscanf(v, "%u=%lf", &vr, &param_value[n_param]) != 2) fail("bad --real");
             param_vr[n_param++] = vr;
+        } else if (!strcmp(a, "--int")) {
+            unsigned vr = 0;
+            if (n_int_param == MAX_VARS || sscanf(v, "%u=%d", &vr, &int_param_value[n_int_param]) != 2)
+                fail("bad --int");
+            int_param_vr[n_int_param++] = vr;
         } else if (!strcmp(a, "--input")) {
             Input *u = &inputs[n_inputs];
             if (n_inputs == MAX_VARS || sscanf(v, "%u=%lf,%lf,%lf,%lf,%lf", &u->vr, &u->a, &u->c, &u->b, &u->w, &u->p) != 6)
@@ -174,6 +182,7 @@ int main(int argc, char **argv) {
     set_real_t set_real = (set_real_t)need(lib, "fmi2SetReal");
     get_real_t get_real = (get_real_t)need(lib, "fmi2GetReal");
     get_int_t get_int = (get_int_t)need(lib, "fmi2GetInteger");
+    set_int_t set_int = (set_int_t)need(lib, "fmi2SetInteger");
     set_derivatives_t set_derivatives = (set_derivatives_t)need(lib, "fmi2SetRealInputDerivatives");
     do_step_t do_step = (do_step_t)need(lib, "fmi2DoStep");
 
@@ -181,6 +190,7 @@ int main(int argc, char **argv) {
     fmi2Component c = instantiate("run", 1 /* fmi2CoSimulation */, guid, NULL, &cb, 0, 0);
     if (!c) fail("fmi2Instantiate returned NULL");
     if (n_param) check(set_real(c, param_vr, n_param, param_value), "fmi2SetReal (parameters)");
+    if (n_int_param) check(set_int(c, int_param_vr, n_int_param, int_param_value), "fmi2SetInteger (parameters)");
     check(setup(c, 0, 0.0, 0.0, 1, t_end), "fmi2SetupExperiment");
     check(enter_init(c), "fmi2EnterInitializationMode");
 
@@ -191,7 +201,7 @@ int main(int argc, char **argv) {
         /* Time as a whole number of steps, so that no rounding accumulates. */
         double t = (double)k * h;
         if (k > 0) check(do_step(c, (double)(k - 1) * h, h, 1), "fmi2DoStep");
-        set_inputs(c, set_real, derivatives ? set_derivatives : NULL, inputs, n_inputs, t);
+        set_inputs(c, set_real, set_derivatives, order, inputs, n_inputs, t);
         if (k == 0) check(exit_init(c), "fmi2ExitInitializationMode");
         if (n_real) check(get_real(c, real_vr, n_real, real_out), "fmi2GetReal");
         if (n_int) check(get_int(c, int_vr, n_int, int_out), "fmi2GetInteger");
