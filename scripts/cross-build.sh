@@ -35,26 +35,31 @@ out=target/cross/fmu
 fmus=("asst asst ASST" "drillstring drillstring DrillString" "bitrock bitrock BitRock")
 packages=(-p asst -p drillstring -p bitrock)
 
-win64() {
-    CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER=x86_64-w64-mingw32-gcc \
-        CARGO_PROFILE_RELEASE_STRIP=symbols \
-        "$cargo" build --release --locked --target x86_64-pc-windows-gnu "${packages[@]}" --lib "${build_std[@]}"
-    mkdir -p "$out/win64"
+# Copies the three cdylibs of a target, target/cross/TARGET/release/PREFIX<stem>.EXT, to
+# $out/PLATFORM/<modelIdentifier>.EXT.
+collect() {
+    local platform=$1 target=$2 prefix=$3 ext=$4 f stem id
+    mkdir -p "$out/$platform"
     for f in "${fmus[@]}"; do
         read -r _ stem id <<<"$f"
-        cp "target/cross/x86_64-pc-windows-gnu/release/$stem.dll" "$out/win64/$id.dll"
+        cp "target/cross/$target/release/$prefix$stem.$ext" "$out/$platform/$id.$ext"
     done
+}
+
+win64() {
+    # No link time in the PE header, so that the same sources give the same DLL.
+    CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER=x86_64-w64-mingw32-gcc \
+        CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUSTFLAGS="-C link-arg=-Wl,--no-insert-timestamp" \
+        CARGO_PROFILE_RELEASE_STRIP=symbols \
+        "$cargo" build --release --locked --target x86_64-pc-windows-gnu "${packages[@]}" --lib "${build_std[@]}"
+    collect win64 x86_64-pc-windows-gnu "" dll
 }
 
 aarch64_linux() {
     PATH="$root/.venv/bin:$PATH" CARGO=$cargo \
         cargo-zigbuild build --release --locked --target aarch64-unknown-linux-gnu.2.17 "${packages[@]}" --lib \
         "${build_std[@]}"
-    mkdir -p "$out/aarch64-linux"
-    for f in "${fmus[@]}"; do
-        read -r _ stem id <<<"$f"
-        cp "target/cross/aarch64-unknown-linux-gnu/release/lib$stem.so" "$out/aarch64-linux/$id.so"
-    done
+    collect aarch64-linux aarch64-unknown-linux-gnu lib so
 }
 
 # A minimal macOS SDK for ld64.lld: the libSystem stubs that zig ships, with the architecture names
