@@ -20,33 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef void *fmi2Component;
-typedef int fmi2Status;
-typedef unsigned int fmi2ValueReference;
-typedef struct {
-    void (*logger)(void *, const char *, fmi2Status, const char *, const char *, ...);
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(void *, fmi2Status);
-    void *componentEnvironment;
-} fmi2CallbackFunctions;
-
-typedef fmi2Component (*instantiate_t)(const char *, int, const char *, const char *, const fmi2CallbackFunctions *,
-                                       int, int);
-typedef void (*free_instance_t)(fmi2Component);
-typedef fmi2Status (*setup_t)(fmi2Component, int, double, double, int, double);
-typedef fmi2Status (*comp_t)(fmi2Component);
-typedef fmi2Status (*set_real_t)(fmi2Component, const fmi2ValueReference *, size_t, const double *);
-typedef fmi2Status (*get_real_t)(fmi2Component, const fmi2ValueReference *, size_t, double *);
-typedef fmi2Status (*get_int_t)(fmi2Component, const fmi2ValueReference *, size_t, int *);
-typedef fmi2Status (*do_step_t)(fmi2Component, double, double, int);
-typedef fmi2Status (*get_state_t)(fmi2Component, void **);
-typedef fmi2Status (*set_state_t)(fmi2Component, void *);
-typedef fmi2Status (*free_state_t)(fmi2Component, void **);
-typedef fmi2Status (*ser_size_t)(fmi2Component, void *, size_t *);
-typedef fmi2Status (*ser_t)(fmi2Component, void *, char *, size_t);
-typedef fmi2Status (*deser_t)(fmi2Component, const char *, size_t, void **);
-typedef fmi2Status (*debug_t)(fmi2Component, int, size_t, const char *const *);
+#include "fmi2_calls.h"
 
 static int g_errors = 0;
 static long g_messages = 0;

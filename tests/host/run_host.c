@@ -33,29 +33,7 @@ static void *open_library(const char *path) { return dlopen(path, RTLD_NOW | RTL
 static void *symbol(void *lib, const char *name) { return dlsym(lib, name); }
 #endif
 
-typedef void *fmi2Component;
-typedef int fmi2Status;
-typedef unsigned int fmi2ValueReference;
-typedef struct {
-    void (*logger)(void *, const char *, fmi2Status, const char *, const char *, ...);
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(void *, fmi2Status);
-    void *componentEnvironment;
-} fmi2CallbackFunctions;
-
-typedef fmi2Component (*instantiate_t)(const char *, int, const char *, const char *, const fmi2CallbackFunctions *,
-                                       int, int);
-typedef void (*free_instance_t)(fmi2Component);
-typedef fmi2Status (*setup_t)(fmi2Component, int, double, double, int, double);
-typedef fmi2Status (*comp_t)(fmi2Component);
-typedef fmi2Status (*set_real_t)(fmi2Component, const fmi2ValueReference *, size_t, const double *);
-typedef fmi2Status (*get_real_t)(fmi2Component, const fmi2ValueReference *, size_t, double *);
-typedef fmi2Status (*get_int_t)(fmi2Component, const fmi2ValueReference *, size_t, int *);
-typedef fmi2Status (*set_int_t)(fmi2Component, const fmi2ValueReference *, size_t, const int *);
-typedef fmi2Status (*set_derivatives_t)(fmi2Component, const fmi2ValueReference *, size_t, const int *,
-                                        const double *);
-typedef fmi2Status (*do_step_t)(fmi2Component, double, double, int);
+#include "fmi2_calls.h"
 
 #define MAX_VARS 256
 

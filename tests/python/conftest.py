@@ -26,6 +26,16 @@ def asst_cli() -> list[str]:
     return [str(ROOT / "target" / "debug" / "asst")]
 
 
+def unpacked(name: str, tmp_path_factory) -> tuple[pathlib.Path, pathlib.Path]:
+    """fmu/<name>.fmu and a fresh directory it is unzipped into."""
+    path = ROOT / "fmu" / f"{name}.fmu"
+    if not path.is_file():
+        pytest.fail(f"{path} is missing: build it with scripts/build-fmu.sh")
+    unzip = tmp_path_factory.mktemp(name)
+    shutil.unpack_archive(str(path), str(unzip), "zip")
+    return path, unzip
+
+
 @pytest.fixture(scope="session")
 def fmu_path() -> pathlib.Path:
     if not FMU.is_file():

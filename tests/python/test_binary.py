@@ -41,6 +41,22 @@ def tool(*args) -> str:
     return subprocess.run(args, capture_output=True, text=True, check=True, timeout=60).stdout
 
 
+def check_glibc_library(so, allowed_needed=ALLOWED_NEEDED):
+    """The checks of a shipped ELF library in one: it defines exactly the 34 fmi2 functions, needs
+    no library outside `allowed_needed`, and no glibc symbol newer than MAX_GLIBC."""
+    exported = {
+        ln.split()[2].split("@")[0]
+        for ln in tool("nm", "-D", "--defined-only", str(so)).splitlines()
+        if len(ln.split()) >= 3 and ln.split()[1] == "T"
+    }
+    assert exported == FMI2_FUNCTIONS, (sorted(FMI2_FUNCTIONS - exported), sorted(exported - FMI2_FUNCTIONS))
+    needed = set(re.findall(r"\(NEEDED\)\s+Shared library: \[([^\]]+)\]", tool("readelf", "-d", str(so))))
+    assert needed and needed <= allowed_needed, sorted(needed - allowed_needed)
+    versions = {tuple(int(x) for x in m.groups() if x is not None)
+                for m in re.finditer(r"GLIBC_(\d+)\.(\d+)(?:\.(\d+))?", tool("objdump", "-T", str(so)))}
+    assert versions and all(v[:2] <= MAX_GLIBC for v in versions), sorted(versions)
+
+
 def test_exactly_the_34_fmi2_functions_are_exported(so):
     assert len(FMI2_FUNCTIONS) == 34
     exported = set()

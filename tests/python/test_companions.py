@@ -3,14 +3,13 @@ libcosim, the shipped binary (34 exports, glibc 2.17, no other library), FMPy si
 defaults; and the coupled system fmu/DrillingSystem.ssp loads in libcosim."""
 
 import pathlib
-import re
-import shutil
 import subprocess
 import sys
 
 import numpy as np
 import pytest
-from test_binary import ALLOWED_NEEDED, FMI2_FUNCTIONS, MAX_GLIBC, tool
+from conftest import unpacked
+from test_binary import check_glibc_library
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BIN = pathlib.Path(sys.executable).parent
@@ -19,11 +18,7 @@ COMPANIONS = ["DrillString", "BitRock"]
 
 @pytest.fixture(scope="module", params=COMPANIONS)
 def companion(request, tmp_path_factory):
-    path = ROOT / "fmu" / f"{request.param}.fmu"
-    if not path.is_file():
-        pytest.fail(f"{path} is missing: build it with scripts/build-fmu.sh")
-    unzip = tmp_path_factory.mktemp(request.param)
-    shutil.unpack_archive(str(path), str(unzip), "zip")
+    path, unzip = unpacked(request.param, tmp_path_factory)
     return request.param, path, unzip
 
 
@@ -46,17 +41,7 @@ def test_binary_exports_the_34_functions_and_needs_only_glibc_2_17(companion):
     name, _, unzip = companion
     so = unzip / "binaries" / "linux64" / f"{name}.so"
     assert so.is_file()
-    exported = {
-        ln.split()[2].split("@")[0]
-        for ln in tool("nm", "-D", "--defined-only", str(so)).splitlines()
-        if len(ln.split()) >= 3 and ln.split()[1] == "T"
-    }
-    assert exported == FMI2_FUNCTIONS
-    needed = set(re.findall(r"\(NEEDED\)\s+Shared library: \[([^\]]+)\]", tool("readelf", "-d", str(so))))
-    assert needed and needed <= ALLOWED_NEEDED, sorted(needed - ALLOWED_NEEDED)
-    versions = {tuple(int(x) for x in m.groups() if x is not None)
-                for m in re.finditer(r"GLIBC_(\d+)\.(\d+)(?:\.(\d+))?", tool("objdump", "-T", str(so)))}
-    assert versions and all(v[:2] <= MAX_GLIBC for v in versions), sorted(versions)
+    check_glibc_library(so)
 
 
 def test_fmpy_simulates_the_defaults(companion):

@@ -10,16 +10,15 @@ import hashlib
 import math
 import os
 import pathlib
-import re
 import shutil
 import struct
 import subprocess
 import sys
-import zipfile
 
 import numpy as np
 import pytest
-from test_binary import ALLOWED_NEEDED, FMI2_FUNCTIONS, MAX_GLIBC, tool
+from conftest import unpacked
+from test_binary import ALLOWED_NEEDED, FMI2_FUNCTIONS, check_glibc_library, tool
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 HOST_C = ROOT / "tests" / "host" / "run_host.c"
@@ -76,12 +75,7 @@ def fmu(request, tmp_path_factory):
     """(modelIdentifier, unzipped directory, model description) of a packaged FMU."""
     from fmpy import read_model_description
 
-    path = ROOT / "fmu" / f"{request.param}.fmu"
-    if not path.is_file():
-        pytest.fail(f"{path} is missing: build it with scripts/build-fmu.sh")
-    unzip = tmp_path_factory.mktemp(request.param)
-    with zipfile.ZipFile(path) as z:
-        z.extractall(unzip)
+    path, unzip = unpacked(request.param, tmp_path_factory)
     return request.param, unzip, read_model_description(str(path))
 
 
@@ -167,12 +161,12 @@ def compare(platform, name, got, want, columns):
     range (exactly for a column that does not vary), and prints the largest difference."""
     assert got.shape == want.shape, f"{platform} printed {got.shape}, linux64 {want.shape}"
     assert np.array_equal(got[:, 0], want[:, 0]), "the communication points differ"
-    worst, worst_column = 0.0, None
+    worst, worst_column = 0.0, "every output equal"
     for j in range(1, want.shape[1]):
         scale = np.ptp(want[:, j])
         diff = np.max(np.abs(got[:, j] - want[:, j]))
         relative = diff / scale if scale > 0 else (0.0 if diff == 0 else math.inf)
-        if relative >= worst:
+        if relative > worst:
             worst, worst_column = relative, columns[j]
     print(f"{platform} {name}: {want.shape[0]} points x {want.shape[1] - 1} outputs, "
           f"max |difference| / range = {worst:.3g} ({worst_column})")  # fmt: skip
@@ -229,18 +223,7 @@ def test_win64_dll_exports_the_34_functions_and_imports_only_system_dlls(win64_d
 def test_aarch64_linux_exports_the_34_functions_and_needs_only_glibc_2_17(aarch64_so):
     so = aarch64_so
     assert "AArch64" in tool("readelf", "-h", str(so))
-    exported = {
-        ln.split()[2].split("@")[0]
-        for ln in tool("nm", "-D", "--defined-only", str(so)).splitlines()
-        if len(ln.split()) >= 3 and ln.split()[1] == "T"
-    }
-    assert exported == FMI2_FUNCTIONS
-    needed = set(re.findall(r"\(NEEDED\)\s+Shared library: \[([^\]]+)\]", tool("readelf", "-d", str(so))))
-    allowed = (ALLOWED_NEEDED - {"ld-linux-x86-64.so.2"}) | {"ld-linux-aarch64.so.1"}
-    assert needed and needed <= allowed, sorted(needed - allowed)
-    versions = {tuple(int(x) for x in m.groups() if x is not None)
-                for m in re.finditer(r"GLIBC_(\d+)\.(\d+)(?:\.(\d+))?", tool("objdump", "-T", str(so)))}
-    assert versions and all(v[:2] <= MAX_GLIBC for v in versions), sorted(versions)
+    check_glibc_library(so, (ALLOWED_NEEDED - {"ld-linux-x86-64.so.2"}) | {"ld-linux-aarch64.so.1"})
 
 
 def fat_slices(data: bytes) -> dict[int, bytes]:
