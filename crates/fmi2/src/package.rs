@@ -42,8 +42,8 @@ impl Format {
     }
 }
 
-/// The platforms an archive can carry: the FMI 2.0 standard's names, and `aarch64-linux`, the name
-/// of FMI 3.0 that FMPy also looks for in an FMI 2.0 archive.
+/// The platforms an archive can carry: the FMI 2.0 standard's names, and `aarch64-linux`, FMI 3.0's
+/// name for a platform FMI 2.0 does not name.
 pub const PLATFORMS: [Platform; 4] = [
     Platform::new("linux64", "so", Format::ElfX86_64),
     Platform::new("win64", "dll", Format::PeX86_64),
