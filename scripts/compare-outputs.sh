@@ -7,7 +7,7 @@
 # Updated (issue 12): the Taylor series of a segment now serves to omega_max s = 1e-2 (was 1e-4),
 # where it is more exact than the closed form; results move by rounding: events by at most
 # 1.2e-14 s, dPhi by 9.5e-14 rad, and the agreement with the Taylor reference
-# (tests/model_reference.rs) is the same or better in every scenario.
+# (crates/asst-model/tests/model/reference.rs) is the same or better in every scenario.
 # Updated (issue 10): the Taylor series is evaluated with its derivatives in one Horner pass (no
 # table of scaled rows); x is bit for bit the same, its derivatives move by rounding: every CSV
 # column by at most 2.6e-15 of its range (1.9e-15 through the FMU), events by at most 4.4e-16 s

@@ -3,10 +3,11 @@
 //! convergence of a C1 top motion to the exact solution, a values-only fallback that recovers the
 //! top's acceleration, momentum-exact coupling outputs, and an interface inertia that keeps
 //! explicit coupling stable above a light BHA. The independent truths: the closed-form solution
-//! of the model library for the same top motion (tests/common), the momentum balance of the
+//! of the model library for the same top motion (crates/asst-model/tests/model/common), the momentum balance of the
 //! coupled system, and the rigid body at rest.
 
 mod closed_loop;
+#[path = "../crates/asst-model/tests/model/common/mod.rs"]
 mod common;
 mod fmu_host;
 
@@ -142,7 +143,7 @@ fn a_c1_top_motion_with_exact_derivatives_converges_to_the_exact_solution() {
         w: 4.0,
     };
     let t_end = 3.0;
-    // The exact solution is the same at any step (tests/model_step_independence.rs): sampled every 1 ms.
+    // The exact solution is the same at any step (crates/asst-model/tests/model/step_independence.rs): sampled every 1 ms.
     let reference = common::run_stepped(Params::table2(), &exact, t_end, 1e-3);
     let count = |k: EventKind| reference.events.iter().filter(|e| e.kind == k).count() as i32;
     let expected = [

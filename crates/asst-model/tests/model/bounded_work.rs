@@ -3,10 +3,8 @@
 //! leaves the tool as it was; one just inside the bound runs; the paper's 5 s in one call is far
 //! inside it.
 
-mod common;
-
+use crate::common::{constant_inputs, paper_params, table2_by_hand};
 use asst_model::*;
-use common::{constant_inputs, paper_params, table2_by_hand};
 
 #[test]
 fn an_interval_past_the_cell_bound_is_refused_before_any_work() {

@@ -1,10 +1,8 @@
 //! Never a panic, never a NaN (issue 2): meaningful but extreme parameter sets run to the end
 //! with finite outputs, and meaningless calls are refused with an error.
 
-mod common;
-
+use crate::common::{paper_params, run_stepped};
 use asst_model::*;
-use common::{paper_params, run_stepped};
 
 fn all_finite(o: &Outputs) -> bool {
     [
@@ -90,7 +88,7 @@ fn meaningless_calls_are_refused() {
     assert_eq!(tool.time(), 0.5);
     assert!(all_finite(&tool.outputs()));
     tool.advance_to(1.0).unwrap();
-    let fresh = common::tool_at(paper_params("figure7"), &loading, 1.0);
+    let fresh = crate::common::tool_at(paper_params("figure7"), &loading, 1.0);
     let (a, b) = (tool.outputs(), fresh.outputs());
     assert!((a.dPhi - b.dPhi).abs() <= 1e-12 && a.state == b.state);
 }

@@ -21,10 +21,8 @@
 //! bound of 1e-10 of the energy scale leaves a margin of 100-1000 while a relative error of 1e-9
 //! in M_eq, k, T_a or the trajectory would show.
 
-mod common;
-
+use crate::common::{Hand, gauss_legendre, hand, integrate, paper_params, tool_at};
 use asst_model::*;
-use common::{Hand, gauss_legendre, hand, integrate, paper_params, tool_at};
 
 const T_END: f64 = 5.0;
 

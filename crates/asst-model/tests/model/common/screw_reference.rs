@@ -51,7 +51,7 @@
 //!   the neglected spring, damping and load variation change the flight accelerations by a relative
 //!   O(k x / G + w tau) < 1e-6 over a tail of < 1e-13 s, i.e. < 1e-19 s, far below the rounding of
 //!   t itself (2e-16 s at t ~ 1 s); the error of the accumulation point is that of the last
-//!   simulated bounce time (event location, ~1e-15 s). Measured in `tests/model_screw_reference.rs`:
+//!   simulated bounce time (event location, ~1e-15 s). Measured in `crates/asst-model/tests/model/screw_reference.rs`:
 //!   within 1e-17 s of the sum of the exact chain of harmonic flights (constant loads, either
 //!   stop), and under the paper's loading the same to 7e-16 s whether the sequence is cut at a
 //!   predicted tail of 1e-9, 1e-11, 1e-13 or 1e-15 s.
@@ -78,7 +78,7 @@
 //! relative precision that way (in absolute x they lose it: a first version drifted by 1.6e-9 s
 //! over 12 bounces).
 //!
-//! Accuracy measured by `tests/model_screw_reference.rs` against closed forms: trajectories within
+//! Accuracy measured by `crates/asst-model/tests/model/screw_reference.rs` against closed forms: trajectories within
 //! 3e-15 (relative to the amplitude) of the harmonic solutions; turns, sticks and stroke-end
 //! impacts within 1.3e-15 s; each bounce of 17- to 38-bounce Zeno sequences and their
 //! accumulation points within 1e-17 s; activations and slips under the paper's loading within

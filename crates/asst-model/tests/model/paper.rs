@@ -1,10 +1,8 @@
 //! The statements of Section 4 of the paper about Figures 7, 8 and 9 (issue 2, "The paper's
 //! statements hold").
 
-mod common;
-
+use crate::common::{PAPER_SCENARIOS, Run, hand, paper_params, run_stepped};
 use asst_model::*;
-use common::{PAPER_SCENARIOS, Run, hand, paper_params, run_stepped};
 use std::f64::consts::PI;
 
 const DT: f64 = 1e-3;
@@ -37,8 +35,14 @@ fn scenarios_are_the_papers() {
                 assert!(close(u.Phi_t.eval(tau)[0], PI * t));
                 assert!(close(u.Phi_t.eval(tau)[1], PI));
                 assert_eq!(u.U_t.eval(tau)[0], 0.0);
-                assert!(close(u.W_b.eval(tau)[0], common::PaperLoading::w_b(t)), "W_b at {t}");
-                assert!(close(u.T_b.eval(tau)[0], common::PaperLoading::t_b(t)), "T_b at {t}");
+                assert!(
+                    close(u.W_b.eval(tau)[0], crate::common::PaperLoading::w_b(t)),
+                    "W_b at {t}"
+                );
+                assert!(
+                    close(u.T_b.eval(tau)[0], crate::common::PaperLoading::t_b(t)),
+                    "T_b at {t}"
+                );
             }
         }
     }
@@ -61,7 +65,7 @@ fn invariants_of_every_scenario() {
                 o.t
             );
             assert!((o.T_a - h.T_a).abs() <= 1e-12 * h.T_a);
-            let te = common::PaperLoading::t_e(&h, o.t);
+            let te = crate::common::PaperLoading::t_e(&h, o.t);
             assert!(
                 (o.T_e - te).abs() <= 1e-11 * h.T_a,
                 "{name}: T_e {} vs Eq (11) {te}",
@@ -248,7 +252,7 @@ fn figure8a_never_rests() {
 fn figure8c_shows_all_four_states() {
     let r = run("figure8c");
     let ev = &r.events;
-    let kinds = common::kinds(ev);
+    let kinds = crate::common::kinds(ev);
     assert!(kinds.contains(&EventKind::Activation));
     assert!(kinds.contains(&EventKind::Return));
     assert!(

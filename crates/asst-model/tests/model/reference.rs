@@ -1,12 +1,10 @@
 //! The model against a second, independent method written only for the tests
-//! (`tests/common/reference.rs`: adaptive Taylor-series integration of Eq (9) with its own event
+//! (`crates/asst-model/tests/model/common/reference.rs`: adaptive Taylor-series integration of Eq (9) with its own event
 //! location and its own switching rules), on the paper's scenarios over 5 s.
 
-mod common;
-
+use crate::common::reference::{Kind, RefLoading, Reference};
+use crate::common::{hand, paper_params, run_stepped};
 use asst_model::*;
-use common::reference::{Kind, RefLoading, Reference};
-use common::{hand, paper_params, run_stepped};
 use std::f64::consts::PI;
 
 /// Output step of the comparison [s].
@@ -78,7 +76,7 @@ fn reference_satisfies_eq9_on_the_paper_loading() {
             continue;
         }
         let acc = (s[i + 1].v - s[i - 1].v) / (2.0 * dt);
-        let f = common::PaperLoading::t_e(&h, s[i].t) - h.T_a;
+        let f = crate::common::PaperLoading::t_e(&h, s[i].t) - h.T_a;
         let res = h.M_eq * acc + h.c * s[i].v + h.k * s[i].x - f;
         worst = worst.max(res.abs() / h.T_a);
     }
@@ -118,7 +116,7 @@ fn compare_with(name: &str, p: Params, event_tol: f64) -> Comparison {
         r.events.iter().map(|e| (e.t, e.kind)).collect::<Vec<_>>()
     );
     // The same events when the model takes the 5 s in one call (its longest intervals).
-    let one_call = common::tool_at(sc.params, &sc.loading, T_END).events().to_vec();
+    let one_call = crate::common::tool_at(sc.params, &sc.loading, T_END).events().to_vec();
     assert_eq!(one_call.len(), r.events.len(), "{name}: one call: {one_call:?}");
     for (m, e) in one_call.iter().zip(&r.events) {
         assert_eq!(kind_of(m.kind), e.kind, "{name}: one call: {m:?} vs {e:?}");

@@ -3,10 +3,8 @@
 //! the same Phi_b, U_b, T_e, T_i and state at shared times within 1e-9 of each signal's range,
 //! and the same events (kinds identical, times within 1e-12 s), for all five scenarios.
 
-mod common;
-
+use crate::common::{Run, run_stepped, tool_at};
 use asst_model::*;
-use common::{Run, run_stepped, tool_at};
 
 const T_END: f64 = 5.0;
 /// Shared output times: multiples of this.
@@ -59,8 +57,8 @@ fn same_outputs(name: &str, what: &str, a: &Outputs, b: &Outputs, range: &[f64; 
 
 fn same_events(name: &str, what: &str, a: &[Event], b: &[Event]) -> f64 {
     assert_eq!(
-        common::kinds(a),
-        common::kinds(b),
+        crate::common::kinds(a),
+        crate::common::kinds(b),
         "{name} {what}: event kinds differ\n{a:?}\n{b:?}"
     );
     let mut worst = 0.0f64;

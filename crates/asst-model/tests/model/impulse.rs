@@ -2,10 +2,8 @@
 //! jump gives M_eq d(dPhi_dot) = I_b dOmega_t + r_i M_b dV_t. From rest a positive jump
 //! activates the tool; a negative one does nothing (the parts cannot separate backwards).
 
-mod common;
-
+use crate::common::{bisect, hand, table2_by_hand};
 use asst_model::*;
-use common::{bisect, hand, table2_by_hand};
 use std::f64::consts::PI;
 
 /// Constant bit loads below the activation torque of Table 2 (F = T_e - T_a < 0).
@@ -60,7 +58,7 @@ fn positive_rotation_jump_activates_from_rest() {
     tool.advance_to(t1 + s_ret + 0.1).unwrap();
     let ev = tool.events();
     assert_eq!(
-        common::kinds(ev),
+        crate::common::kinds(ev),
         [EventKind::Activation, EventKind::Turn, EventKind::Return],
         "{ev:?}"
     );

@@ -1,10 +1,8 @@
 //! Table 2, the derived constants of Sections 2-3 against a hand computation, and the validation
 //! of meaningless parameter sets (issue 2, "Parameters").
 
-mod common;
-
+use crate::common::{hand, table2_by_hand};
 use asst_model::*;
-use common::{hand, table2_by_hand};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
 fn rel(a: f64, b: f64) -> f64 {

@@ -8,10 +8,8 @@
 //! (The reference comparison in model_reference.rs checks the same times against an independent
 //! root.)
 
-mod common;
-
+use crate::common::tool_at;
 use asst_model::*;
-use common::tool_at;
 
 const DELTA: f64 = 1e-12;
 
@@ -149,8 +147,8 @@ fn step_boundary_on_an_event() {
                 tool.advance_to(5.0).unwrap();
                 let got = tool.events();
                 assert_eq!(
-                    common::kinds(got),
-                    common::kinds(&all),
+                    crate::common::kinds(got),
+                    crate::common::kinds(&all),
                     "{name}: boundary at {cut} ({:?} at {}): {got:?}",
                     e.kind,
                     e.t

@@ -10,10 +10,8 @@
 //!   by exp(-sigma T_d/2) per half period, sigma = c/(2 M_eq).
 //! * A drop of the forcing after activation gives a genuine return at a closed-form instant.
 
-mod common;
-
+use crate::common::{Hand, bisect, constant_inputs, hand, table2_by_hand};
 use asst_model::*;
-use common::{Hand, bisect, constant_inputs, hand, table2_by_hand};
 use std::f64::consts::PI;
 
 const OMEGA_T: f64 = PI;
@@ -261,7 +259,7 @@ fn forcing_drop_gives_return_at_closed_form_time() {
                 EventKind::Reactivation,
             ]
         };
-        assert_eq!(common::kinds(&ev[..want_kinds.len().min(ev.len())]), want_kinds);
+        assert_eq!(crate::common::kinds(&ev[..want_kinds.len().min(ev.len())]), want_kinds);
         let (turn, ret) = (ev[1], ev[2]);
         assert!(
             (turn.t - (t1 + s_turn)).abs() <= 1e-12,
@@ -447,6 +445,10 @@ fn quadratic_inputs_follow_the_closed_form() {
         );
     }
     let ev = tool.events();
-    assert_eq!(common::kinds(ev), [EventKind::Activation, EventKind::Turn], "{ev:?}");
+    assert_eq!(
+        crate::common::kinds(ev),
+        [EventKind::Activation, EventKind::Turn],
+        "{ev:?}"
+    );
     assert!((ev[1].t - t_turn).abs() <= 1e-12, "turn at {} vs {t_turn}", ev[1].t);
 }

@@ -1,8 +1,8 @@
 //! The extended model (screw friction, sticking, a finite stroke, restitution at the stops)
 //! against a second, independent method written only for the tests
-//! (`tests/common/screw_reference.rs`: adaptive Taylor-series integration of each sliding law with
+//! (`crates/asst-model/tests/model/common/screw_reference.rs`: adaptive Taylor-series integration of each sliding law with
 //! its own event location and its own switching rules, itself checked against closed forms by
-//! `tests/model_screw_reference.rs`), over 10 s.
+//! `crates/asst-model/tests/model/screw_reference.rs`), over 10 s.
 //!
 //! Compared: the event sequences (kind, from, to), event times within 1e-9 s, dPhi within 1e-9 rad
 //! at every event and every output step (dt = 0.01 s), dPhi_dot within 1e-9 rad/s, the state
@@ -17,8 +17,7 @@
 
 #![allow(non_snake_case)]
 
-#[path = "common/screw_reference.rs"]
-mod screw_reference;
+use crate::common::screw_reference;
 
 use asst_model::*;
 use screw_reference::*;

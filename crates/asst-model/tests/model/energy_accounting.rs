@@ -4,10 +4,8 @@
 //! and the spline dissipates at every instant with the screw model but does work in compression
 //! with the paper's (r_i < alpha).
 
-mod common;
-
+use crate::common::{paper_params, run_stepped, table2_by_hand};
 use asst_model::*;
-use common::{paper_params, run_stepped, table2_by_hand};
 
 struct Balance {
     /// The largest |residual| over the run, relative to the largest term.

@@ -4,10 +4,8 @@
 //! from Eqs (6)-(7), the closed-form harmonic flights of the undamped tool under constant loads and
 //! their sums (bounce chains and their accumulation points), and the work-energy balance.
 
-mod common;
-
+use crate::common::{constant_inputs, hand, paper_params, run_stepped, table2_by_hand};
 use asst_model::*;
-use common::{constant_inputs, hand, paper_params, run_stepped, table2_by_hand};
 
 /// The power-screw radii by hand: (r_c, r_e).
 fn radii(p: &Params) -> (f64, f64) {

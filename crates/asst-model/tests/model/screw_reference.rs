@@ -1,4 +1,4 @@
-//! Self-checks of the screw-model reference solver (`tests/common/screw_reference.rs`) against
+//! Self-checks of the screw-model reference solver (`crates/asst-model/tests/model/common/screw_reference.rs`) against
 //! closed forms, before it judges the model. Nothing here uses the model crate: the reference is
 //! included on its own, so that these checks build whatever state `asst_model::Params` is in.
 //!
@@ -16,8 +16,7 @@
 
 #![allow(non_snake_case)]
 
-#[path = "common/screw_reference.rs"]
-mod screw_reference;
+use crate::common::screw_reference;
 
 use screw_reference::*;
 use std::f64::consts::PI;
