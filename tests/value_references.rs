@@ -28,3 +28,10 @@ fn a_moved_or_dropped_reference_is_refused() {
     let gone = fmi2::variables::check_released("999 old\n", vars).unwrap_err();
     assert!(gone.contains("999 (old) is gone"), "{gone}");
 }
+
+#[test]
+fn the_variables_page_is_the_table() {
+    let path = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/variables/ASST.md"));
+    let text = fmi2::docs::variables_markdown(&asst::MODEL_INFO);
+    fmi2::docs::check_generated(path, &text, "UPDATE_DOCS").unwrap();
+}

@@ -18,3 +18,10 @@ fn every_released_value_reference_keeps_its_variable() {
     let lines: String = new.iter().map(|(vr, name)| format!("{vr} {name}\n")).collect();
     std::fs::write(path, list + &lines).unwrap();
 }
+
+#[test]
+fn the_variables_page_is_the_table() {
+    let path = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/variables/BitRock.md"));
+    let text = fmi2::docs::variables_markdown(&bitrock::MODEL_INFO);
+    fmi2::docs::check_generated(path, &text, "UPDATE_DOCS").unwrap();
+}

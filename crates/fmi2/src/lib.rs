@@ -7,8 +7,8 @@
 //!   time; [`logging`]: categories and the importer's logger; [`fmu_state`]: FMU-state snapshots
 //!   and their byte format.
 //! * [`variables`]: the variable table type and the model's capabilities; [`xml`]:
-//!   modelDescription.xml and the GUID from them; [`package`] (feature `package`): the `.fmu`
-//!   archive.
+//!   modelDescription.xml and the GUID from them; [`docs`]: the table as a Markdown page;
+//!   [`package`] (feature `package`): the `.fmu` archive.
 //!
 //! * [`model`]: [`FmuModel`], what the layer needs from a model; [`bytes`]: the reader and writer
 //!   of a serialized state.
@@ -19,6 +19,7 @@
 
 pub mod bytes;
 pub mod clock;
+pub mod docs;
 pub mod exports;
 pub mod ffi;
 pub mod fmu_state;
