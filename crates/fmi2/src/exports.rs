@@ -80,7 +80,7 @@ macro_rules! export_fmi2 {
             $crate::__fmi2_functions! { unsafe:
                 /// # Safety
                 /// As for [`with`]; `categories` NULL or n valid string pointers.
-                fn fmi2SetDebugLogging(c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String) -> fmi2Status {
+                fn fmi2SetDebugLogging(c: fmi2Component, on: fmi2Boolean, n: size_t, categories: *const fmi2String) -> fmi2Status {
                     // SAFETY: n pointers, each NULL or a valid C string, by the caller's contract.
                     let cats: Option<Vec<Option<&str>>> =
                         unsafe { slice(categories, n) }.map(|s| s.iter().map(|&p| unsafe { c_str(p) }).collect());
@@ -152,13 +152,13 @@ macro_rules! export_fmi2 {
                 }
                 /// # Safety
                 /// As for [`with`]; `vr` and `value` NULL or arrays of `nvr` elements.
-                fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status {
+                fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *mut fmi2Real) -> fmi2Status {
                     // SAFETY: as documented; the arrays do not overlap the instance.
                     unsafe { with::<M>(c, "fmi2GetReal", |i| i.get_real(slice(vr, nvr), slice_mut(value, nvr))) }
                 }
                 /// # Safety
                 /// As for [`get_real`].
-                fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status {
+                fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *mut fmi2Integer) -> fmi2Status {
                     // SAFETY: as documented.
                     unsafe {
                         with::<M>(c, "fmi2GetInteger", |i| {
@@ -168,7 +168,7 @@ macro_rules! export_fmi2 {
                 }
                 /// # Safety
                 /// As for [`get_real`]; no value is written.
-                fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status {
+                fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *mut fmi2Boolean) -> fmi2Status {
                     let ok = nvr == 0 || !value.is_null();
                     // SAFETY: as documented.
                     unsafe {
@@ -179,7 +179,7 @@ macro_rules! export_fmi2 {
                 }
                 /// # Safety
                 /// As for [`get_real`]; no value is written.
-                fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
+                fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *mut fmi2String) -> fmi2Status {
                     let ok = nvr == 0 || !value.is_null();
                     // SAFETY: as documented.
                     unsafe {
@@ -190,13 +190,13 @@ macro_rules! export_fmi2 {
                 }
                 /// # Safety
                 /// As for [`get_real`].
-                fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
+                fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *const fmi2Real) -> fmi2Status {
                     // SAFETY: as documented.
                     unsafe { with::<M>(c, "fmi2SetReal", |i| i.set_real(slice(vr, nvr), slice(value, nvr))) }
                 }
                 /// # Safety
                 /// As for [`get_real`].
-                fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
+                fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *const fmi2Integer) -> fmi2Status {
                     // SAFETY: as documented.
                     unsafe {
                         with::<M>(c, "fmi2SetInteger", |i| {
@@ -206,7 +206,7 @@ macro_rules! export_fmi2 {
                 }
                 /// # Safety
                 /// As for [`get_real`]; no value is read.
-                fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status {
+                fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *const fmi2Boolean) -> fmi2Status {
                     let ok = nvr == 0 || !value.is_null();
                     // SAFETY: as documented.
                     unsafe {
@@ -217,7 +217,7 @@ macro_rules! export_fmi2 {
                 }
                 /// # Safety
                 /// As for [`get_real`]; no value is read.
-                fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
+                fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, value: *const fmi2String) -> fmi2Status {
                     let ok = nvr == 0 || !value.is_null();
                     // SAFETY: as documented.
                     unsafe {
@@ -266,7 +266,7 @@ macro_rules! export_fmi2 {
                 }
                 /// # Safety
                 /// As for [`with`]; `size` NULL or valid for a write.
-                fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+                fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi2FMUstate, size: *mut size_t) -> fmi2Status {
                     // SAFETY: as documented.
                     unsafe {
                         with::<M>(c, "fmi2SerializedFMUstateSize", |i| {
@@ -283,7 +283,7 @@ macro_rules! export_fmi2 {
                 }
                 /// # Safety
                 /// As for [`with`]; `bytes` NULL or `size` writable bytes.
-                fn fmi2SerializeFMUstate(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
+                fn fmi2SerializeFMUstate(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: size_t) -> fmi2Status {
                     // SAFETY: as documented.
                     unsafe {
                         with::<M>(c, "fmi2SerializeFMUstate", |i| {
@@ -298,7 +298,7 @@ macro_rules! export_fmi2 {
                 }
                 /// # Safety
                 /// As for [`with`]; `bytes` NULL or `size` readable bytes; `state` NULL or valid for a write.
-                fn fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+                fn fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const fmi2Byte, size: size_t, state: *mut fmi2FMUstate) -> fmi2Status {
                     // SAFETY: as documented.
                     unsafe {
                         with::<M>(c, "fmi2DeSerializeFMUstate", |i| {
@@ -319,13 +319,13 @@ macro_rules! export_fmi2 {
                 }
                 /// # Safety
                 /// As for [`with`]; nothing is read or written through the arrays.
-                fn fmi2GetDirectionalDerivative(c: fmi2Component, _unknown: *const fmi2ValueReference, _n_unknown: usize, _known: *const fmi2ValueReference, _n_known: usize, _dv_known: *const fmi2Real, _dv_unknown: *mut fmi2Real) -> fmi2Status {
+                fn fmi2GetDirectionalDerivative(c: fmi2Component, _unknown: *const fmi2ValueReference, _n_unknown: size_t, _known: *const fmi2ValueReference, _n_known: size_t, _dv_known: *const fmi2Real, _dv_unknown: *mut fmi2Real) -> fmi2Status {
                     // SAFETY: as for `with`.
                     unsafe { with::<M>(c, "fmi2GetDirectionalDerivative", |i| i.get_directional_derivative()) }
                 }
                 /// # Safety
                 /// As for [`get_real`], with `order` an array of `nvr` too.
-                fn fmi2SetRealInputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status {
+                fn fmi2SetRealInputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status {
                     // SAFETY: as documented.
                     unsafe {
                         with::<M>(c, "fmi2SetRealInputDerivatives", |i| {
@@ -335,7 +335,7 @@ macro_rules! export_fmi2 {
                 }
                 /// # Safety
                 /// As for [`get_real`], with `order` an array of `nvr` too.
-                fn fmi2GetRealOutputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real) -> fmi2Status {
+                fn fmi2GetRealOutputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: size_t, order: *const fmi2Integer, value: *mut fmi2Real) -> fmi2Status {
                     // SAFETY: as documented.
                     unsafe {
                         with::<M>(c, "fmi2GetRealOutputDerivatives", |i| {

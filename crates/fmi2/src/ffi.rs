@@ -13,6 +13,8 @@ pub type fmi2Boolean = c_int;
 pub type fmi2Char = c_char;
 pub type fmi2String = *const fmi2Char;
 pub type fmi2Byte = c_char;
+/// The headers' `size_t` (array lengths and byte counts), the C type of the platform.
+pub type size_t = libc::size_t;
 
 pub const fmi2True: fmi2Boolean = 1;
 pub const fmi2False: fmi2Boolean = 0;
