@@ -15,6 +15,8 @@
 //! stderr and exit code 2, and the output directory is left untouched. Files are written under
 //! temporary names and renamed into place only when all of them are complete.
 
+#![forbid(unsafe_code)]
+
 mod couple;
 mod plot;
 mod run;

@@ -8,6 +8,8 @@
 //!   [`segment`] (one activated stretch), [`tool`] (the event driver, [`Tool`]) and [`outputs`].
 //! * [`drive`]: the one driving loop; [`scenario`]: the scenarios of Section 4.
 
+#![forbid(unsafe_code)]
+
 pub mod advance;
 pub mod drive;
 pub mod dynamics;

@@ -15,6 +15,7 @@
 //! * [`rates`]: the time derivatives of the loads along a motion of the bit ([`LoadRates`]).
 //! * this file: [`BitRock`], the state and its serialization, and [`min_omega_eps`], the
 //!   stability limit of the regularization against the communication step.
+#![forbid(unsafe_code)]
 #![allow(non_snake_case)]
 
 pub mod karnopp;

@@ -22,6 +22,8 @@
 //! Conventions: angles positive in the drilling direction; the axial coordinate U positive
 //! downward, so gravity adds +m g on every element.
 
+#![forbid(unsafe_code)]
+
 pub mod params;
 pub mod propagate;
 pub mod string;

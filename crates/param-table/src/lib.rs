@@ -5,6 +5,8 @@
 //!
 //! No dependencies, no FMI: a model crate uses it, and so does its FMU's table.
 
+#![forbid(unsafe_code)]
+
 /// The declaration of one physical parameter.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Parameter {
