@@ -204,8 +204,10 @@ impl<M: FmuModel> Instance<M> {
         self.clock = Clock::new(start);
         self.clock.stop = stop_defined.then_some(stop);
         self.model.setup(start);
-        self.log
-            .trace(|| format!("{F}: startTime = {start}, stopTime = {:?}", self.clock.stop));
+        self.log.trace(|| match self.clock.stop {
+            Some(stop) => format!("{F}: startTime = {start}, stopTime = {stop}"),
+            None => format!("{F}: startTime = {start}, no stopTime"),
+        });
         Ok(())
     }
 

@@ -471,5 +471,9 @@ macro_rules! generic_hostile_tests {
         fn one_error_line_also_with_debug_logging_on() {
             host::suite::one_error_line_also_with_debug_logging_on();
         }
+        #[test]
+        fn the_trace_says_the_experiment_as_numbers() {
+            host::suite::the_trace_says_the_experiment_as_numbers();
+        }
     };
 }

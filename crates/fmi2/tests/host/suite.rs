@@ -480,3 +480,22 @@ pub fn one_error_line_also_with_debug_logging_on() {
     }
     cat.finish();
 }
+
+/// The call trace of fmi2SetupExperiment says the times as a user gave them: a number, or that
+/// there is no stop time (not Rust's `Some(5.0)`).
+pub fn the_trace_says_the_experiment_as_numbers() {
+    for (stop, says) in [
+        (Some(5.0), "startTime = 0, stopTime = 5"),
+        (None, "startTime = 0, no stopTime"),
+    ] {
+        let i = Inst::try_new("trace", true).unwrap();
+        i.take_log();
+        assert_eq!(i.setup(0.0, stop), OK);
+        let lines: Vec<String> = i.take_log().into_iter().map(|l| l.text).collect();
+        let line = lines
+            .iter()
+            .find(|l| l.contains("fmi2SetupExperiment"))
+            .expect("a trace line");
+        assert!(line.ends_with(says) && !line.contains("Some"), "{line}");
+    }
+}
