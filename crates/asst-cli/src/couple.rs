@@ -19,6 +19,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use crate::progress::{Progress, Unit};
 use cosim::description::{Causality, Type};
 use cosim::{Algorithm, Experiment, Failure, Probe, Setting, System};
 use measures::{MEASURES, SIGNALS, Signals};
@@ -43,7 +44,7 @@ impl Couple {
         cosim::steps(t_end, h).map_err(|e| format!("--t-end {t_end} --h {h}: {e}"))?;
         let algorithm = Algorithm::parse(master)
             .ok_or_else(|| format!("--master '{master}' is unknown: allowed gauss-seidel, jacobi"))?;
-        let settings = sets.iter().map(|s| system.setting(s)).collect::<Result<_, _>>()?;
+        let settings = sets.iter().map(|s| setting(system, s)).collect::<Result<_, _>>()?;
         Ok(Self {
             t_end,
             h,
@@ -61,6 +62,21 @@ impl Couple {
             record,
         }
     }
+}
+
+/// A `--set component.name=VALUE` checked against the system, with a guess at a mistyped name.
+pub fn setting(system: &System, text: &str) -> Result<Setting, String> {
+    system.setting(text).map_err(|e| {
+        let name = text.split('=').next().unwrap_or_default().trim();
+        let known = system.settable();
+        if known.iter().any(|k| k == name) {
+            return e;
+        }
+        match crate::suggest::closest(name, known.iter().map(String::as_str)) {
+            Some(k) => format!("--set {name}: the system has no such parameter or input: did you mean '{k}'?"),
+            None => e,
+        }
+    })
 }
 
 /// Every output of every component, in the SSP's order of components and each FMU's order of
@@ -145,7 +161,12 @@ pub fn command(system: &System, couple: &Couple, dir: &Path, plot: bool) -> Resu
         let mut failed_io = None;
         let mut sub = vec![0.0; columns.len()];
         let started = Instant::now();
+        let steps = cosim::steps(couple.t_end, couple.h).unwrap_or(0);
+        let progress = Progress::new("couple", steps, Unit::Steps { h: couple.h });
+        let mut step = 0;
         let r = cosim::run(system, &couple.experiment(&probes), |t, row| {
+            progress.set(step);
+            step += 1;
             line.clear();
             number(&mut line, t);
             for &v in row {
@@ -166,6 +187,7 @@ pub fn command(system: &System, couple: &Couple, dir: &Path, plot: bool) -> Resu
             }
         });
         let seconds = started.elapsed().as_secs_f64();
+        progress.finish();
         r.map_err(|f| f.to_string())?;
         if let Some(e) = failed_io {
             return Err(io(e));

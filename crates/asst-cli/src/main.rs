@@ -15,19 +15,23 @@
 //! stderr and exit code 2, and the output directory is left untouched. Files are written under
 //! temporary names and renamed into place only when all of them are complete.
 
+mod axes;
+mod console;
 mod couple;
 mod plot;
+mod progress;
 mod run;
+mod scenarios;
 mod study;
+mod suggest;
 mod sweep;
 
 use std::fs;
-use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::run::{LOADING_NAMES, RunResult, RunSpec};
-use crate::sweep::map::{parse_marks, write_map};
+use crate::run::LOADING_NAMES;
+use crate::sweep::map::{MapJob, parse_marks};
 use crate::sweep::{Outcome, Plan, Request};
 use asst_model::{Params, SCENARIOS};
 use clap::{Parser, Subcommand};
@@ -48,11 +52,14 @@ struct Cli {
 enum Cmd {
     /// List the named scenarios.
     List,
-    /// Run a named scenario and write DIR/<scenario>.csv, DIR/<scenario>_events.json and
-    /// DIR/<scenario>.png.
+    /// Run named scenarios and write DIR/<scenario>.csv, DIR/<scenario>_events.json and
+    /// DIR/<scenario>.png for each (and DIR/<scenario>_energy.png with energy=1); several
+    /// scenarios are also drawn on the same axes in DIR/<a>+<b>.png (figure8: DIR/figure8.png).
     Run {
-        /// Scenario name: figure7, figure8a, figure8b, figure8c or figure9 (see `asst list`).
-        scenario: String,
+        /// Scenario names: figure7, figure8a, figure8b, figure8c, figure9 (see `asst list`), or
+        /// figure8 for 8a, 8b and 8c compared.
+        #[arg(required = true, num_args = 1..)]
+        scenarios: Vec<String>,
         /// Output directory (created if missing).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
@@ -117,6 +124,10 @@ enum Cmd {
         /// Check the design and print the plan (sweep.json) without running anything.
         #[arg(long)]
         dry_run: bool,
+        /// Run the points inside the parameters' domain and record the others as rows with the
+        /// status "invalid: ..." (without it, one such point refuses the sweep).
+        #[arg(long)]
+        skip_invalid: bool,
         /// When done, also write DIR/map_METRIC.png over the first two swept parameters.
         #[arg(long, value_name = "METRIC")]
         map: Option<String>,
@@ -225,71 +236,21 @@ fn one_line(text: &str) -> String {
 fn fail(code: u8, msg: &str) -> ExitCode {
     let msg = one_line(msg);
     if msg.starts_with("error:") {
-        eprintln!("{msg}");
+        tell!("{msg}");
     } else {
-        eprintln!("error: {msg}");
+        tell!("error: {msg}");
     }
     ExitCode::from(code)
 }
 
 fn list() {
-    println!("{:<10} {:>6}  description", "scenario", "t_end");
+    say!("{:<10} {:>6}  description", "scenario", "t_end");
     for s in SCENARIOS {
-        println!("{:<10} {:>5}s  {}", s.name, s.t_end, s.description);
+        say!("{:<10} {:>5}s  {}", s.name, s.t_end, s.description);
     }
-    println!();
-    println!("parameters for --set: {}", Params::NAMES.join(" "));
-    println!("loading for --set:    {}", LOADING_NAMES.join(" "));
-}
-
-/// A file written under a temporary name in the output directory, renamed when all are done.
-struct Pending {
-    tmp: PathBuf,
-    dest: PathBuf,
-}
-
-fn write_outputs(dir: &Path, result: &RunResult, plots: bool) -> Result<Vec<PathBuf>, String> {
-    let name = result.spec.scenario.name;
-    fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let pid = std::process::id();
-    let pending = |file: String| Pending {
-        tmp: dir.join(format!(".asst-tmp-{pid}-{file}")),
-        dest: dir.join(file),
-    };
-    let mut files = vec![pending(format!("{name}.csv")), pending(format!("{name}_events.json"))];
-    if plots {
-        files.push(pending(format!("{name}.png")));
-    }
-    let create = |p: &Path| {
-        fs::File::create(p)
-            .map(BufWriter::new)
-            .map_err(|e| format!("cannot write {}: {e}", p.display()))
-    };
-    fn io(p: &Path) -> impl Fn(std::io::Error) -> String + '_ {
-        move |e| format!("cannot write {}: {e}", p.display())
-    }
-    let outcome = (|| {
-        let energy = result.spec.scenario.params.energy == 1.0;
-        run::write_csv(create(&files[0].tmp)?, &result.rows, energy).map_err(io(&files[0].dest))?;
-        run::write_events_json(create(&files[1].tmp)?, &result.events).map_err(io(&files[1].dest))?;
-        if plots {
-            let png = plot::figure_png(result).map_err(|e| format!("cannot plot {}: {e}", files[2].dest.display()))?;
-            fs::write(&files[2].tmp, png).map_err(io(&files[2].dest))?;
-        }
-        for f in &files {
-            fs::rename(&f.tmp, &f.dest).map_err(|e| format!("cannot write {}: {e}", f.dest.display()))?;
-        }
-        Ok(())
-    })();
-    match outcome {
-        Ok(()) => Ok(files.into_iter().map(|f| f.dest).collect()),
-        Err(e) => {
-            for f in &files {
-                let _ = fs::remove_file(&f.tmp);
-            }
-            Err(e)
-        }
-    }
+    say!();
+    say!("parameters for --set: {}", Params::NAMES.join(" "));
+    say!("loading for --set:    {}", LOADING_NAMES.join(" "));
 }
 
 /// `asst study`: the tables on stdout, the files into `out`.
@@ -307,24 +268,32 @@ fn run_study(out: &Path) -> Result<(), String> {
     ] {
         let path = out.join(name);
         fs::write(&path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        println!("wrote {}", path.display());
+        say!("wrote {}", path.display());
     }
-    println!("\nRegimes (. never activates, L locks, R ratchets, O oscillates, C cycles):\n\n{md}");
-    println!("Both models, t = 10-20 s:\n\n{compare_md}");
+    say!("\nRegimes (. never activates, L locks, R ratchets, O oscillates, C cycles):\n\n{md}");
+    say!("Both models, t = 10-20 s:\n\n{compare_md}");
     Ok(())
 }
 
 fn main() -> ExitCode {
+    let code = command();
+    match console::stdout_failure() {
+        Some(e) => fail(1, &format!("cannot write to stdout: {e}")),
+        None => code,
+    }
+}
+
+fn command() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {
             // --help, --version
-            let _ = e.print();
+            console::say(format_args!("{}", e.render()));
             return ExitCode::SUCCESS;
         }
         Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
             // `asst` alone: the help, on stderr.
-            let _ = e.print();
+            console::tell(format_args!("{}", e.render()));
             return ExitCode::from(2);
         }
         Err(e) => return fail(2, &e.to_string()),
@@ -342,6 +311,7 @@ fn main() -> ExitCode {
             t_end,
             threads,
             dry_run,
+            skip_invalid,
             map,
             mark,
         } => {
@@ -356,6 +326,12 @@ fn main() -> ExitCode {
                 Some(_) if dt.is_some() => {
                     return fail(2, "--dt is the output step of a scenario: with --ssp, --h is the step");
                 }
+                Some(_) if skip_invalid => {
+                    return fail(
+                        2,
+                        "--skip-invalid is for a scenario's sweep: with --ssp a value an FMU refuses is already its point's row",
+                    );
+                }
                 Some(path) => match cosim::System::load(path) {
                     Ok(s) => Some(s),
                     Err(e) => return fail(2, &e),
@@ -368,7 +344,7 @@ fn main() -> ExitCode {
                 &sweep::metrics::COLUMNS
             };
             if let Some(m) = map.as_deref().filter(|m| !known.contains(m)) {
-                return fail(2, &format!("--map: unknown metric '{m}' (known: {})", known.join(", ")));
+                return fail(2, &format!("--map: {}", sweep::map::unknown_metric(m, known)));
             }
             if out.exists() && !out.is_dir() {
                 return fail(2, &format!("--out {} exists and is not a directory", out.display()));
@@ -407,6 +383,7 @@ fn main() -> ExitCode {
                         samples: design.samples,
                         seed: design.seed,
                         indices: design.indices,
+                        skip_invalid,
                     };
                     match Plan::new(&request) {
                         Ok(plan) => Box::new(plan),
@@ -415,7 +392,7 @@ fn main() -> ExitCode {
                 }
             };
             if dry_run {
-                print!("{}", plan.manifest());
+                console::say(format_args!("{}", plan.manifest()));
                 return ExitCode::SUCCESS;
             }
             let start = std::time::Instant::now();
@@ -423,7 +400,7 @@ fn main() -> ExitCode {
             match sweep::run(&*plan, &out, threads) {
                 Err(e) => fail(1, &e),
                 Ok(Outcome::Interrupted { done }) => {
-                    eprintln!(
+                    tell!(
                         "interrupted: {done} of {} points kept in {}; the same command resumes",
                         plan.len(),
                         out.join(sweep::PARTIAL).display()
@@ -434,18 +411,26 @@ fn main() -> ExitCode {
                     ran,
                     failed,
                     first_failure,
+                    invalid,
                 }) => {
                     let s = sweep::seconds(start);
                     let cores = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-                    println!(
+                    say!(
                         "sweep: {} points, {ran} run now in {s:.2} s ({:.0} runs/s on {cores} threads)",
                         plan.len(),
                         ran as f64 / s.max(1e-9)
                     );
-                    println!("wrote {}", out.join("sweep.csv").display());
+                    say!("wrote {}", out.join("sweep.csv").display());
+                    if invalid > 0 {
+                        tell!(
+                            "{invalid} of {} points lie outside the parameters' domain: not run, their rows say why (status invalid)",
+                            plan.len()
+                        );
+                    }
                     if let Some(metric) = map {
-                        match write_map(&out, &metric, None, None, marks, None) {
-                            Ok(path) => println!("wrote {}", path.display()),
+                        let drawn = MapJob::new(&out, &metric, None, None, marks, None).and_then(|job| job.write());
+                        match drawn {
+                            Ok(path) => say!("wrote {}", path.display()),
                             Err(e) => return fail(1, &e),
                         }
                     }
@@ -485,9 +470,9 @@ fn main() -> ExitCode {
             };
             match couple::command(&system, &c, &out, !no_plots) {
                 Ok((files, summary)) => {
-                    println!("{}: {summary}", system.name);
+                    say!("{}: {summary}", system.name);
                     for f in files {
-                        println!("wrote {}", f.display());
+                        say!("wrote {}", f.display());
                     }
                     ExitCode::SUCCESS
                 }
@@ -497,7 +482,7 @@ fn main() -> ExitCode {
         Cmd::Design { design: d } => {
             match sweep::design_table(&d.grid, &d.random, d.samples, d.seed, d.indices.as_deref()) {
                 Ok(csv) => {
-                    print!("{csv}");
+                    console::say(format_args!("{csv}"));
                     ExitCode::SUCCESS
                 }
                 Err(e) => fail(2, &e),
@@ -515,9 +500,14 @@ fn main() -> ExitCode {
                 Ok(m) => m,
                 Err(e) => return fail(2, &e),
             };
-            match write_map(&dir, &metric, x, y, marks, png) {
+            // What the arguments name is checked first (exit 2), then the map is drawn (exit 1).
+            let job = match MapJob::new(&dir, &metric, x, y, marks, png) {
+                Ok(job) => job,
+                Err(e) => return fail(2, &e),
+            };
+            match job.write() {
                 Ok(path) => {
-                    println!("wrote {}", path.display());
+                    say!("wrote {}", path.display());
                     ExitCode::SUCCESS
                 }
                 Err(e) => fail(1, &e),
@@ -532,55 +522,15 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Cmd::Run {
-            scenario,
+            scenarios,
             out,
             dt,
             t_end,
             set,
             no_plots,
-        } => {
-            let spec = match RunSpec::new(&scenario, dt, t_end, &set) {
-                Ok(spec) => spec,
-                Err(e) => return fail(2, &e.to_string()),
-            };
-            if out.exists() && !out.is_dir() {
-                return fail(2, &format!("--out {} exists and is not a directory", out.display()));
-            }
-            let result = match run::run(&spec) {
-                Ok(r) => r,
-                Err(e) => return fail(1, &e.to_string()),
-            };
-            match write_outputs(&out, &result, !no_plots) {
-                Ok(files) => {
-                    println!(
-                        "{}: {} rows (dt = {} s, t_end = {} s), {} events",
-                        spec.scenario.name,
-                        result.rows.len(),
-                        spec.dt,
-                        spec.time(spec.n),
-                        result.events.len()
-                    );
-                    if let Some(o) = result.rows.last().filter(|_| spec.scenario.params.energy == 1.0) {
-                        let e = &o.energy;
-                        println!(
-                            "energy over the run [J]: W_top {:.6e}, W_bit {:.6e}, W_g {:.6e} = dE_stored {:.6e} + D_friction {:.6e} + D_damper {:.6e} + D_impact {:.6e} (residual {:.1e})",
-                            e.W_top,
-                            e.W_bit,
-                            e.W_g,
-                            o.dE_stored,
-                            e.D_friction,
-                            e.D_damper,
-                            e.D_impact,
-                            o.energy_residual()
-                        );
-                    }
-                    for f in files {
-                        println!("wrote {}", f.display());
-                    }
-                    ExitCode::SUCCESS
-                }
-                Err(e) => fail(1, &e),
-            }
-        }
+        } => match scenarios::run(&scenarios, &out, dt, t_end, &set, !no_plots) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err((code, e)) => fail(code, &e),
+        },
     }
 }

@@ -7,6 +7,10 @@
 //! Text uses DejaVu Sans embedded in the binary (assets/fonts, Bitstream Vera licence), so nothing
 //! depends on system fonts or fontconfig.
 
+pub mod energy;
+mod header;
+pub mod overlay;
+
 use std::ops::Range;
 use std::sync::OnceLock;
 
@@ -356,7 +360,7 @@ fn draw(rgb: &mut [u8], result: &RunResult) -> Res<()> {
 
     let root = BitMapBackend::with_buffer(rgb, (WIDTH, HEIGHT)).into_drawing_area();
     root.fill(&WHITE)?;
-    let (head, body) = root.split_vertically(122);
+    let (head, body) = root.split_vertically(144);
     let p = &s.params;
     let l = &s.loading;
     let big = (FAMILY, 26).into_text_style(&head);
@@ -385,8 +389,9 @@ fn draw(rgb: &mut [u8], result: &RunResult) -> Res<()> {
         &small,
         (14, 42),
     )?;
+    head.draw_text(&header::beyond_the_paper(p), &small, (14, 64))?;
     // The keys: state shading of the time histories, colours and marks of the phase portraits.
-    let y = 72;
+    let y = 94;
     let mut x = 14;
     let text = |x: &mut i32, t: &str| -> Res<()> {
         head.draw_text(t, &small, (*x, y))?;

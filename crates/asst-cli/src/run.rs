@@ -25,6 +25,23 @@ pub fn csv_header(energy: bool) -> String {
 /// The parameters of [`HarmonicLoading`] that `--set` accepts, beside [`Params::NAMES`].
 pub const LOADING_NAMES: [&str; 7] = ["Omega_t", "V_t", "W_0", "W_1", "T_0", "T_1", "omega"];
 
+/// The units of [`LOADING_NAMES`], in order (FMI notation).
+pub const LOADING_UNITS: [&str; LOADING_NAMES.len()] = ["rad/s", "m/s", "N", "N", "N.m", "N.m", "rad/s"];
+
+/// The unit of a parameter or a loading term that `--set` takes.
+pub fn unit_of(name: &str) -> Option<&'static str> {
+    asst_model::PARAMETERS
+        .iter()
+        .find(|p| p.name == name)
+        .map(|p| p.unit)
+        .or_else(|| LOADING_NAMES.iter().position(|n| *n == name).map(|k| LOADING_UNITS[k]))
+}
+
+/// Every name `--set` takes.
+pub fn set_names() -> impl Iterator<Item = &'static str> {
+    Params::NAMES.iter().chain(&LOADING_NAMES).copied()
+}
+
 /// The most output rows a run may produce (5 s at 1 ms is 5001); beyond it a typo such as
 /// `--dt 1e-12` would exhaust memory and disk (a row is about 200 bytes in memory and 380 in the CSV).
 pub const MAX_ROWS: f64 = 1e7;
@@ -63,13 +80,21 @@ impl fmt::Display for RunError {
                 write!(f, "unknown scenario '{s}' (known: {})", names.join(", "))
             }
             Self::BadSetSyntax(s) => write!(f, "'{s}' is not of the form NAME=VALUE"),
-            Self::UnknownParameter(s) => write!(
-                f,
-                "unknown parameter '{s}' (known: {}, {})",
-                Params::NAMES.join(", "),
-                LOADING_NAMES.join(", ")
-            ),
-            Self::NotANumber { name, text } => write!(f, "value '{text}' of {name} is not a finite number"),
+            Self::UnknownParameter(s) => match crate::suggest::closest(s, set_names()) {
+                Some(k) => write!(f, "unknown parameter '{s}': did you mean '{k}'?"),
+                None => write!(
+                    f,
+                    "unknown parameter '{s}' (known: {}, {})",
+                    Params::NAMES.join(", "),
+                    LOADING_NAMES.join(", ")
+                ),
+            },
+            Self::NotANumber { name, text } => {
+                match crate::suggest::unit_hint(name, text, unit_of(name).unwrap_or("")) {
+                    Some(hint) => write!(f, "value '{text}' of {name} is not a number: {hint}"),
+                    None => write!(f, "value '{text}' of {name} is not a finite number"),
+                }
+            }
             Self::InvalidParam(e) => write!(f, "{e}"),
             Self::InvalidLoading { name, value } => {
                 write!(

@@ -158,7 +158,7 @@ pub fn map_png(ps: &[f64], mus: &[f64], map: &[Vec<usize>]) -> Res<Vec<u8>> {
             .configure_mesh()
             .disable_mesh()
             .x_desc("pre-load P [kN]")
-            .y_desc("friction coefficient mu")
+            .y_desc("friction coefficient mu [-]")
             .label_style((FAMILY, 16))
             .draw()?;
         for (j, row) in map.iter().enumerate() {
@@ -170,6 +170,13 @@ pub fn map_png(ps: &[f64], mus: &[f64], map: &[Vec<usize>]) -> Res<Vec<u8>> {
                 )])?;
             }
         }
+        // The paper's tool (Table 2): where Figure 7 sits on the map.
+        let table2 = Params::table2();
+        let paper = (table2.P / 1e3, table2.mu);
+        chart
+            .draw_series([Circle::new(paper, 9, BLACK.stroke_width(3))])?
+            .label(format!("Table 2 (P = {} kN, mu = {})", paper.0, paper.1))
+            .legend(|(x, y)| Circle::new((x + 8, y), 6, BLACK.stroke_width(3)));
         for (k, name) in REGIMES.iter().enumerate() {
             chart
                 .draw_series([Rectangle::new([(0.0, 0.0), (0.0, 0.0)], COLOURS[k].filled())])?

@@ -17,15 +17,15 @@ pub mod map;
 pub mod metrics;
 
 use std::fs::{self, File, OpenOptions};
-use std::io::{BufRead, BufReader, BufWriter, IsTerminal, Write};
+use std::io::{BufRead, BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use crate::run::{LOADING_NAMES, RunError, RunSpec};
+use crate::progress::{Progress, Unit};
+use crate::run::{RunError, RunSpec};
 use design::{Axis, Design, parse_axis};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use rayon::prelude::*;
 
 /// What `asst sweep` was asked, before it is checked.
@@ -41,6 +41,9 @@ pub struct Request {
     pub seed: u64,
     /// `A:B`: only the points A <= i < B.
     pub indices: Option<String>,
+    /// Points outside the parameters' domain are rows with the status `invalid: ...`, not run,
+    /// instead of refusing the sweep.
+    pub skip_invalid: bool,
 }
 
 /// A checked sweep: the design, the fixed overrides and the range of points to run.
@@ -55,6 +58,8 @@ pub struct Plan {
     /// The points run: `first..end`.
     pub first: u64,
     pub end: u64,
+    /// The points in the range outside the parameters' domain (with `skip_invalid`).
+    pub invalid: u64,
     /// The CSV header and the plan as DIR/sweep.json holds it.
     pub header: String,
     pub manifest: String,
@@ -127,6 +132,7 @@ impl Plan {
             design,
             first,
             end,
+            invalid: 0,
             header: String::new(),
             manifest: String::new(),
         };
@@ -136,15 +142,40 @@ impl Plan {
             .map(|i| plan.spec(i).err().map(|e| (i, e)))
             .find_first(Option::is_some)
             .flatten();
-        if let Some((i, e)) = bad {
-            return Err(format!("point {i} ({}): {e}", plan.describe(i)));
-        }
-        let base = plan.spec(first).map_err(|e| e.to_string())?;
+        let base = match bad {
+            None => plan.spec(first).map_err(|e| e.to_string())?,
+            Some((i, e)) if !r.skip_invalid => {
+                return Err(format!(
+                    "point {i} ({}): {e}; --skip-invalid runs the other points and records such points as invalid",
+                    plan.describe(i)
+                ));
+            }
+            Some((i, e)) => {
+                plan.invalid = (first..end).into_par_iter().filter(|&i| plan.spec(i).is_err()).count() as u64;
+                let valid = (first..end).into_par_iter().find_first(|&i| plan.spec(i).is_ok());
+                match valid {
+                    Some(k) => plan.spec(k).map_err(|e| e.to_string())?,
+                    None => {
+                        return Err(format!(
+                            "every one of the {} points is invalid; the first, point {i} ({}): {e}",
+                            end - first,
+                            plan.describe(i)
+                        ));
+                    }
+                }
+            }
+        };
         let names: Vec<&str> = plan.design.names().collect();
         plan.header = format!("index,{},{},status", names.join(","), metrics::COLUMNS.join(","));
         let sets: Vec<String> = r.sets.iter().map(|(k, v)| format!("[\"{k}\", {v:e}]")).collect();
+        // Only a sweep that skips invalid points says so: the plans of earlier sweeps stay the same.
+        let skip = if r.skip_invalid {
+            "\n  \"skip_invalid\": true,"
+        } else {
+            ""
+        };
         plan.manifest = format!(
-            "{{\n  \"asst_sweep\": 1,\n  \"scenario\": \"{}\",\n  \"t_end\": {:e},\n  \"dt\": {:e},\n  \"set\": [{}],\n  {},\n  \"points\": {},\n  \"indices\": [{first}, {end}],\n  \"columns\": \"{}\"\n}}\n",
+            "{{\n  \"asst_sweep\": 1,\n  \"scenario\": \"{}\",\n  \"t_end\": {:e},\n  \"dt\": {:e},\n  \"set\": [{}],\n  {},{skip}\n  \"points\": {},\n  \"indices\": [{first}, {end}],\n  \"columns\": \"{}\"\n}}\n",
             plan.scenario,
             base.time(base.n),
             plan.dt,
@@ -180,23 +211,27 @@ impl Plan {
     }
 
     /// Runs point i and formats its CSV row (with the newline). A run the solver stops is a row
-    /// with empty metrics and the reason as its status.
+    /// with empty metrics and the reason as its status (`error: ...`); so is a point outside the
+    /// parameters' domain, not run (`invalid: ...`, only with `skip_invalid`).
     pub fn row(&self, i: u64) -> String {
         let mut line = format!("{i}");
         let values = self.design.point(i);
         for v in &values {
             line.push_str(&format!(",{v:e}"));
         }
-        match self.spec_of(values).and_then(|s| metrics::measure(&s)) {
-            Ok(m) => {
-                m.write(&mut line);
-                line.push_str(",ok\n");
-            }
-            Err(e) => {
-                line.push_str(&",".repeat(metrics::COLUMNS.len()));
-                line.push_str(&format!(",\"error: {}\"\n", e.to_string().replace('"', "\"\"")));
-            }
-        }
+        let (status, e) = match self.spec_of(values) {
+            Err(e) => ("invalid", e),
+            Ok(spec) => match metrics::measure(&spec) {
+                Ok(m) => {
+                    m.write(&mut line);
+                    line.push_str(",ok\n");
+                    return line;
+                }
+                Err(e) => ("error", e),
+            },
+        };
+        line.push_str(&",".repeat(metrics::COLUMNS.len()));
+        line.push_str(&format!(",\"{status}: {}\"\n", e.to_string().replace('"', "\"\"")));
         line
     }
 }
@@ -266,11 +301,13 @@ fn catch_interrupt() {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Outcome {
     /// All points are in DIR/sweep.csv; `ran` of them in this call; `failed` of them are rows of
-    /// a run that stopped, the first of which `first_failure` quotes.
+    /// a run that stopped, the first of which `first_failure` quotes; `invalid` of them are points
+    /// outside the parameters' domain, not run.
     Complete {
         ran: u64,
         failed: u64,
         first_failure: Option<String>,
+        invalid: u64,
     },
     /// Stopped by Ctrl-C with `done` of the points on disk.
     Interrupted { done: u64 },
@@ -323,7 +360,16 @@ pub fn run(plan: &(impl Points + ?Sized), dir: &Path, threads: Option<usize>) ->
         .num_threads(threads.unwrap_or(0))
         .build()
         .map_err(|e| format!("cannot start the threads: {e}"))?;
-    let progress = progress_bar(plan.len() - done.count);
+    if done.count > 0 {
+        crate::tell!(
+            "resuming {}: {} of {} points are kept in {PARTIAL}, {} to run",
+            dir.display(),
+            done.count,
+            plan.len(),
+            plan.len() - done.count
+        );
+    }
+    let progress = Progress::new("sweep", plan.len() - done.count, Unit::Points);
     catch_interrupt();
     let batch = 64 * pool.current_num_threads() as u64;
     let mut ran = 0;
@@ -341,7 +387,7 @@ pub fn run(plan: &(impl Points + ?Sized), dir: &Path, threads: Option<usize>) ->
                         return None;
                     }
                     let row = plan.row(i);
-                    progress.inc(1);
+                    progress.inc();
                     Some(row)
                 })
                 .collect()
@@ -362,7 +408,7 @@ pub fn run(plan: &(impl Points + ?Sized), dir: &Path, threads: Option<usize>) ->
             return Ok(Outcome::Interrupted { done: done.count });
         }
     }
-    progress.finish_and_clear();
+    progress.finish();
     drop(out);
     if sorted {
         fs::rename(&partial, &final_csv).map_err(io(&final_csv))?;
@@ -376,9 +422,13 @@ pub fn run(plan: &(impl Points + ?Sized), dir: &Path, threads: Option<usize>) ->
 /// column, "ok" or the error).
 fn complete(csv: &Path, ran: u64) -> Result<Outcome, String> {
     let text = fs::read_to_string(csv).map_err(|e| format!("cannot read {}: {e}", csv.display()))?;
-    let mut failed = 0;
+    let (mut failed, mut invalid) = (0, 0);
     let mut first_failure = None;
     for line in text.lines().skip(1).filter(|l| !l.ends_with(",ok")) {
+        if line.ends_with('"') && line.contains(",\"invalid: ") {
+            invalid += 1;
+            continue;
+        }
         failed += 1;
         if first_failure.is_none() {
             let index = line.split(',').next().unwrap_or("?");
@@ -390,6 +440,7 @@ fn complete(csv: &Path, ran: u64) -> Result<Outcome, String> {
         ran,
         failed,
         first_failure,
+        invalid,
     })
 }
 
@@ -487,40 +538,6 @@ pub fn write_atomically(dest: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let tmp: PathBuf = dest.with_file_name(format!(".asst-tmp-{}-{name}", std::process::id()));
     fs::write(&tmp, bytes)?;
     fs::rename(&tmp, dest)
-}
-
-/// A bar with the rate and the time left on a terminal; nothing when stderr is not one.
-fn progress_bar(len: u64) -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
-    if let Ok(style) = ProgressStyle::with_template("{bar:30} {pos}/{len} runs, {rate}, ETA {eta}") {
-        bar.set_style(
-            style.with_key("rate", |s: &ProgressState, w: &mut dyn std::fmt::Write| {
-                let _ = write!(w, "{:.0}/s", s.per_sec());
-            }),
-        );
-    }
-    bar
-}
-
-/// A swept parameter or a metric with its unit, as an axis says it: `K_b [N/m]`, `sticks`.
-pub fn label(name: &str) -> String {
-    const LOADING_UNITS: [&str; LOADING_NAMES.len()] = ["rad/s", "m/s", "N", "N", "N.m", "N.m", "rad/s"];
-    let unit = asst_model::PARAMETERS
-        .iter()
-        .find(|p| p.name == name)
-        .map(|p| p.unit)
-        .or_else(|| LOADING_NAMES.iter().position(|n| *n == name).map(|k| LOADING_UNITS[k]))
-        .or_else(|| metrics::unit(name))
-        .or_else(|| crate::couple::measures::unit(name))
-        .unwrap_or("");
-    if unit.is_empty() {
-        name.to_string()
-    } else {
-        format!("{name} [{unit}]")
-    }
 }
 
 /// Seconds since `start`, for the summary line.

@@ -197,6 +197,15 @@ fn an_interrupted_sweep_keeps_its_rows_and_the_same_command_resumes() {
 
     let resumed = sweep(&cut, &design);
     ok(&resumed);
+    let told = String::from_utf8_lossy(&resumed.stderr);
+    assert!(
+        told.contains(&format!(
+            "{} of 600 points are kept in sweep.partial.csv, {} to run",
+            kept,
+            600 - kept
+        )),
+        "{told}"
+    );
     let said = String::from_utf8_lossy(&resumed.stdout);
     assert!(said.contains(&format!("600 points, {} run now", 600 - kept)), "{said}");
     ok(&sweep(&whole, &design));
@@ -234,6 +243,22 @@ fn bad_designs_are_refused_by_name_before_anything_is_written() {
         (
             vec!["--grid", "P=1e4:2e4:2", "--map", "nothing"],
             "--map: unknown metric 'nothing'",
+        ),
+        (
+            vec!["--grid", "K_B=1e5:1e6:2"],
+            "unknown parameter 'K_B': did you mean 'K_b'?",
+        ),
+        (
+            vec!["--grid", "P=1e5kN:2e5:2"],
+            "LO '1e5kN' is not a number: values take no unit: P is in N, so 1e5kN is P=1e8",
+        ),
+        (
+            vec!["--grid", "theta=0.1:1:4"],
+            "; --skip-invalid runs the other points and records such points as invalid",
+        ),
+        (
+            vec!["--grid", "theta=0.1:0.15:2", "--skip-invalid"],
+            "every one of the 2 points is invalid",
         ),
         (vec!["--grid", "P=1e4:2e4:2", "--mark", "P=1,a"], "--mark"),
         (vec![], "at least one --grid or --random"),
@@ -282,8 +307,27 @@ fn a_map_is_drawn_for_a_grid_a_random_design_and_one_axis() {
                 .starts_with(b"\x89PNG")
         );
     }
-    let out = asst(&["map", grid.to_str().unwrap(), "--metric", "nothing"]);
-    assert!(String::from_utf8_lossy(&out.stderr).contains("no column 'nothing'"));
+    // A metric the sweep has not: the same refusal and exit status as `sweep --map nothing`.
+    for (args, says) in [
+        (
+            vec!["--metric", "nothing"],
+            "--metric: unknown metric 'nothing' (known: activations,",
+        ),
+        (
+            vec!["--metric", "max_strok"],
+            "--metric: unknown metric 'max_strok': did you mean 'max_stroke'?",
+        ),
+        (
+            vec!["--metric", "max_stroke", "--x", "mu"],
+            "--x: 'mu' is not a swept parameter",
+        ),
+    ] {
+        let out = asst(&[&["map", grid.to_str().unwrap()][..], &args].concat());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.starts_with(&format!("error: {says}")), "{stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    }
 }
 
 /// The edge of "never activates" on a P axis is the quasi-static threshold, by hand: at rest the

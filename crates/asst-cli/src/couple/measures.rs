@@ -33,6 +33,19 @@ pub fn unit(name: &str) -> Option<&'static str> {
     }
 }
 
+/// What a measure says, in words for a plot's title.
+pub fn words(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "stick_fraction" => "share of time the bit sticks",
+        "peak_bit_over_top" => "peak bit speed over top-drive speed",
+        "TOB_swing" => "swing of the torque on bit",
+        "T_drive_swing" => "swing of the top-drive torque",
+        "time_activated" => "share of time the tool is activated",
+        "max_stroke" => "largest stroke",
+        _ => return None,
+    })
+}
+
 /// The signals the measures read, by the drilling system's names: (role, `component.variable`).
 pub const SIGNALS: [(&str, &str); 7] = [
     ("omega_td", "string.omega_drive"),

@@ -120,7 +120,7 @@ impl<'s> CoupledPlan<'s> {
     fn settings(&self, values: &[f64]) -> Result<Vec<Setting>, String> {
         let mut out = self.couple.settings.clone();
         for (name, v) in self.design.names().zip(values) {
-            out.push(self.system.setting(&format!("{name}={v:e}"))?);
+            out.push(couple::setting(self.system, &format!("{name}={v:e}"))?);
         }
         Ok(out)
     }

@@ -120,12 +120,15 @@ impl fmt::Display for DesignError {
         };
         match self {
             Self::Syntax { option, text } => write!(f, "{option} '{text}' is not of the form {}", form(option)),
-            Self::UnknownParameter { option, name } => write!(
-                f,
-                "{option}: unknown parameter '{name}' (known: {}, {})",
-                Params::NAMES.join(", "),
-                LOADING_NAMES.join(", ")
-            ),
+            Self::UnknownParameter { option, name } => match crate::suggest::closest(name, crate::run::set_names()) {
+                Some(k) => write!(f, "{option}: unknown parameter '{name}': did you mean '{k}'?"),
+                None => write!(
+                    f,
+                    "{option}: unknown parameter '{name}' (known: {}, {})",
+                    Params::NAMES.join(", "),
+                    LOADING_NAMES.join(", ")
+                ),
+            },
             Self::BadName { option, name } => {
                 write!(f, "{option}: '{name}' is not a name (letters, digits, _ and .)")
             }
@@ -134,9 +137,10 @@ impl fmt::Display for DesignError {
                 name,
                 what,
                 text,
-            } => {
-                write!(f, "{option} {name}: {what} '{text}' is not a finite number")
-            }
+            } => match crate::suggest::unit_hint(name, text, crate::run::unit_of(name).unwrap_or("")) {
+                Some(hint) => write!(f, "{option} {name}: {what} '{text}' is not a number: {hint}"),
+                None => write!(f, "{option} {name}: {what} '{text}' is not a finite number"),
+            },
             Self::BadCount { option, name, text } => write!(
                 f,
                 "{option} {name}: count N = '{text}' is invalid: allowed an integer >= 2 (or 1 with LO = HI)"

@@ -47,6 +47,32 @@ pub fn unit(name: &str) -> Option<&'static str> {
     })
 }
 
+/// What a metric column measures, in words for a plot's title.
+pub fn words(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "activations" => "activations",
+        "turns" => "turns",
+        "returns" => "returns",
+        "reactivations" => "re-activations",
+        "sticks" => "sticks",
+        "slips" => "slips",
+        "flanks" => "changes of flank",
+        "stroke_ends" => "impacts on the end stop",
+        "bounces" => "bounces",
+        "t_rest" => "time at rest",
+        "t_compression" => "time in compression",
+        "t_held" => "time held (transient equilibrium)",
+        "t_expansion" => "time in expansion",
+        "t_activated" => "time activated",
+        "max_dPhi" => "largest relative rotation",
+        "max_stroke" => "largest stroke",
+        "peak_T_i" => "peak internal torque",
+        "D_friction" => "energy dissipated by friction",
+        "D_total" => "energy dissipated",
+        _ => return None,
+    })
+}
+
 /// The metrics of one run.
 #[allow(non_snake_case)]
 #[derive(Clone, Debug, PartialEq)]
