@@ -36,13 +36,28 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 class SweepError(RuntimeError):
-    """`asst sweep` refused the design, or a chunk failed; the message is asst's own."""
+    """`asst sweep` refused the design, or a chunk failed; the message is asst's own. `code` is
+    the exit status: 2 for a refused input, 1 for a failure while running."""
+
+    def __init__(self, message: str, code: int = 2):
+        super().__init__(message)
+        self.code = code
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse that refuses in one line (its own error prints the usage first) by raising."""
+
+    def error(self, message):
+        raise SweepError(f"{message} (see --help)")
 
 
 def default_asst() -> str:
     """$ASST_BIN, else the release build of this tree, else the debug one."""
     if os.environ.get("ASST_BIN"):
-        return os.environ["ASST_BIN"]
+        path = os.environ["ASST_BIN"]
+        if not (os.path.isfile(path) and os.access(path, os.X_OK)):
+            raise SweepError(f"ASST_BIN={path} is no executable: build asst (cargo build --release -p asst-cli)")
+        return path
     for profile in ("release", "debug"):
         path = ROOT / "target" / profile / "asst"
         if path.is_file():
@@ -68,17 +83,22 @@ def plan(asst: str, args: list[str]) -> str:
 
 
 def run_chunk(asst: str, args: list[str], first: int, end: int) -> str:
-    """Runs points first <= i < end with `asst sweep` on one thread; the text of their sweep.csv."""
+    """Runs points first <= i < end with `asst sweep` on one thread; the text of their sweep.csv.
+    The run is in a session of its own: a Ctrl-C at the terminal stops the driver, which keeps
+    what has come back, not the chunks in flight, whose words would name a folder gone since."""
     with tempfile.TemporaryDirectory(prefix="asst-sweep-") as tmp:
         out = pathlib.Path(tmp) / "chunk"
         done = subprocess.run(
             [asst, "sweep", *args, "--out", str(out), "--indices", f"{first}:{end}", "--threads", "1"],
             capture_output=True,
             text=True,
+            start_new_session=True,
+            env=dict(os.environ, ASST_PROGRESS="0"),
         )
         # Exit 1 with a sweep.csv: some points failed, and their rows say why (the merge counts them).
         if done.returncode != 0 and not (done.returncode == 1 and (out / "sweep.csv").is_file()):
-            raise SweepError(f"chunk {first}:{end}: {done.stderr.strip()}")
+            said = done.stderr.strip().replace(str(out), "its folder") or f"exit status {done.returncode}"
+            raise SweepError(f"chunk {first}:{end}: {said}", 1)
         return (out / "sweep.csv").read_text()
 
 
@@ -108,25 +128,28 @@ def run_chunks(out: pathlib.Path, stem: str, manifest: str, points: int, chunk: 
     import cloudpickle
     from distributed import Client, as_completed
 
+    import console
+
     if chunk < 1:
         raise SweepError(f"chunk = {chunk} is invalid: allowed an integer >= 1")
     final, kept, plan_file = out / f"{stem}.csv", out / "chunks", out / f"{stem}.json"
-    out.mkdir(parents=True, exist_ok=True)
-    if plan_file.exists():
-        if plan_file.read_text() != manifest:
-            raise SweepError(f"{out} holds another sweep (its {plan_file.name} differs): choose another out or remove it")
-        if final.exists():
-            return final
-    elif final.exists() or kept.exists():
-        raise SweepError(f"{out} holds sweep results without their {plan_file.name}: choose another out or remove them")
-    _write(plan_file, manifest)
-    kept.mkdir(exist_ok=True)
-    ranges = [(a, min(a + chunk, points)) for a in range(0, points, chunk)]
-    name = lambda r: kept / f"{r[0]}-{r[1]}.csv"  # noqa: E731
-    missing = [r for r in ranges if not name(r).exists()]
+    if check_out(out, stem, manifest):
+        return final
     own = not isinstance(client, Client)
     if own:
-        client = Client(client)
+        client = connect(client)  # before anything is written
+    out.mkdir(parents=True, exist_ok=True)
+    _write(plan_file, manifest)
+    kept.mkdir(exist_ok=True)
+    ranges = chunk_ranges(points, chunk)
+    name = lambda r: kept / f"{r[0]}-{r[1]}.csv"  # noqa: E731
+    missing = [r for r in ranges if not name(r).exists()]
+    if len(missing) < len(ranges):
+        reused = sum(b - a for a, b in ranges if (a, b) not in missing)
+        say_progress(
+            f"resuming {out}: {len(ranges) - len(missing)} of {len(ranges)} chunks ({reused} of {points} points) "
+            f"are kept in {kept}, {len(missing)} to run"
+        )
     try:
         # The workers get this module by value: they need `distributed`, not this file.
         cloudpickle.register_pickle_by_value(sys.modules[__name__])
@@ -136,14 +159,17 @@ def run_chunks(out: pathlib.Path, stem: str, manifest: str, points: int, chunk: 
         ]
         by_key = {f.key: r for f, r in zip(futures, missing)}
         done = len(ranges) - len(missing)
+        progress = console.Progress(stem, len(missing), unit="chunks")
         for future in as_completed(futures):
             r = by_key[future.key]
             if not name(r).exists():  # kept once, whatever happens to the worker afterwards
                 _write(name(r), future.result())
                 done += 1
+                progress.update(done - (len(ranges) - len(missing)))
             future.release()
             if on_chunk:
                 on_chunk(done, len(ranges))
+        progress.finish()
     finally:
         if own:
             client.close()
@@ -152,6 +178,50 @@ def run_chunks(out: pathlib.Path, stem: str, manifest: str, points: int, chunk: 
         name(r).unlink()
     kept.rmdir()
     return final
+
+
+def chunk_ranges(points: int, chunk: int):
+    """The chunks of a design: (first, end) index ranges."""
+    return [(a, min(a + chunk, points)) for a in range(0, points, chunk)]
+
+
+def check_out(out: pathlib.Path, stem: str, manifest: str) -> bool:
+    """Whether OUT holds this sweep finished already; refuses an OUT that holds another."""
+    final, kept, plan_file = out / f"{stem}.csv", out / "chunks", out / f"{stem}.json"
+    if out.exists() and not out.is_dir():
+        raise SweepError(f"--out {out} exists and is not a directory")
+    if plan_file.exists():
+        if plan_file.read_text() != manifest:
+            raise SweepError(f"{out} holds another sweep (its {plan_file.name} differs): choose another out or remove it")
+        return final.exists()
+    if final.exists() or kept.exists():
+        raise SweepError(f"{out} holds sweep results without their {plan_file.name}: choose another out or remove them")
+    return False
+
+
+def say_progress(text: str):
+    """A line of the driver on stderr."""
+    import console
+
+    console.tell(text)
+
+
+# How long to wait for a scheduler to answer [s].
+CONNECT_TIMEOUT = 10
+
+
+def connect(address: str):
+    """A client of the scheduler at `address`, or why none answers, in one line."""
+    from distributed import Client
+
+    try:
+        return Client(address, timeout=CONNECT_TIMEOUT)
+    except (OSError, TimeoutError, ValueError) as e:
+        why = str(e).split("\n")[0] or type(e).__name__
+        raise SweepError(
+            f"no Dask scheduler answers at {address} within {CONNECT_TIMEOUT} s ({why}): start one (dask scheduler) "
+            "or check --scheduler"
+        ) from None
 
 
 def merge(kept: pathlib.Path, ranges, final: pathlib.Path, points: int):
@@ -173,8 +243,19 @@ def merge(kept: pathlib.Path, ranges, final: pathlib.Path, points: int):
     _write(final, "\n".join([header, *rows]) + "\n")
 
 
+def failures(path: pathlib.Path):
+    """The rows of a merged sweep: (count, failed rows, invalid rows); a row's status is its last
+    column, ok, "error: ..." or "invalid: ...", the index its first."""
+    lines = path.read_text().splitlines()[1:]
+    bad = [line for line in lines if not line.endswith(",ok")]
+    invalid = [line for line in bad if ',"invalid: ' in line]
+    return len(lines), [line for line in bad if line not in invalid], invalid
+
+
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(
+    import console
+
+    parser = OneLineParser(
         prog="python -m asst_sweep",
         allow_abbrev=False,
         description="asst sweep on a Dask cluster: every other argument is asst sweep's (see asst sweep --help); "
@@ -187,46 +268,96 @@ def main(argv=None) -> int:
     parser.add_argument("--chunk", type=int, help="points per chunk (default 512; 4 with --coupled)")
     parser.add_argument("--asst", help="path of the asst binary on the workers (default $ASST_BIN or target/*/asst)")
     parser.add_argument("--coupled", metavar="CASE", help="sweep this case of python/drilling_system.py")
-    ours, rest = parser.parse_known_args(argv)
     start = time.perf_counter()
+    stem, out, points, chunk = "sweep", None, 0, 1
     try:
+        ours, rest = parser.parse_known_args(argv)
+        out = ours.out
+        if ours.local is not None and ours.local < 1:
+            raise SweepError(f"--local {ours.local} is invalid: allowed a number of workers >= 1")
+        if ours.chunk is not None and ours.chunk < 1:
+            raise SweepError(f"--chunk {ours.chunk} is invalid: allowed a number of points >= 1")
+        if ours.scheduler is not None and not ours.scheduler.strip():
+            raise SweepError("--scheduler is empty: give the scheduler's address, e.g. tcp://10.0.0.1:8786")
         asst = ours.asst or default_asst()
+        # Everything is checked before a cluster starts: the design, every point, the output.
         if ours.coupled:
             import coupled_sweep
 
             design_args, fixed, fmu_dir = coupled_sweep.parse(rest)
-            coupled_sweep.design(asst, design_args)  # refused before a cluster starts
+            if ours.coupled not in coupled_sweep.ds.CASES:
+                known = ", ".join(sorted(coupled_sweep.ds.CASES))
+                raise SweepError(f"--coupled: unknown case '{ours.coupled}' (known: {known})")
+            names, rows = coupled_sweep.design(asst, design_args)
+            coupled_sweep.check(
+                names, rows, fixed, coupled_sweep.parameters(pathlib.Path(fmu_dir)), coupled_sweep.ds.CASES[ours.coupled]
+            )
+            stem, points, chunk = "coupled", len(rows), ours.chunk or 4
 
-            def run(client):
+            def run(client, on_chunk):
                 return coupled_sweep.sweep(
-                    ours.coupled, design_args, ours.out, client, fixed, ours.chunk or 4, asst, fmu_dir
+                    ours.coupled, design_args, ours.out, client, fixed, chunk, asst, fmu_dir, on_chunk
                 )
         else:
-            plan(asst, rest)  # refused before a cluster starts
+            manifest = plan(asst, rest)
+            check_out(ours.out, "sweep", manifest)
+            points, chunk = json.loads(manifest)["points"], ours.chunk or 512
 
-            def run(client):
-                return sweep(rest, ours.out, client, ours.chunk or 512, asst)
+            def run(client, on_chunk):
+                return sweep(rest, ours.out, client, chunk, asst, on_chunk)
 
         if ours.local is not None:
+            import logging
+            import signal
+
             from distributed import LocalCluster
 
-            with LocalCluster(n_workers=ours.local, threads_per_worker=1, dashboard_address=":0") as cluster:
-                path = run(cluster.scheduler_address)
+            # The workers start with Ctrl-C ignored (Python keeps a SIGINT it finds ignored), so
+            # that a Ctrl-C at the terminal stops the driver alone, which then shuts them down.
+            previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+            try:
+                cluster = LocalCluster(
+                    n_workers=ours.local, threads_per_worker=1, dashboard_address=":0", silence_logs=logging.ERROR
+                )
+            finally:
+                signal.signal(signal.SIGINT, previous)
+            with cluster:
+                try:
+                    path = run(cluster.scheduler_address, None)
+                except KeyboardInterrupt:
+                    # The cluster's shutdown, with the client gone, has nothing to say.
+                    logging.getLogger("distributed").setLevel(logging.CRITICAL + 1)
+                    raise
         else:
-            path = run(ours.scheduler)
+            path = run(ours.scheduler, None)
     except SweepError as e:
         message = str(e)
-        print(message if message.startswith("error:") else f"error: {message}", file=sys.stderr)
-        return 2
-    lines = path.read_text().splitlines()[1:]
-    print(f"sweep: {len(lines)} points in {time.perf_counter() - start:.2f} s on Dask; wrote {path}")
-    failed = [line for line in lines if not line.endswith(",ok")]
+        console.tell(message if message.startswith("error:") else f"error: {message}")
+        return e.code
+    except KeyboardInterrupt:
+        kept = out / "chunks" if out is not None else None
+        if kept is not None and kept.is_dir():
+            n = len(list(kept.glob("*.csv")))
+            total = len(chunk_ranges(points, chunk)) if points else "?"
+            console.tell(f"interrupted: {n} of {total} chunks are kept in {kept}; the same command resumes")
+        else:
+            console.tell("interrupted before any chunk was kept")
+        return 130
+    count, failed, invalid = failures(path)
+    console.say(f"sweep: {count} points in {time.perf_counter() - start:.2f} s on Dask; wrote {path}")
+    if invalid:
+        console.tell(f"{len(invalid)} of {count} points lie outside the parameters' domain: not run, their rows say why (status invalid)")
     if failed:
-        first = failed[0].split(",", 1)[0]
-        print(f"error: {len(failed)} of {len(lines)} points failed (their rows say why); the first is point {first}", file=sys.stderr)
+        first = failed[0]
+        index, status = first.split(",", 1)[0], first.rsplit(',"', 1)[-1].rstrip('"').replace('""', '"')
+        console.tell(f"error: {len(failed)} of {count} points failed (their rows say why); the first, point {index}: {status}")
         return 1
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # As `python -m asst_sweep` this file is __main__; coupled_sweep imports asst_sweep, whose
+    # SweepError must be the one main catches.
+    import asst_sweep
+
+    sys.exit(asst_sweep.main())

@@ -18,7 +18,9 @@ coupling these FMUs sees; it costs seconds (FMPy's calls dominate), not the mill
 from __future__ import annotations
 
 import argparse
+import difflib
 import json
+import math
 import pathlib
 import subprocess
 import sys
@@ -33,14 +35,29 @@ METRICS = ("stick_fraction", "peak_bit_over_top", "TOB_swing", "T_drive_swing", 
 
 
 def parameters(fmu_dir: pathlib.Path) -> dict:
-    """The parameter names of each component's FMU, and whether each is an Integer."""
+    """The parameters of each component's FMU: {component: {name: (is Integer, min, max)}}."""
     from fmpy import read_model_description
 
     out = {}
     for c, f in ds.COMPONENTS.items():
-        md = read_model_description(str(fmu_dir / f))
-        out[c] = {v.name: v.type == "Integer" for v in md.modelVariables if v.causality == "parameter"}
+        path = pathlib.Path(fmu_dir) / f
+        if not path.is_file():
+            raise SweepError(f"{path} is missing: build the FMUs with scripts/build-fmu.sh (or give --fmu-dir)")
+        md = read_model_description(str(path))
+        bound = lambda x: float(x) if x not in (None, "") else None  # noqa: E731
+        out[c] = {
+            v.name: (v.type == "Integer", bound(v.min), bound(v.max))
+            for v in md.modelVariables
+            if v.causality == "parameter"
+        }
     return out
+
+
+def check_case_field(name: str, v: float, where: str):
+    """A case field's value: finite, and t_end and h > 0."""
+    if not math.isfinite(v) or (name in ("t_end", "h") and v <= 0):
+        allowed = "a finite number > 0" if name in ("t_end", "h") else "a finite number"
+        raise SweepError(f"{where}{name} = {v!r} is invalid: allowed {allowed}")
 
 
 def with_values(case: ds.Case, names, values) -> ds.Case:
@@ -56,28 +73,49 @@ def with_values(case: ds.Case, names, values) -> ds.Case:
     return replace(case, **parts, **fields)
 
 
-def check(names, rows, fixed, known: dict):
-    """Every name is a component's parameter or a case field, and an Integer one gets integers."""
+def check(names, rows, fixed, known: dict, case: ds.Case | None = None):
+    """Every name is a component's parameter or a case field; every value one its FMU declares
+    (an Integer parameter an integer, within its min and max) or a case field takes (t_end and h
+    > 0, the step within the run): all before any run starts."""
+    everything = [*CASE_FIELDS, *(f"{c}.{x}" for c, xs in known.items() for x in xs)]
 
-    def integer(name: str) -> bool:
+    def declared(name: str):
         if name in CASE_FIELDS:
-            return False
+            return None
         c, _, x = name.partition(".")
         if x not in known.get(c, {}):
-            raise SweepError(
-                f"unknown name '{name}': allowed {', '.join(CASE_FIELDS)} or string.X, tool.X, rock.X for a parameter X of "
+            same = [n for n in everything if n.lower() == name.lower()]
+            guess = same or (difflib.get_close_matches(name, everything, n=1, cutoff=0.8) if len(x) > 2 else [])
+            hint = f": did you mean '{guess[0]}'?" if guess else (
+                f": allowed {', '.join(CASE_FIELDS)} or string.X, tool.X, rock.X for a parameter X of "
                 "DrillString.fmu, ASST.fmu, BitRock.fmu"
             )
+            raise SweepError(f"unknown name '{name}'{hint}")
         return known[c][x]
 
-    integers = [integer(name) for name in names]
+    def value(name: str, kind, v: float, where: str):
+        if kind is None:
+            check_case_field(name, v, where)
+            return
+        is_int, lo, hi = kind
+        if not math.isfinite(v):
+            raise SweepError(f"{where}{name} = {v!r} is invalid: allowed a finite number")
+        if is_int and v != int(v):
+            raise SweepError(f"{where}{name} = {v!r} is an Integer parameter and takes an integer (use a grid)")
+        if (lo is not None and v < lo) or (hi is not None and v > hi):
+            span = f"[{'-inf' if lo is None else f'{lo:g}'}, {'inf' if hi is None else f'{hi:g}'}]"
+            raise SweepError(f"{where}{name} = {v!r} is invalid: {name} takes values in {span}")
+
+    kinds = [declared(name) for name in names]
     for name, v in fixed.items():
-        if integer(name) and v != int(v):
-            raise SweepError(f"--set {name} = {v}: an Integer parameter takes an integer")
+        value(name, declared(name), v, "--set ")
     for i, values in rows:
-        for name, is_int, v in zip(names, integers, values):
-            if is_int and v != int(v):
-                raise SweepError(f"point {i}: {name} = {v!r} is an Integer parameter and takes an integer (use a grid)")
+        for name, kind, v in zip(names, kinds, values):
+            value(name, kind, v, f"point {i}: ")
+        if case is not None:
+            run = with_values(case, [*fixed, *names], [*fixed.values(), *values])
+            if run.h > run.t_end:
+                raise SweepError(f"point {i}: the step h = {run.h!r} s is longer than the run, t_end = {run.t_end!r} s")
 
 
 def run_points(case: ds.Case, names, rows, fmu_dir: str) -> str:
@@ -89,7 +127,7 @@ def run_points(case: ds.Case, names, rows, fmu_dir: str) -> str:
             m = ds.metrics(ds.run_fmpy(with_values(case, names, values), "gauss-seidel", pathlib.Path(fmu_dir)))
             fields += [repr(m[k]) for k in METRICS] + ["ok"]
         except Exception as e:  # a point that fails is a row that says why; the sweep goes on
-            text = str(e).replace('"', '""').replace("\n", " ")
+            text = (str(e) or type(e).__name__).replace('"', '""').replace("\n", " ")
             fields += [""] * len(METRICS) + [f'"error: {text}"']
         lines.append(",".join(fields))
     return "\n".join(lines) + "\n"
@@ -128,7 +166,7 @@ def sweep(
     fmu_dir = pathlib.Path(fmu_dir).resolve()
     fixed = dict(fixed or {})
     names, rows = design(asst, design_args)
-    check(names, rows, fixed, parameters(fmu_dir))
+    check(names, rows, fixed, parameters(fmu_dir), ds.CASES[case_name])
     case = with_values(ds.CASES[case_name], list(fixed), list(fixed.values()))
     manifest = json.dumps(
         {"asst_coupled_sweep": 1, "case": case_name, "set": fixed, "design": design_args, "points": len(rows)}, indent=2
@@ -150,7 +188,7 @@ def sweep(
 
 def parse(argv):
     """The coupled options of `python -m asst_sweep --coupled CASE`: the design's and `--set`."""
-    ap = argparse.ArgumentParser(prog="python -m asst_sweep --coupled CASE", allow_abbrev=False)
+    ap = asst_sweep.OneLineParser(prog="python -m asst_sweep --coupled CASE", allow_abbrev=False)
     ap.add_argument("--grid", action="append", default=[])
     ap.add_argument("--random", action="append", default=[])
     ap.add_argument("--samples")
@@ -164,10 +202,10 @@ def parse(argv):
     fixed = {}
     for text in a.set:
         name, eq, value = text.partition("=")
+        if not eq:
+            raise SweepError(f"--set '{text}' is not of the form NAME=VALUE")
         try:
             fixed[name.strip()] = float(value)
         except ValueError:
-            raise SweepError(f"--set '{text}' is not of the form NAME=VALUE with a number") from None
-        if not eq:
-            raise SweepError(f"--set '{text}' is not of the form NAME=VALUE")
+            raise SweepError(f"--set '{text}': '{value.strip()}' is not a number (values take no unit)") from None
     return args, fixed, a.fmu_dir

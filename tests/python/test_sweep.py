@@ -7,6 +7,7 @@ import re
 import signal
 import subprocess
 import sys
+import time
 
 import distributed
 import pytest
@@ -168,3 +169,67 @@ def test_a_coupled_sweep_refuses_unknown_names_and_fractional_integers(client, t
         with pytest.raises(asst_sweep.SweepError, match=re.escape(says)):
             coupled_sweep.sweep("pendulum", design, tmp_path / "never", client, fixed, asst=asst_cli()[0])
         assert not (tmp_path / "never").exists()
+
+
+def _driver(args, env=None, timeout=120):
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "python"), ASST_BIN=asst_cli()[0], **(env or {}))
+    return subprocess.run([sys.executable, "-m", "asst_sweep", *args], capture_output=True, text=True, env=env,
+                          timeout=timeout)
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--local", "0", "--grid", "P=1:2:2"], "error: --local 0 is invalid: allowed a number of workers >= 1"),
+    (["--local", "1", "--chunk", "0", "--grid", "P=1:2:2"], "error: --chunk 0 is invalid"),
+    (["--local", "1", "--grid", "K_B=1:2:2"], "error: --grid: unknown parameter 'K_B': did you mean 'K_b'?"),
+    (["--local", "1", "--coupled", "pendulum", "--grid", "tool.P=2e4:8e4:2", "--set", "t_end=-5"],
+     "error: --set t_end = -5.0 is invalid: allowed a finite number > 0"),
+    (["--local", "1", "--coupled", "pendulum", "--grid", "tool.Q=2e4:8e4:2"], "error: unknown name 'tool.Q': allowed"),
+    (["--local", "1", "--coupled", "pendulum", "--grid", "tool.p=2e4:8e4:2"],
+     "error: unknown name 'tool.p': did you mean 'tool.P'?"),
+    (["--local", "1", "--coupled", "pendulum", "--grid", "tool.e_return=0:2:3"],
+     "error: point 2: tool.e_return = 2.0 is invalid: tool.e_return takes values in [0, 1]"),
+    (["--local", "1", "--coupled", "pendulm", "--grid", "tool.P=2e4:8e4:2"], "error: --coupled: unknown case 'pendulm'"),
+    (["--scheduler", "tcp://127.0.0.1:1", "--grid", "P=1:2:2"], "error: no Dask scheduler answers at tcp://127.0.0.1:1"),
+    (["--local"], "error: argument --local: expected one argument"),
+])
+def test_every_bad_input_of_the_driver_is_one_line_before_a_cluster_starts(tmp_path, args, says):
+    started = time.monotonic()
+    done = _driver([*args, "--out", str(tmp_path / "never")])
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.startswith(says) and done.stderr.count("\n") == 1, done.stderr
+    assert "Traceback" not in done.stderr and not (tmp_path / "never").exists()
+    # The unreachable scheduler waits its 10 s, no more; the others start no cluster at all.
+    assert time.monotonic() - started < 25
+
+
+def test_ctrl_c_keeps_the_chunks_says_so_and_the_same_command_resumes(local, tmp_path):
+    """Ctrl-C at a terminal reaches the whole process group (driver, LocalCluster workers and the
+    asst runs): the driver exits 130 with one true line, and the rerun reuses what it kept."""
+    out = tmp_path / "cut"
+    args = [*DESIGN, "--out", str(out), "--local", "2", "--chunk", "1"]
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "python"), ASST_BIN=asst_cli()[0])
+    child = subprocess.Popen([sys.executable, "-m", "asst_sweep", *args], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True, env=env, start_new_session=True)
+    deadline = time.monotonic() + 120
+    while len(list((out / "chunks").glob("*.csv"))) < 3:
+        assert time.monotonic() < deadline and child.poll() is None, "no chunk kept"
+        time.sleep(0.02)
+    os.killpg(child.pid, signal.SIGINT)
+    _, err = child.communicate(timeout=120)
+    assert child.returncode == 130, err
+    kept = len(list((out / "chunks").glob("*.csv")))
+    assert err.strip().splitlines()[-1] == f"interrupted: {kept} of 120 chunks are kept in {out / 'chunks'}; the same command resumes", err
+    assert "Traceback" not in err and "asst-sweep-" not in err, err
+    again = _driver(args)
+    assert again.returncode == 0, again.stderr
+    assert f"resuming {out}: {kept} of 120 chunks ({kept} of 120 points) are kept in {out / 'chunks'}, {120 - kept} to run" in again.stderr
+    assert (out / "sweep.csv").read_bytes() == local[0]
+
+
+def test_a_sweep_on_dask_prints_its_progress_in_a_log(tmp_path):
+    done = _driver([*DESIGN, "--out", str(tmp_path / "p"), "--local", "1", "--chunk", "10"], {"ASST_PROGRESS": "0.01"})
+    assert done.returncode == 0, done.stderr
+    lines = [line for line in done.stderr.splitlines() if line.startswith("sweep: ")]
+    assert lines, done.stderr
+    for line in lines:
+        assert re.fullmatch(r"sweep: \d+ of 12 chunks \(\d+ %\), [\d.]+ chunks/s, .+ left", line), line
