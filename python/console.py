@@ -75,7 +75,7 @@ class Progress:
         if self.h is None:
             return f"{self.what}: {done} of {self.total} {self.unit} ({percent:.0f} %), {_rate(rate)} {self.unit}/s, {left} left"
         t, t_end = done * self.h, self.total * self.h
-        return (f"{self.what}: {t:g} of {t_end:g} s simulated ({percent:.0f} %), {_rate(rate * self.h)} s per s, "
+        return (f"{self.what}: {t:.1f} of {t_end:g} s simulated ({percent:.0f} %), {_rate(rate * self.h)} s per s, "
                 f"{left} left")
 
     def update(self, done: int):

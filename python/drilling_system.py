@@ -34,6 +34,7 @@ import csv
 import math
 import pathlib
 import sys
+import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -289,14 +290,15 @@ def initial_values(case: Case, fmu_dir: pathlib.Path = ROOT / "fmu", files: Unpa
         return {c: dict(params[c], **inputs[c]) for c in COMPONENTS}
 
 
-def run_fmpy(case: Case, scheme: str = "gauss-seidel", fmu_dir: pathlib.Path = ROOT / "fmu") -> dict:
+def run_fmpy(case: Case, scheme: str = "gauss-seidel", fmu_dir: pathlib.Path = ROOT / "fmu", progress=None) -> dict:
     """One run with this file's master; returns arrays over the communication points. The FMUs are
-    unpacked once for the run and removed after it, also when it fails or is interrupted."""
+    unpacked once for the run and removed after it, also when it fails or is interrupted.
+    `progress(k)`, if given, is told each communication point k reached."""
     with Unpacked(fmu_dir) as files:
-        return master(case, scheme, files, initial_values(case, fmu_dir, files))
+        return master(case, scheme, files, initial_values(case, fmu_dir, files), progress)
 
 
-def master(case: Case, scheme: str, files: Unpacked, start: dict) -> dict:
+def master(case: Case, scheme: str, files: Unpacked, start: dict, progress=None) -> dict:
     """The master of `run_fmpy` on the unpacked FMUs, from the initial values `start`."""
     n = int(round(case.t_end / case.h))
     rec = {col: np.empty(n + 1) for _, _, col in RECORD}
@@ -330,6 +332,8 @@ def master(case: Case, scheme: str, files: Unpacked, start: dict) -> dict:
         summed = scheme.startswith("gauss-seidel-")
         t_sum = 0.0
         for k in range(n + 1):
+            if progress is not None:
+                progress(k)
             t, h = (t_sum, (t_sum + case.h) - t_sum) if summed else (k * case.h, case.h)
             t_sum += case.h
             if scheme == "gauss-seidel":
@@ -386,7 +390,7 @@ def master(case: Case, scheme: str, files: Unpacked, start: dict) -> dict:
     return rec
 
 
-def run_libcosim(case: Case, ssp: pathlib.Path = ROOT / "fmu" / "DrillingSystem.ssp") -> dict:
+def run_libcosim(case: Case, ssp: pathlib.Path = ROOT / "fmu" / "DrillingSystem.ssp", progress=None) -> dict:
     """One run of the SSP in libcosim (fixed step), with the case's start values as overrides. The
     recorded variables are read from a time-series observer whose buffer holds every step of the
     run (libcosim's default keeps the last 10 000 only, silently); rec["step"] holds libcosim's own
@@ -417,7 +421,14 @@ def run_libcosim(case: Case, ssp: pathlib.Path = ROOT / "fmu" / "DrillingSystem.
     for c, var, col in RECORD:
         kinds[col] = CosimVariableType.INTEGER if var in INTEGER_PARAMETERS else CosimVariableType.REAL
         assert observer.start_time_series(idx[c], variables[c][var].reference, kinds[col]), (c, var)
-    assert ex.step(step_count=n), f"libcosim failed within {n} steps"
+    # In a hundred parts for `progress(k)` (fixed steps: the same run as one call of n steps).
+    k = 0
+    while k < n:
+        part = min(max(n // 100, 1), n - k)
+        assert ex.step(step_count=part), f"libcosim failed within steps {k + 1} to {k + part}"
+        k += part
+        if progress is not None:
+            progress(k)
     rec = {"time": np.arange(n + 1) * case.h, "step": np.full(n + 1, math.nan)}
     for c, var, col in RECORD:
         # Every sample of steps 1 to n (libcosim_samples checks it); step 0's is not read.
@@ -478,29 +489,129 @@ def write_csv(path: pathlib.Path, rec: dict):
             w.writerow([repr(float(rec[c][j])) for c in cols])
 
 
-def plot(path: pathlib.Path, runs: dict, title: str):
+# How each run of the figure is drawn, by case and master: the tool blue, the rigid tool orange
+# and dashed; FMPy's master a wide pale band, libcosim's a thin line on it, so that the two
+# masters of a case show as one band where they agree and part visibly where they do not.
+CASE_COLOURS = {"tool": "#1f5fbf", "rigid": "#d9730d"}
+MASTER_STYLE = {"fmpy": dict(lw=4.0, alpha=0.35), "libcosim": dict(lw=1.0, alpha=1.0)}
+
+PANELS = [("omega_bit", "bit speed [rad/s]", 1.0), ("TOB", "torque on bit [kN m]", 1e-3),
+          ("WOB", "weight on bit [kN]", 1e-3), ("stroke", "tool stroke dU [mm]", 1e3),
+          ("T_drive", "top-drive torque [kN m]", 1e-3), ("state", "tool state\n(C compression,\nTE transient eq.,\nE expansion)", 1.0)]
+STATE_TICKS = ["0 rest", "1 C", "2 TE", "3 E"]
+
+
+def style(name: str) -> dict:
+    """The line style of run `name` ("pendulum-rigid (libcosim)")."""
+    case, _, master = name.partition(" (")
+    master = master.rstrip(")")
+    kind = "rigid" if case.endswith("-rigid") else "tool"
+    dashed = kind == "rigid" and master == "libcosim"
+    return dict(color=CASE_COLOURS[kind], ls=(0, (5, 2)) if dashed else "-", **MASTER_STYLE.get(master, {}))
+
+
+def cycle(rec: dict, settle: float = 0.5):
+    """One stick-slip cycle near the end of a run: (t0, t1) between the last two breakaways of the
+    bit (its speed rising through 5 % of the top drive's) after `settle` of the run, padded by an
+    eighth; the last sixth of the run where there are fewer than two."""
+    t, w, top = rec["time"], rec["omega_bit"], rec["omega_td"]
+    k0 = int(len(t) * settle)
+    slow = np.abs(w) < 0.05 * top
+    rises = [k for k in range(max(k0, 1), len(t)) if slow[k - 1] and not slow[k]]
+    if len(rises) >= 2 and rises[-1] - rises[-2] >= 10:
+        a, b = t[rises[-2]], t[rises[-1]]
+        pad = (b - a) / 8
+        return max(a - pad, t[0]), min(b + pad, t[-1])
+    return t[-1] - (t[-1] - t[0]) / 6, t[-1]
+
+
+def figure(runs: dict, title: str, settings: str = "", measures: dict | None = None):
+    """The figure of the runs {name: record}: each panel over the whole run (left) and over one
+    stick-slip cycle of the first run near its end (right), the legend and the measures in the
+    header, clear of the data. Returns the matplotlib figure."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    panels = [("omega_bit", "bit speed [rad/s]"), ("TOB", "TOB [N m]"), ("WOB", "WOB [N]"),
-              ("stroke", "tool stroke dU [m]"), ("state", "tool state"), ("T_drive", "top-drive torque [N m]")]
-    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 12), sharex=True)
-    for ax, (col, label) in zip(axes, panels):
-        for name, rec in runs.items():
-            ax.plot(rec["time"], rec[col], lw=0.8, label=name)
-        ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
-    axes[0].legend(loc="upper right", fontsize=8)
-    axes[0].set_title(title)
-    axes[-1].set_xlabel("time [s]")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig = plt.figure(figsize=(16, 14))
+    grid = fig.add_gridspec(len(PANELS), 2, width_ratios=(3, 2), left=0.06, right=0.985, top=0.83, bottom=0.045,
+                            hspace=0.34, wspace=0.16)
+    first = next(iter(runs.values()))
+    t0, t1 = cycle(first)
+    whole = [fig.add_subplot(grid[k, 0]) for k in range(len(PANELS) - 1)]
+    zoom = [fig.add_subplot(grid[k, 1]) for k in range(len(PANELS))]
+    for k, (col, label, scale) in enumerate(PANELS):
+        for ax, window in ([(whole[k], None)] if k < len(whole) else []) + [(zoom[k], (t0, t1))]:
+            for name, rec in runs.items():
+                t, y = rec["time"], np.asarray(rec[col], dtype=float) * scale
+                if window is not None:
+                    keep = (t >= window[0]) & (t <= window[1])
+                    t, y = t[keep], y[keep]
+                kw = style(name)
+                if col == "state":
+                    ax.step(t, y, where="post", label=name, **kw)
+                else:
+                    ax.plot(t, y, label=name, **kw)
+            if col == "omega_bit":
+                rec = first
+                ax.plot(rec["time"], rec["omega_td"], color="black", lw=0.8, ls=(0, (2, 2)), label="top drive")
+                if window is not None:
+                    ax.set_xlim(*window)
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3)
+            if window is not None:
+                ax.set_xlim(*window)
+            else:
+                ax.set_xlim(first["time"][0], first["time"][-1])
+    zoom[-1].set_yticks(range(4), STATE_TICKS)
+    whole[-1].set_xlabel("time [s]")
+    zoom[-1].set_xlabel("time [s]")
+    whole[0].set_title("the whole run", fontsize=11)
+    zoom[0].set_title(f"one stick-slip cycle of {next(iter(runs))} near the end: {t0:.2f} to {t1:.2f} s", fontsize=11)
+    # The measures where the state panel of the whole run would be: a barcode at this scale.
+    table = fig.add_subplot(grid[len(PANELS) - 1, 0])
+    table.axis("off")
+    if measures:
+        keys = list(next(iter(measures.values())))
+        rows = [[f"{measures[n][k]:.4g}" for k in keys] for n in measures]
+        cells = table.table(cellText=rows, rowLabels=list(measures), colLabels=keys, cellLoc="center",
+                            bbox=(0.25, 0.0, 0.75, 0.78))
+        cells.auto_set_font_size(False)
+        cells.set_fontsize(8)
+        table.text(0.0, 0.95, "stick-slip measures over the second half (drilling_system.metrics):", fontsize=10,
+                   transform=table.transAxes, va="top")
+    fig.text(0.06, 0.975, title, fontsize=15, weight="bold", va="top")
+    if settings:
+        fig.text(0.06, 0.948, settings, fontsize=10, va="top", wrap=True)
+    handles, labels = whole[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.52, 0.925), ncol=5, fontsize=10, frameon=True,
+               title="case (master): the tool blue, the rigid tool orange; FMPy's master a wide pale band, "
+                     "libcosim's a thin line on it", title_fontsize=9.5)
+    return fig
+
+
+def plot(path: pathlib.Path, runs: dict, title: str, settings: str = "", measures: dict | None = None):
+    """Writes `figure` of the runs to `path` (PNG)."""
+    import matplotlib.pyplot as plt
+
+    fig = figure(runs, title, settings, measures)
+    fig.savefig(path, dpi=100)
     plt.close(fig)
 
 
+def settings_text(case: Case) -> str:
+    """The case's settings for the figure's header: the string, the tool, the rock, the drive."""
+    def parts(d):
+        return ", ".join(f"{k} = {v:g}" for k, v in d.items())
+
+    return (f"top drive {case.omega_td} rad/s from rest, h = {case.h} s, {case.t_end} s; string: {parts(case.string)}; "
+            f"tool: {parts(case.tool)} (rigid: P = {RIGID['P']:g} N, never activates); rock: {parts(case.rock)}")
+
+
 def main(argv=None):
+    import console
+
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--case", choices=sorted(CASES), default="pendulum")
     ap.add_argument("--t-end", type=float, default=None)
@@ -508,21 +619,44 @@ def main(argv=None):
     ap.add_argument("--omega", type=float, default=None, help="top-drive speed [rad/s]")
     ap.add_argument("--out", default=str(ROOT / "out" / "drilling"))
     a = ap.parse_args(argv)
+    for name, v in (("--t-end", a.t_end), ("--h", a.h)):
+        if v is not None and not (math.isfinite(v) and v > 0):
+            ap.error(f"{name} {v} is invalid: allowed a finite number > 0")
+    if a.omega is not None and not math.isfinite(a.omega):
+        ap.error(f"--omega {a.omega} is invalid: allowed a finite number")
     out = pathlib.Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
     overrides = {k: v for k, v in (("t_end", a.t_end), ("h", a.h), ("omega_td", a.omega)) if v is not None}
     base = replace(CASES[a.case], **overrides)
+    if base.h > base.t_end:
+        ap.error(f"--h {base.h} is longer than the run, --t-end {base.t_end}")
+    for f in COMPONENTS.values():
+        if not (ROOT / "fmu" / f).is_file():
+            console.tell(f"error: fmu/{f} is missing: build the FMUs with scripts/build-fmu.sh")
+            return 2
+    out.mkdir(parents=True, exist_ok=True)
     rigid = replace(CASES[a.case.replace("-rigid", "") + "-rigid"], **overrides)
-    runs = {}
-    for case in (base, rigid):
-        for master, run in (("fmpy", lambda c: run_fmpy(c, "gauss-seidel")), ("libcosim", run_libcosim)):
-            rec = run(case)
-            runs[f"{case.name} ({master})"] = rec
-            write_csv(out / f"{case.name}-{master}.csv", rec)
-            m = metrics(rec)
-            print(f"{case.name:>18} {master:>8}: " + ", ".join(f"{k} {v:.4g}" for k, v in m.items()), flush=True)
-    plot(out / f"{base.name}.png", runs, f"{base.name}: top drive {base.omega_td} rad/s, h = {base.h} s")
-    print(f"wrote CSV and {out / (base.name + '.png')}")
+    runs, measures = {}, {}
+    n = int(round(base.t_end / base.h))
+    try:
+        for case in (base, rigid):
+            for name, run in (("fmpy", lambda c, p: run_fmpy(c, "gauss-seidel", progress=p)),
+                              ("libcosim", lambda c, p: run_libcosim(c, progress=p))):
+                label = f"{case.name} ({name})"
+                progress = console.Progress(label, n, h=case.h)
+                started = time.perf_counter()
+                rec = run(case, progress.update)
+                progress.finish()
+                runs[label] = rec
+                write_csv(out / f"{case.name}-{name}.csv", rec)
+                m = measures[label] = metrics(rec)
+                console.say(f"{case.name:>18} {name:>8} ({time.perf_counter() - started:.0f} s): "
+                            + ", ".join(f"{k} {v:.4g}" for k, v in m.items()))
+    except KeyboardInterrupt:
+        console.tell(f"interrupted: the runs finished so far are in {out}")
+        return 130
+    path = out / f"{base.name}.png"
+    plot(path, runs, f"{base.name}: the tool against a rigid tool, in two masters", settings_text(base), measures)
+    console.say(f"wrote CSV and {path}")
     return 0
 
 
