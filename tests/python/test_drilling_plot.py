@@ -55,15 +55,18 @@ def test_the_four_runs_are_told_apart_and_the_legend_hides_no_curve(drawn):
 
 def test_the_zoom_is_one_stick_slip_cycle_near_the_end(drawn):
     fig, _, _ = drawn
-    # The first run breaks away at 0.4 PERIOD + k PERIOD: the last two before 60 s are 52 and 57 s,
-    # padded by an eighth of the cycle on each side.
-    a, b = 2.0 + 10 * PERIOD, 2.0 + 11 * PERIOD
+    # The first run's bit speed rises through 5 % of the top drive's (0.1 of its 5 rad/s peak) at
+    # 0.4 PERIOD + 0.6 PERIOD asin(0.02) / pi after the start of each period: the last two such
+    # breakaways before 60 s are in the periods from 50 and 55 s, padded by an eighth of a cycle.
+    rise = 0.4 * PERIOD + 0.6 * PERIOD * np.arcsin(0.1 / 5.0) / np.pi
+    a, b = 10 * PERIOD + rise, 11 * PERIOD + rise
     pad = PERIOD / 8
     zoom = [ax for ax in fig.axes if ax.get_xlim()[0] > 30]
     assert len(zoom) == len(ds.PANELS)
     for ax in zoom:
         lo, hi = ax.get_xlim()
-        assert abs(lo - (a - pad)) < 0.02 and abs(hi - (b + pad)) < 0.02, (lo, hi)
+        # To one sample of 0.01 s.
+        assert abs(lo - (a - pad)) <= 0.011 and abs(hi - (b + pad)) <= 0.011, (lo, hi)
 
 
 def test_the_measures_and_the_settings_are_on_the_figure(drawn):
