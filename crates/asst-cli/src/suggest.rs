@@ -18,14 +18,15 @@ fn distance(a: &str, b: &str) -> usize {
 }
 
 /// The known name a mistyped `name` most likely meant: the same but for case, else the one
-/// closest in edits when it is close (at most one edit in three characters, and at least one).
+/// closest in edits when it is close (at most one edit in three characters: a name of one or two
+/// characters is too short to guess from).
 pub fn closest<'a>(name: &str, known: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let known: Vec<&str> = known.into_iter().collect();
     if let Some(k) = known.iter().find(|k| k.eq_ignore_ascii_case(name)) {
         return Some(k);
     }
     let lower = name.to_ascii_lowercase();
-    let limit = (name.chars().count() / 3).max(1);
+    let limit = name.chars().count() / 3;
     known
         .iter()
         .map(|k| (distance(&lower, &k.to_ascii_lowercase()), *k))
@@ -103,7 +104,8 @@ mod tests {
         assert_eq!(closest("K_B", NAMES), Some("K_b"));
         assert_eq!(closest("thta", NAMES), Some("theta"));
         assert_eq!(closest("mu", NAMES), Some("mu"));
-        // Far from every name: no guess.
+        // Too short to guess from, or far from every name: no guess.
+        assert_eq!(closest("X", NAMES), None);
         assert_eq!(closest("stiffness", NAMES), None);
         assert_eq!(did_you_mean("stiffness", NAMES), "");
         assert_eq!(did_you_mean("K_B", NAMES), " (did you mean 'K_b'?)");
