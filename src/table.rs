@@ -436,7 +436,7 @@ pub const VARIABLES: [Variable; N_VARIABLES] = sorted(concat(&[
 pub const MODEL_INFO: ModelInfo = ModelInfo {
     model_name: "ASST",
     model_identifier: "ASST",
-    description: "Anti Stick-Slip Tool after 'Internal Mechanics of Anti Stick-Slip Tool': a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16)",
+    description: "Anti Stick-Slip Tool after 'Internal Mechanics of Anti Stick-Slip Tool': a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16). Give the top's motion and the rock's loads: the default experiment holds the top at rest under the mean loads of Section 4.1, where T_e > T_a, so the tool activates at t = 0 and the bit turns backwards (documentation/index.html)",
     author: "ASST FMU project",
     version: env!("CARGO_PKG_VERSION"),
     generation_tool: concat!("asst ", env!("CARGO_PKG_VERSION"), " build.rs"),
