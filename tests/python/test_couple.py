@@ -5,7 +5,9 @@ Jacobi algorithm in its own C++ (to 1e-9 of every column's range). Then the meas
 drilling_system.metrics, a coupled sweep against single runs, and every bad input."""
 
 import csv
+import os
 import pathlib
+import re
 import subprocess
 import zipfile
 from dataclasses import replace
@@ -162,7 +164,8 @@ BAD = [
     (["couple", SSP, "--set", "tool.P=-1"], "P = -1.0 is outside"),
     (["couple", SSP, "--set", "tool.W_b=1"], "fed by rock.W_b"),
     (["couple", SSP, "--set", "string.N=2.5"], "no Integer value"),
-    (["couple", SSP, "--set", "tool.P=1e5kN"], "not a finite number"),
+    (["couple", SSP, "--set", "tool.P=1e5kN"], "'1e5kN' is not a number: values take no unit: tool.P is in N, so 1e5kN is tool.P=1e8"),
+    (["couple", SSP, "--set", "tool.K_B=1"], "--set tool.K_B: tool has no variable K_B: did you mean 'tool.K_b'?"),
     (["couple", SSP, "--t-end", "1", "--h", "0.3"], "not a whole number of steps"),
     (["couple", SSP, "--master", "newton"], "allowed gauss-seidel, jacobi"),
     # An explicit loop far beyond its step limit: the rock's loads diverge until the tool refuses
@@ -190,6 +193,24 @@ def test_every_bad_input_is_one_line_and_leaves_nothing(tmp_path, args, says):
     assert "Traceback" not in r.stderr and "panicked" not in r.stderr
     left = sorted(p.name for p in out.iterdir()) if out.exists() else []
     assert left == [], left
+
+
+def test_a_run_in_a_log_prints_its_progress_and_a_closed_stdout_is_no_panic(tmp_path):
+    env = dict(os.environ, ASST_PROGRESS="0.05")
+    r = subprocess.run(asst_cli() + ["couple", str(SSP), "--out", str(tmp_path / "a"), "--t-end", "20", "--no-plots"],
+                       capture_output=True, text=True, env=env, timeout=900)
+    assert r.returncode == 0, r.stderr
+    lines = r.stderr.splitlines()
+    assert lines, "no progress in the log"
+    for line in lines:
+        assert re.fullmatch(r"couple: [\d.]+ of 20 s simulated \(\d+ %\), [\d.]+ s per s, .+ left", line), line
+    # The reader of stdout gone: the run is done all the same, without a word about the pipe.
+    p = subprocess.Popen(asst_cli() + ["couple", str(SSP), "--out", str(tmp_path / "b"), "--t-end", "1", "--no-plots"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    p.stdout.close()
+    err = p.stderr.read()
+    assert p.wait(timeout=900) == 0 and "panicked" not in err and "Broken pipe" not in err, err
+    assert (tmp_path / "b" / "coupled.csv").is_file()
 
 
 def test_the_plot_and_the_files_of_a_run(tmp_path):

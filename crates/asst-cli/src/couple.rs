@@ -67,13 +67,33 @@ impl Couple {
 /// A `--set component.name=VALUE` checked against the system, with a guess at a mistyped name.
 pub fn setting(system: &System, text: &str) -> Result<Setting, String> {
     system.setting(text).map_err(|e| {
-        let name = text.split('=').next().unwrap_or_default().trim();
+        let (name, value) = text.split_once('=').unwrap_or((text, ""));
+        let name = name.trim();
         let known = system.settable();
         if known.iter().any(|k| k == name) {
+            // A value typed with its unit: what to type instead, in the FMU's unit.
+            let unit = name.split_once('.').and_then(|(c, v)| {
+                let d = system.components[system.component(c).ok()?].description();
+                d.variables[d.position(v)?].unit.clone()
+            });
+            return match crate::suggest::unit_hint(name, value, unit.as_deref().unwrap_or("")) {
+                Some(hint) => format!("--set {name}: '{}' is not a number: {hint}", value.trim()),
+                None => e,
+            };
+        }
+        // A variable the component lacks (not one it has but that cannot be set): a guess at it.
+        let Some((c, var)) = name.split_once('.') else {
+            return e;
+        };
+        let Ok(k) = system.component(c) else {
+            return e;
+        };
+        if system.components[k].description().position(var).is_some() {
             return e;
         }
-        match crate::suggest::closest(name, known.iter().map(String::as_str)) {
-            Some(k) => format!("--set {name}: the system has no such parameter or input: did you mean '{k}'?"),
+        let own = known.iter().filter_map(|n| n.strip_prefix(&format!("{c}.")));
+        match crate::suggest::closest(var, own) {
+            Some(v) => format!("--set {name}: {c} has no variable {var}: did you mean '{c}.{v}'?"),
             None => e,
         }
     })
