@@ -47,7 +47,6 @@ fn panel(
     s: &Signals,
     range: Range<usize>,
     (role, second, label, scale): (&str, Option<&str>, &str, f64),
-    legend: bool,
 ) -> Res<()> {
     let t = &s.time[range.clone()];
     let (t0, t1) = (t[0], t[t.len() - 1].max(t[0] + 1e-9));
@@ -67,28 +66,22 @@ fn panel(
         .y_label_formatter(&|v| tick(*v, yr.end - yr.start))
         .label_style((FAMILY, 14))
         .axis_desc_style((FAMILY, 15))
+        .light_line_style(WHITE.mix(0.0))
         .draw()?;
-    let pts = |y: &[f64]| t.iter().copied().zip(y.iter().copied()).collect::<Vec<_>>();
-    let series = chart.draw_series(LineSeries::new(pts(&main), BIT.stroke_width(2)))?;
-    if legend {
-        series
-            .label("bit")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], BIT.stroke_width(2)));
-    }
-    if let Some(o) = &other {
-        let series = chart.draw_series(DashedLineSeries::new(pts(o), 8, 5, TOP.stroke_width(2)))?;
-        if legend {
-            series
-                .label("top drive")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], TOP.stroke_width(2)));
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font((FAMILY, 14))
-                .draw()?;
+    let pts = |y: &[f64]| {
+        let mut out = Vec::with_capacity(2 * y.len());
+        for (k, (&x, &v)) in t.iter().zip(y).enumerate() {
+            // The state holds until the next point: drawn as steps.
+            if role == "state" && k > 0 {
+                out.push((x, y[k - 1]));
+            }
+            out.push((x, v));
         }
+        out
+    };
+    chart.draw_series(LineSeries::new(pts(&main), BIT.stroke_width(2)))?;
+    if let Some(o) = &other {
+        chart.draw_series(DashedLineSeries::new(pts(o), 8, 5, TOP.stroke_width(2)))?;
     }
     Ok(())
 }
@@ -100,7 +93,7 @@ pub fn png(s: &Signals, title: &str, measures: &[f64]) -> Res<Vec<u8>> {
     {
         let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH, HEIGHT)).into_drawing_area();
         root.fill(&WHITE)?;
-        let (head, body) = root.split_vertically(84);
+        let (head, body) = root.split_vertically(96);
         let big = (FAMILY, 24).into_text_style(&head);
         let small = (FAMILY, 16).into_text_style(&head);
         head.draw_text(title, &big, (14, 8))?;
@@ -110,6 +103,20 @@ pub fn png(s: &Signals, title: &str, measures: &[f64]) -> Res<Vec<u8>> {
             .map(|(n, v)| format!("{n} = {v:.4}"))
             .collect();
         head.draw_text(&format!("over the second half: {}", parts.join(", ")), &small, (14, 44))?;
+        // The key, in the header: inside a panel it would hide the curves.
+        let key = 66;
+        head.draw(&PathElement::new(
+            vec![(14, key + 8), (44, key + 8)],
+            BIT.stroke_width(3),
+        ))?;
+        head.draw_text("the bit (and every signal of the tool and the rock)", &small, (52, key))?;
+        for a in [460, 476] {
+            head.draw(&PathElement::new(
+                vec![(a, key + 8), (a + 10, key + 8)],
+                TOP.stroke_width(3),
+            ))?;
+        }
+        head.draw_text("the top drive's speed", &small, (494, key))?;
         let z = zoom(s);
         let (left, right) = body.split_horizontally(WIDTH * 3 / 5);
         let note = format!(
@@ -124,8 +131,8 @@ pub fn png(s: &Signals, title: &str, measures: &[f64]) -> Res<Vec<u8>> {
         let rows_l = left.split_evenly((PANELS.len(), 1));
         let rows_r = right.split_evenly((PANELS.len(), 1));
         for (k, p) in PANELS.iter().enumerate() {
-            panel(&rows_l[k], s, 0..s.time.len(), *p, k == 0)?;
-            panel(&rows_r[k], s, z.clone(), *p, false)?;
+            panel(&rows_l[k], s, 0..s.time.len(), *p)?;
+            panel(&rows_r[k], s, z.clone(), *p)?;
         }
         root.present()?;
     }
