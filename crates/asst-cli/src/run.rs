@@ -37,6 +37,42 @@ pub fn unit_of(name: &str) -> Option<&'static str> {
         .or_else(|| LOADING_NAMES.iter().position(|n| *n == name).map(|k| LOADING_UNITS[k]))
 }
 
+/// `unknown parameter 'K_B': did you mean 'K_b'?`, or with the list of names when none is close.
+pub fn unknown_parameter(name: &str) -> String {
+    match crate::suggest::closest(name, set_names()) {
+        Some(k) => format!("unknown parameter '{name}': did you mean '{k}'?"),
+        None => format!(
+            "unknown parameter '{name}' (known: {}, {})",
+            Params::NAMES.join(", "),
+            LOADING_NAMES.join(", ")
+        ),
+    }
+}
+
+/// `'1e5kN' of P is not a number: values take no unit: ...`, or `'abc' of P is not a finite number`.
+pub fn not_a_number(name: &str, text: &str) -> String {
+    match crate::suggest::unit_hint(name, text, unit_of(name).unwrap_or("")) {
+        Some(hint) => format!("'{text}' of {name} is not a number: {hint}"),
+        None => format!("'{text}' of {name} is not a finite number"),
+    }
+}
+
+/// The energy balance over a run with `energy = 1`, as one line.
+pub fn energy_summary(o: &Outputs) -> String {
+    let e = &o.energy;
+    format!(
+        "W_top {:.6e}, W_bit {:.6e}, W_g {:.6e} = dE_stored {:.6e} + D_friction {:.6e} + D_damper {:.6e} + D_impact {:.6e} (residual {:.1e})",
+        e.W_top,
+        e.W_bit,
+        e.W_g,
+        o.dE_stored,
+        e.D_friction,
+        e.D_damper,
+        e.D_impact,
+        o.energy_residual()
+    )
+}
+
 /// Every name `--set` takes.
 pub fn set_names() -> impl Iterator<Item = &'static str> {
     Params::NAMES.iter().chain(&LOADING_NAMES).copied()
@@ -80,21 +116,8 @@ impl fmt::Display for RunError {
                 write!(f, "unknown scenario '{s}' (known: {})", names.join(", "))
             }
             Self::BadSetSyntax(s) => write!(f, "'{s}' is not of the form NAME=VALUE"),
-            Self::UnknownParameter(s) => match crate::suggest::closest(s, set_names()) {
-                Some(k) => write!(f, "unknown parameter '{s}': did you mean '{k}'?"),
-                None => write!(
-                    f,
-                    "unknown parameter '{s}' (known: {}, {})",
-                    Params::NAMES.join(", "),
-                    LOADING_NAMES.join(", ")
-                ),
-            },
-            Self::NotANumber { name, text } => {
-                match crate::suggest::unit_hint(name, text, unit_of(name).unwrap_or("")) {
-                    Some(hint) => write!(f, "value '{text}' of {name} is not a number: {hint}"),
-                    None => write!(f, "value '{text}' of {name} is not a finite number"),
-                }
-            }
+            Self::UnknownParameter(s) => f.write_str(&unknown_parameter(s)),
+            Self::NotANumber { name, text } => write!(f, "value {}", not_a_number(name, text)),
             Self::InvalidParam(e) => write!(f, "{e}"),
             Self::InvalidLoading { name, value } => {
                 write!(

@@ -110,18 +110,7 @@ pub fn run(
             result.events.len()
         );
         if let Some(o) = result.rows.last().filter(|_| spec.scenario.params.energy == 1.0) {
-            let e = &o.energy;
-            say!(
-                "energy over the run [J]: W_top {:.6e}, W_bit {:.6e}, W_g {:.6e} = dE_stored {:.6e} + D_friction {:.6e} + D_damper {:.6e} + D_impact {:.6e} (residual {:.1e})",
-                e.W_top,
-                e.W_bit,
-                e.W_g,
-                o.dE_stored,
-                e.D_friction,
-                e.D_damper,
-                e.D_impact,
-                o.energy_residual()
-            );
+            say!("energy over the run [J]: {}", run::energy_summary(o));
         }
         for f in files {
             say!("wrote {}", f.display());

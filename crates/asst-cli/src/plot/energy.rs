@@ -88,12 +88,8 @@ pub fn energy_png(result: &RunResult) -> Res<Vec<u8>> {
             (14, 6),
         )?;
         head.draw_text(&super::header::beyond_the_paper(&s.params), &small, (14, 40))?;
-        let e = &last.energy;
         head.draw_text(
-            &format!(
-                "over the run [J]: W_top {:.6e} + W_bit {:.6e} + W_g {:.3e} = dE_stored {:.6e} + D_friction {:.6e} + D_damper {:.6e} + D_impact {:.6e}; residual {:.1e}",
-                e.W_top, e.W_bit, e.W_g, last.dE_stored, e.D_friction, e.D_damper, e.D_impact, last.energy_residual()
-            ),
+            &format!("over the run [J]: {}", crate::run::energy_summary(last)),
             &small,
             (14, 64),
         )?;
