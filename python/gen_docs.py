@@ -369,7 +369,9 @@ def main():
     png = figure7_png()
     (out / "figure7.png").write_bytes(png)
     (out / "index.html").write_text(render(args.xml, png))
-    print(f"wrote {out / 'index.html'} and {out / 'figure7.png'}")
+    from console import say
+
+    say(f"wrote {out / 'index.html'} and {out / 'figure7.png'}")
 
 
 if __name__ == "__main__":
