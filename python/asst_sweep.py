@@ -317,7 +317,9 @@ def main(argv=None) -> int:
             previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
             try:
                 cluster = LocalCluster(
-                    n_workers=ours.local, threads_per_worker=1, dashboard_address=":0", silence_logs=logging.ERROR
+                    n_workers=ours.local, threads_per_worker=1, dashboard_address=":0",
+                    # The workers say nothing: a chunk that fails comes back to the driver, which says it.
+                    silence_logs=logging.CRITICAL + 1,
                 )
             finally:
                 signal.signal(signal.SIGINT, previous)
