@@ -4,8 +4,8 @@
 # libcosim loading the SSP), with the tool and with the rigid baseline: CSV and a plot under
 # out/drilling/, the stick-slip measures printed, each run's progress on stderr (a line every
 # ASST_PROGRESS seconds in a log, default 10). Arguments go to python/drilling_system.py
-# (--case pendulum|distributed, --omega, --t-end, --h). The pendulum takes about 1 min after the
-# build on 2 cores, the distributed string about 4 min.
+# (--case pendulum|distributed, --omega, --t-end, --h). On 2 cores the pendulum takes about
+# 1 min 20 s once the FMUs are built, the distributed string about 5 min.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 echo "building the FMUs (scripts/build-fmu.sh)" >&2
