@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The Debian packages the tests need: libclang-dev (bindgen, for the fmi importer crate of the Rust
 # tests), binutils (nm, readelf, objdump for the binary checks), gcc and valgrind (the C host and
-# logger shim of the robustness tests, and their memcheck run). Installs what is missing when run
-# as root; otherwise says what to install.
+# logger shim of the robustness tests, and their memcheck run), chromium (the FMU's documentation
+# page checked in a headless browser, tests/python/test_docs_browser.py). Installs what is missing
+# when run as root; otherwise says what to install.
 #
 #   scripts/setup-system.sh --cross   # also what the cross builds of scripts/cross-build.sh and
 #                                     # their tests need (below)
@@ -13,7 +14,7 @@
 # llvm-lipo and llvm-objcopy (llvm-14); qemu-user and the aarch64 glibc and libgcc of Debian's cross
 # sysroot /usr/aarch64-linux-gnu (run the aarch64 test host).
 set -euo pipefail
-packages=(libclang-dev binutils gcc libc6-dev valgrind)
+packages=(libclang-dev binutils gcc libc6-dev valgrind chromium)
 case ${1:-} in
     "") ;;
     --cross)

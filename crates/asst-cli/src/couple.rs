@@ -19,6 +19,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use crate::progress::{Progress, Unit};
 use cosim::description::{Causality, Type};
 use cosim::{Algorithm, Experiment, Failure, Probe, Setting, System};
 use measures::{MEASURES, SIGNALS, Signals};
@@ -43,7 +44,7 @@ impl Couple {
         cosim::steps(t_end, h).map_err(|e| format!("--t-end {t_end} --h {h}: {e}"))?;
         let algorithm = Algorithm::parse(master)
             .ok_or_else(|| format!("--master '{master}' is unknown: allowed gauss-seidel, jacobi"))?;
-        let settings = sets.iter().map(|s| system.setting(s)).collect::<Result<_, _>>()?;
+        let settings = sets.iter().map(|s| setting(system, s)).collect::<Result<_, _>>()?;
         Ok(Self {
             t_end,
             h,
@@ -61,6 +62,41 @@ impl Couple {
             record,
         }
     }
+}
+
+/// A `--set component.name=VALUE` checked against the system, with a guess at a mistyped name.
+pub fn setting(system: &System, text: &str) -> Result<Setting, String> {
+    system.setting(text).map_err(|e| {
+        let (name, value) = text.split_once('=').unwrap_or((text, ""));
+        let name = name.trim();
+        let known = system.settable();
+        if known.iter().any(|k| k == name) {
+            // A value typed with its unit: what to type instead, in the FMU's unit.
+            let unit = name.split_once('.').and_then(|(c, v)| {
+                let d = system.components[system.component(c).ok()?].description();
+                d.variables[d.position(v)?].unit.clone()
+            });
+            return match crate::suggest::unit_hint(name, value, unit.as_deref().unwrap_or("")) {
+                Some(hint) => format!("--set {name}: '{}' is not a number: {hint}", value.trim()),
+                None => e,
+            };
+        }
+        // A variable the component lacks (not one it has but that cannot be set): a guess at it.
+        let Some((c, var)) = name.split_once('.') else {
+            return e;
+        };
+        let Ok(k) = system.component(c) else {
+            return e;
+        };
+        if system.components[k].description().position(var).is_some() {
+            return e;
+        }
+        let own = known.iter().filter_map(|n| n.strip_prefix(&format!("{c}.")));
+        match crate::suggest::closest(var, own) {
+            Some(v) => format!("--set {name}: {c} has no variable {var}: did you mean '{c}.{v}'?"),
+            None => e,
+        }
+    })
 }
 
 /// Every output of every component, in the SSP's order of components and each FMU's order of
@@ -145,7 +181,12 @@ pub fn command(system: &System, couple: &Couple, dir: &Path, plot: bool) -> Resu
         let mut failed_io = None;
         let mut sub = vec![0.0; columns.len()];
         let started = Instant::now();
+        let steps = cosim::steps(couple.t_end, couple.h).unwrap_or(0);
+        let progress = Progress::new("couple", steps, Unit::Steps { h: couple.h });
+        let mut step = 0;
         let r = cosim::run(system, &couple.experiment(&probes), |t, row| {
+            progress.set(step);
+            step += 1;
             line.clear();
             number(&mut line, t);
             for &v in row {
@@ -166,6 +207,7 @@ pub fn command(system: &System, couple: &Couple, dir: &Path, plot: bool) -> Resu
             }
         });
         let seconds = started.elapsed().as_secs_f64();
+        progress.finish();
         r.map_err(|f| f.to_string())?;
         if let Some(e) = failed_io {
             return Err(io(e));
