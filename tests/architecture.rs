@@ -195,7 +195,8 @@ fn unsafe_is_only_in_the_layers_ffi_files_each_with_its_reason() {
         let text = read(f);
         let lines: Vec<&str> = text.lines().collect();
         for (i, line) in code(&text).lines().enumerate() {
-            if !line.contains("unsafe") {
+            // `#![forbid(unsafe_code)]` says there is none.
+            if !line.replace("unsafe_code", "").contains("unsafe") {
                 continue;
             }
             let is_test = f.contains("/tests/");
