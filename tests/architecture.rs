@@ -1,8 +1,8 @@
 //! ARCHITECTURE.md against the tree: the crates it names are the workspace's members with the
 //! dependencies it allows, every source file is listed in it and exists, each file refers only to
-//! the modules and crates its row allows, every `unsafe` is in the layer's two FFI files with its
-//! reason, the layer has no word of drilling, and no source file outside the tests is over 600
-//! lines.
+//! the modules and crates its row allows, every `unsafe` is in the FFI files of the layers and in
+//! test code (the tests and the hostile host's crate) with its reason, the layer, the master and
+//! the host have no word of drilling, and no source file outside the tests is over 600 lines.
 
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -199,7 +199,10 @@ fn unsafe_is_only_in_the_layers_ffi_files_each_with_its_reason() {
             if !line.replace("unsafe_code", "").contains("unsafe") {
                 continue;
             }
-            let is_test = f.contains("/tests/");
+            // Test code: the tests, and the hostile host's crate, an importer's side of the C API
+            // that only the tests use (a dev-dependency of the FMU crates), whose every call into
+            // the FMU is unsafe by nature.
+            let is_test = f.contains("/tests/") || f.starts_with("crates/fmi-host/src/");
             assert!(
                 ffi.contains(&f.as_str()) || is_test,
                 "{f}:{}: unsafe outside the FFI files",
@@ -218,13 +221,16 @@ fn unsafe_is_only_in_the_layers_ffi_files_each_with_its_reason() {
 }
 
 #[test]
-fn the_layer_and_the_master_have_no_word_of_drilling() {
+fn the_layer_the_master_and_the_host_have_no_word_of_drilling() {
     let mut files = Vec::new();
     rust_files("crates/fmi2/src", &mut files);
     files.push("crates/fmi2/Cargo.toml".into());
     let mut master = Vec::new();
     rust_files("crates/cosim/src", &mut master);
     master.push("crates/cosim/Cargo.toml".into());
+    // The hostile host drives any FMU by its XML alone.
+    rust_files("crates/fmi-host/src", &mut master);
+    master.push("crates/fmi-host/Cargo.toml".into());
     for f in files.into_iter().chain(master) {
         let text = read(&f).to_lowercase();
         // The master may say the project's name: its SSP annotation's type is org.asst-fmu.cosim.

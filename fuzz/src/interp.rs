@@ -10,7 +10,7 @@
 //!   only an internal panic produces);
 //! * fmi2Error comes with exactly one log line at fmi2Error, and fmi2OK with none; the logger
 //!   gets "%s" as its format, a category and the importer's componentEnvironment;
-//! * the lifecycle follows the FMI 2.0 state table (tests/robust_support/fmi2_table.rs, typed in
+//! * the lifecycle follows the FMI 2.0 state table (crates/fmi-host/src/fmi2_table.rs, typed in
 //!   from the standard): a call the table forbids is fmi2Error, and fmi2Error puts the instance
 //!   into the error state; successful calls make the standard's transitions;
 //! * no fmi2GetReal, fmi2GetRealOutputDerivatives or fmi2GetRealStatus ever returns a NaN;
@@ -21,7 +21,7 @@
 use std::ffi::{CString, c_char, c_int, c_long, c_void};
 use std::ptr::{null, null_mut};
 
-#[path = "../../tests/robust_support/fmi2_table.rs"]
+#[path = "../../crates/fmi-host/src/fmi2_table.rs"]
 mod fmi2_table;
 use fmi2_table::{A, St, cell};
 

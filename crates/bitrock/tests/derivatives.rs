@@ -4,9 +4,9 @@
 //! loads along the bit's motion the input derivatives give (the chain rule of `BitRock::rates`),
 //! for both laws; a step of 1e-13 s moves the outputs by their physics.
 
-#[path = "../../fmi2/tests/host/mod.rs"]
-mod host;
-use host::derivatives::*;
+use fmi_host::derivatives::*;
+
+fmi_host::fmu_under_test!();
 
 /// The bit turning at about 2 rad/s and drilling down at about 1 cm/s, both accelerating.
 const MOTION: &[Motion] = &[
@@ -22,11 +22,6 @@ const KARNOPP: &[(&str, f64)] = &[("k_rock", 5e7), ("c_rock", 1e5), ("rop", 9e-3
 const RGD: &[(&str, f64)] = &[("law", 1.0)];
 
 #[test]
-fn every_real_input_takes_a_first_derivative() {
-    host::derivatives::every_real_input_takes_a_first_derivative();
-}
-
-#[test]
 fn every_output_derivative_is_the_rate_along_the_inputs() {
     for (params, still) in [(KARNOPP, &["d_cut"][..]), (RGD, &[][..])] {
         for n in [200, 1000] {
@@ -36,7 +31,9 @@ fn every_output_derivative_is_the_rate_along_the_inputs() {
                 orders: 1,
                 unset: &[],
             };
-            for (name, rate, fd) in output_derivatives_are_the_rates_along_the_inputs(&drive, n, 1e-6, still, true) {
+            for (name, rate, fd) in
+                output_derivatives_are_the_rates_along_the_inputs(fmu(), &drive, n, 1e-6, still, true)
+            {
                 println!("{params:?} at {n} steps: {name:>12} derivative {rate:+.9e} finite difference {fd:+.9e}");
             }
         }
@@ -53,7 +50,7 @@ fn a_rounding_step_moves_the_outputs_by_their_physics() {
                 orders,
                 unset: &[],
             };
-            for (name, change, bound) in a_rounding_step_moves_the_outputs_by_their_rates_only(&drive, 10_000) {
+            for (name, change, bound) in a_rounding_step_moves_the_outputs_by_their_rates_only(fmu(), &drive, 10_000) {
                 println!("{params:?}, orders {orders}: {name:>12} moved {change:+.3e} (bound {bound:.3e})");
             }
         }

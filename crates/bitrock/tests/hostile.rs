@@ -1,19 +1,19 @@
-//! The hostile-caller tests that ASST.fmu passes (tests/fmi_hostile.rs at the root), for
-//! BitRock.fmu, through the generic C-like host of `crates/fmi2/tests/host`: each bad call
-//! answered with fmi2Error (fmi2Fatal only for an internal panic) and exactly one log line, the
-//! instance left in the error state. The parameters without physical meaning are those that
-//! `bitrock_model::Params::validate` refuses; every call is timed against the host's 1 s limit,
+//! BitRock.fmu on the workspace's hostile host (`crates/fmi-host`, which ASST.fmu's suite uses
+//! too): the categories that need nothing of this FMU and the FMI 2.0 state machine, then its own:
+//! each bad call answered with fmi2Error (fmi2Fatal only for an internal panic) and exactly one log
+//! line, the instance left in the error state. The parameters without physical meaning are those
+//! that `bitrock_model::Params::validate` refuses; every call is timed against the host's guard,
 //! also a long run of the cutting law whose rock surface holds its most points.
 //!
 //! Run with `--nocapture` to see the number of bad calls per category.
 
-#[path = "../../fmi2/tests/host/mod.rs"]
-mod host;
-use host::states::Source;
-use host::*;
+use fmi_host::fmu_states::{self, Source};
+use fmi_host::*;
 
-// The categories that need nothing of this FMU.
-crate::generic_hostile_tests!();
+fmi_host::fmu_under_test!();
+
+// The categories that need nothing of this FMU but its XML, and the state machine.
+fmi_host::generic_tests!(fmu);
 use std::time::Instant;
 
 /// Table entries with one parameter changed (value, why); `law` and `n_blades` are Integer,
@@ -45,7 +45,7 @@ const ABSURD: &[(&str, f64)] = &[
 
 #[test]
 fn parameters_without_physical_meaning() {
-    values::parameters_without_physical_meaning(WITHOUT_MEANING, ABSURD);
+    values::parameters_without_physical_meaning(fmu(), WITHOUT_MEANING, ABSURD);
 }
 
 /// The cutting law with extreme values (refused at initialization, naming a parameter of the
@@ -53,7 +53,7 @@ fn parameters_without_physical_meaning() {
 /// combination but end valid.
 #[test]
 fn parameter_combinations() {
-    let mut cat = Category::new("parameter combinations");
+    let mut cat = Category::new(fmu(), "parameter combinations");
     type Set = &'static [(&'static str, f64)];
     #[rustfmt::skip]
     let extreme: [(Set, &[&str]); 8] = [
@@ -74,7 +74,7 @@ fn parameter_combinations() {
         &[("mu_cb", 0.9), ("mu_sb", 1.0)],
         &[("n_blades", 0.0), ("n_blades", 3.0)],
     ] {
-        let i = Inst::initialized("transient", None, &[set[0], set[1], ("law", 1.0)]);
+        let i = fmu().initialized("transient", None, &[set[0], set[1], ("law", 1.0)]);
         assert_eq!(i.step_from(0.0), OK, "{:?}", i.log());
         cat.tried += 1;
     }
@@ -102,7 +102,7 @@ const SOURCE: Source = Source {
 
 #[test]
 fn bad_serialized_states() {
-    states::bad_serialized_states(&SOURCE);
+    fmu_states::bad_serialized_states(fmu(), Some(&SOURCE));
 }
 
 /// Bounded work of the cutting law: one blade (the longest surface, one revolution) turned by
@@ -117,7 +117,7 @@ fn bounded_work_of_the_longest_rock_surface() {
         .iter()
         .map(|v| md.vr(v))
         .collect();
-    let i = Inst::initialized("longest surface", None, &[("law", 1.0), ("n_blades", 1.0)]);
+    let i = fmu().initialized("longest surface", None, &[("law", 1.0), ("n_blades", 1.0)]);
     let dphi = 2.0 * std::f64::consts::PI / 1024.0 * 1.01;
     let (started, mut t) = (Instant::now(), 0.0);
     for k in 0..3000 {
@@ -151,7 +151,7 @@ fn bounded_work_of_the_longest_rock_surface() {
         "the surface is at its longest: {} bytes",
         bytes.len()
     );
-    let j = Inst::initialized("restored", None, &[]);
+    let j = fmu().initialized("restored", None, &[]);
     let mut st = std::ptr::null_mut();
     // SAFETY: bytes.len() readable bytes, a valid out pointer, then the state made.
     unsafe {
@@ -162,10 +162,10 @@ fn bounded_work_of_the_longest_rock_surface() {
         assert_eq!(j.call("fmi2SetFMUstate", |f, c| (f.set_fmu_state)(c, st)), OK);
     }
     assert_eq!(j.do_step(t, DT), OK, "{:?}", j.log());
-    let mut cat = Category::new("slow calls");
+    let mut cat = Category::new(fmu(), "slow calls");
     for (law, h) in [(0.0, 1e300), (0.0, 1e12), (1.0, 1e300)] {
         let id = format!("law {law}, one step of {h:e} s");
-        let i = Inst::initialized(&id, None, &[("law", law), ("k_rock", 1e11), ("rop", 1.0)]);
+        let i = fmu().initialized(&id, None, &[("law", law), ("k_rock", 1e11), ("rop", 1.0)]);
         let rc = i.step_from(0.0);
         assert_eq!(rc, OK, "{:?}", i.log());
         let rc = i.do_step(DT, h);

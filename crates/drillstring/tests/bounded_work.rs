@@ -3,16 +3,16 @@
 //! exponential of the input-augmented system per new step length or J), co-simulates, and the
 //! steps whose exponential would need more squarings than the adapter's budget are refused with
 //! one line that says the longest step that would do (`bound_work` in
-//! crates/drillstring/src/adapter.rs). The host's hang guard (CALL_TIME_LIMIT) holds every call;
+//! crates/drillstring/src/adapter.rs). The host's hang guard (`Settings::call_time_limit`) holds every call;
 //! the times are figures, printed with `--nocapture`, not asserted. A test binary of its own, so
 //! that the printed times are not those of calls competing with the other tests.
 //!
 //! Measured on the 2-core test machine (debug build, alone): a new exponential of the coupled
 //! N = 200 string takes 0.6-0.8 s, a cached step 0.3 ms, the uncoupled string's 0.14 s.
 
-#[path = "../../fmi2/tests/host/mod.rs"]
-mod host;
-use host::*;
+use fmi_host::*;
+
+fmi_host::fmu_under_test!();
 use std::time::Instant;
 
 /// The tests of this binary run one at a time: each is timed.
@@ -27,7 +27,7 @@ fn largest(id: &str, j: [f64; 4], extra: &[(&'static str, f64)]) -> Inst {
     let mut p: Vec<(&str, f64)> = LARGEST.to_vec();
     p.extend(J.into_iter().zip(j));
     p.extend(extra);
-    Inst::initialized(id, None, &p)
+    fmu().initialized(id, None, &p)
 }
 
 fn timed_step(i: &Inst, t: f64, h: f64, what: &str) -> Status {
@@ -101,7 +101,7 @@ fn a_co_simulation_of_the_largest_string() {
 #[test]
 fn calls_made_slow_on_purpose() {
     let _alone = ALONE.lock().unwrap_or_else(|e| e.into_inner());
-    let mut cat = Category::new("slow calls");
+    let mut cat = Category::new(fmu(), "slow calls");
     let coupled = [50.0, 2.0, 2.0, 1000.0];
     // (what, parameters, h, whether the step must be taken)
     #[rustfmt::skip]
@@ -130,7 +130,7 @@ fn calls_made_slow_on_purpose() {
     // Model 0 with a tiny inertia or mass: its small exponential may take many squarings.
     for (name, v) in [("J_b", 1e-300), ("m_a", 1e-300), ("k_t", 1e11)] {
         let id = format!("model 0, {name} = {v:e}");
-        let i = Inst::initialized(&id, None, &[(name, v)]);
+        let i = fmu().initialized(&id, None, &[(name, v)]);
         let rc = timed_step(&i, 0.0, 1e4, &id);
         let log = i.take_log();
         cat.check(&id, rc, &[OK, ERROR], &log, "fmi2DoStep", &[]);

@@ -5,9 +5,9 @@
 //! motion, in speed and in torque and load mode, for the pendulum and the distributed string; a
 //! step of 1e-13 s moves the outputs by their physics.
 
-#[path = "../../fmi2/tests/host/mod.rs"]
-mod host;
-use host::derivatives::*;
+use fmi_host::derivatives::*;
+
+fmi_host::fmu_under_test!();
 
 /// The inputs linear in time (the string takes order-1 derivatives), the tool's split loads of an
 /// activated ASST (docs/coupling.md), its interface inertia held.
@@ -38,11 +38,6 @@ const CASES: [&[(&str, f64)]; 3] = [
 ];
 
 #[test]
-fn every_real_input_takes_a_first_derivative() {
-    host::derivatives::every_real_input_takes_a_first_derivative();
-}
-
-#[test]
 fn every_output_derivative_is_the_rate_along_the_inputs() {
     for params in CASES {
         let drive = Drive {
@@ -51,7 +46,7 @@ fn every_output_derivative_is_the_rate_along_the_inputs() {
             orders: 1,
             unset: UNSET,
         };
-        for (name, rate, fd) in output_derivatives_are_the_rates_along_the_inputs(&drive, 200, 1e-6, &[], true) {
+        for (name, rate, fd) in output_derivatives_are_the_rates_along_the_inputs(fmu(), &drive, 200, 1e-6, &[], true) {
             println!("{params:?}: {name:>12} derivative {rate:+.9e} finite difference {fd:+.9e}");
         }
     }
@@ -67,7 +62,7 @@ fn a_rounding_step_moves_the_outputs_by_their_physics() {
                 orders,
                 unset: UNSET,
             };
-            for (name, change, bound) in a_rounding_step_moves_the_outputs_by_their_rates_only(&drive, 10_000) {
+            for (name, change, bound) in a_rounding_step_moves_the_outputs_by_their_rates_only(fmu(), &drive, 10_000) {
                 println!("{params:?}, orders {orders}: {name:>12} moved {change:+.3e} (bound {bound:.3e})");
             }
         }

@@ -1,21 +1,21 @@
-//! The hostile-caller tests that ASST.fmu passes (tests/fmi_hostile.rs at the root), for
-//! DrillString.fmu, through the generic C-like host of `crates/fmi2/tests/host`: each bad call
-//! answered with fmi2Error (fmi2Fatal only for an internal panic) and exactly one log line, the
-//! instance left in the error state. The parameters without physical meaning are those that
-//! `drillstring_model::Params::validate` refuses; the interface inertia of the tool must keep the
-//! lowest element's mass matrix positive definite; no call may take more than 1 s (checked for
-//! every call here; the largest string in tests/bounded_work.rs, a test binary of its own, so
-//! that no other test competes for the cores while it is timed).
+//! DrillString.fmu on the workspace's hostile host (`crates/fmi-host`, which ASST.fmu's suite uses
+//! too): the categories that need nothing of this FMU and the FMI 2.0 state machine, then its own:
+//! each bad call answered with fmi2Error (fmi2Fatal only for an internal panic) and exactly one log
+//! line, the instance left in the error state. The parameters without physical meaning are those
+//! that `drillstring_model::Params::validate` refuses; the interface inertia of the tool must keep
+//! the lowest element's mass matrix positive definite; every call is timed against the host's guard
+//! (the largest string in tests/bounded_work.rs, a test binary of its own, so that no other test
+//! competes for the cores while it is timed).
 //!
 //! Run with `--nocapture` to see the number of bad calls per category and the slowest calls.
 
-#[path = "../../fmi2/tests/host/mod.rs"]
-mod host;
-use host::states::Source;
-use host::*;
+use fmi_host::fmu_states::{self, Source};
+use fmi_host::*;
 
-// The categories that need nothing of this FMU.
-crate::generic_hostile_tests!();
+fmi_host::fmu_under_test!();
+
+// The categories that need nothing of this FMU but its XML, and the state machine.
+fmi_host::generic_tests!(fmu);
 
 /// Table entries with one parameter changed (value, why); the Integer ones go through
 /// fmi2SetInteger, which does not check the XML's min and max: validation at
@@ -52,7 +52,7 @@ const ABSURD: &[(&str, f64)] = &[
 
 #[test]
 fn parameters_without_physical_meaning() {
-    values::parameters_without_physical_meaning(WITHOUT_MEANING, ABSURD);
+    values::parameters_without_physical_meaning(fmu(), WITHOUT_MEANING, ABSURD);
 }
 
 /// What only a combination refuses (no length at all); model 2 with extreme geometry, refused at
@@ -60,8 +60,8 @@ fn parameters_without_physical_meaning() {
 /// valid.
 #[test]
 fn parameter_combinations() {
-    let mut cat = Category::new("parameter combinations");
-    let case = at(InitializationMode, "no length");
+    let mut cat = Category::new(fmu(), "parameter combinations");
+    let case = fmu().at(InitializationMode, "no length");
     assert_eq!((case.inst.set("L_pipe", 0.0), case.inst.set("L_collar", 0.0)), (OK, OK));
     let rc = case.inst.exit_init();
     let log = case.inst.take_log();
@@ -93,7 +93,7 @@ fn parameter_combinations() {
         };
         values::accepted_or_refused(&mut cat, &format!("{set:?}"), set, &names);
     }
-    let i = Inst::initialized(
+    let i = fmu().initialized(
         "transient",
         None,
         &[("ID_pipe", 0.2), ("OD_pipe", 0.25), ("model", 2.0)],
@@ -136,7 +136,7 @@ const SOURCE: Source = Source {
 
 #[test]
 fn bad_serialized_states() {
-    states::bad_serialized_states(&SOURCE);
+    fmu_states::bad_serialized_states(fmu(), Some(&SOURCE));
 }
 
 /// Interface inertias for which the lowest element's mass matrix is not positive definite: refused
@@ -144,7 +144,7 @@ fn bad_serialized_states() {
 /// the input and its value, for each model; the instance is then in the error state.
 #[test]
 fn an_indefinite_interface_inertia_is_refused() {
-    let mut cat = Category::new("indefinite interface inertia");
+    let mut cat = Category::new(fmu(), "indefinite interface inertia");
     type Set = &'static [(&'static str, f64)];
     let bad: [(Set, &str, f64); 6] = [
         (&[("J_tt", -1e6)], "J_tt", -1e6),
@@ -163,7 +163,7 @@ fn an_indefinite_interface_inertia_is_refused() {
             // (where set, then the call that must refuse it)
             for when in ["after a step", "before the first step", "in initialization mode"] {
                 let id = format!("model {model}: {set:?} {when}");
-                let inst = Inst::new(&id);
+                let inst = fmu().inst(&id);
                 assert_eq!(inst.setup(0.0, None), OK);
                 assert_eq!(inst.enter_init(), OK);
                 assert_eq!(inst.set("model", model), OK);
@@ -201,7 +201,7 @@ fn an_indefinite_interface_inertia_is_refused() {
 /// Input derivatives the string does not take: of order 2 (the inputs are linear over a step).
 #[test]
 fn input_derivatives_not_taken() {
-    let mut cat = Category::new("input derivatives not taken");
+    let mut cat = Category::new(fmu(), "input derivatives not taken");
     let md = &fmu().md;
     for v in md.by("Real", "input") {
         let (vr, words) = (v.vr, vec![w(&[&v.name]), w(&["2"])]);
@@ -229,7 +229,7 @@ fn input_derivatives_not_taken() {
 fn derivatives_of_held_inputs_are_accepted_and_ignored() {
     let md = &fmu().md;
     let outputs = |ignored: Option<(&str, f64)>| {
-        let i = Inst::try_new("held", true).expect("instantiate");
+        let i = fmu().try_inst("held", true).expect("instantiate");
         assert_eq!(i.setup(0.0, None), OK);
         assert_eq!(i.enter_init(), OK);
         assert_eq!(i.exit_init(), OK);

@@ -26,8 +26,8 @@ pub(crate) const CATEGORY_NAMES: [&CStr; 6] = [
 ];
 const ALL_CATEGORIES: u8 = 0b11_1111;
 /// Debug builds only: fmi2SetDebugLogging with this category panics inside the instance, so that
-/// tests/fmi_hostile.rs can check that a panic becomes fmi2Fatal with a log line and never
-/// reaches the host (issue 4). In release builds the category is unknown (fmi2Error).
+/// the hostile host's tests (crates/fmi-host) can check that a panic becomes fmi2Fatal with a log
+/// line and never reaches the host. In release builds the category is unknown (fmi2Error).
 #[cfg(debug_assertions)]
 pub const TEST_PANIC_CATEGORY: &str = "fmi2-test-panic";
 /// Messages about failed calls are delivered even when debug logging is off.

@@ -2,18 +2,23 @@
 //! derivative; parameter values without physical meaning; absurd magnitudes that are accepted,
 //! after which a step is finite or refused; fmi2DoStep's arguments; fmi2Instantiate's.
 
-use super::*;
+use crate::c_api::*;
+use crate::case::{Case, snapshot};
+use crate::category::{Category, name_words, value_words, w};
+use crate::fmi2_table::St::*;
+use crate::fmu::Fmu;
+use crate::inst::DT;
+use crate::log;
 use std::ffi::{CString, c_char, c_int};
 use std::ptr::null;
 
 /// NaN and +-Inf for every Real input (initialization mode, stepComplete), parameter
-/// (instantiated, initialization mode) and input derivative.
-pub fn non_finite_inputs_and_parameters() {
-    let mut cat = Category::new("NaN/Inf values");
-    let md = &fmu().md;
+/// (instantiated, initialization mode) and input derivative of order 1 and 2.
+pub fn non_finite_inputs_and_parameters(fmu: &'static Fmu) {
+    let mut cat = Category::new(fmu, "NaN/Inf values");
     let bad = [f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
-    for v in md.vars.iter().filter(|v| v.ty == "Real") {
-        let states: &[St] = match v.causality.as_str() {
+    for v in fmu.md.vars.iter().filter(|v| v.ty == "Real") {
+        let states: &[_] = match v.causality.as_str() {
             "input" => &[InitializationMode, StepComplete],
             "parameter" => &[Instantiated, InitializationMode],
             _ => &[],
@@ -47,18 +52,18 @@ pub fn non_finite_inputs_and_parameters() {
     cat.finish();
 }
 
-/// Parameter values without physical meaning, each set in the instantiated state and in
-/// initialization mode: refused at once by the set, or (parameters may pass through meaningless
-/// combinations while set one by one) by fmi2ExitInitializationMode; either way with one line
-/// naming the parameter and its value. `absurd`: huge but accepted magnitudes, after which the
-/// first step is finite or refused with one line.
-pub fn parameters_without_physical_meaning(cases: &[(&str, f64, &str)], absurd: &[(&str, f64)]) {
-    let mut cat = Category::new("parameters without meaning");
+/// Parameter values without physical meaning (name, value, why), each set in the instantiated
+/// state and in initialization mode: refused at once by the set, or (parameters may pass through
+/// meaningless combinations while set one by one) by fmi2ExitInitializationMode; either way with
+/// one line naming the parameter and its value. `absurd`: huge or tiny magnitudes that
+/// initialization may accept, after which the first step is finite or refused with one line.
+pub fn parameters_without_physical_meaning(fmu: &'static Fmu, cases: &[(&str, f64, &str)], absurd: &[(&str, f64)]) {
+    let mut cat = Category::new(fmu, "parameters without meaning");
     for &(name, value, why) in cases {
         for state in [Instantiated, InitializationMode] {
             let id = format!("{name} = {value:e} ({why}) set in {state:?}");
-            let case = at(state, &id);
-            let (mut rc, mut fname) = (case.inst.set(name, value), Inst::setter(name));
+            let case = fmu.at(state, &id);
+            let (mut rc, mut fname) = (case.inst.set(name, value), case.inst.setter(name));
             if rc == OK {
                 // accepted for now: initialization must refuse the set as a whole
                 if state == Instantiated {
@@ -87,13 +92,13 @@ pub fn parameters_without_physical_meaning(cases: &[(&str, f64, &str)], absurd: 
 /// set or by fmi2ExitInitializationMode with one line naming its parameter (one of `names`),
 /// or accepted, after which the first step is finite or refused with one line; never a NaN.
 pub fn accepted_or_refused(cat: &mut Category, id: &str, set: &[(&str, f64)], names: &[&str]) {
-    let case = at(InitializationMode, id);
+    let case = cat.fmu.at(InitializationMode, id);
     let (name, value) = *set.last().unwrap();
     let mut rc = OK;
     let mut fname = "";
     for &(p, v) in set {
         if rc == OK {
-            (rc, fname) = (case.inst.set(p, v), Inst::setter(p));
+            (rc, fname) = (case.inst.set(p, v), case.inst.setter(p));
         }
     }
     if rc == OK {
@@ -125,8 +130,8 @@ pub fn accepted_or_refused(cat: &mut Category, id: &str, set: &[(&str, f64)], na
 }
 
 /// An instance at t = DT after one step, with a stop time.
-fn reach_stop(id: &str, stop: f64) -> Case {
-    let inst = Inst::initialized(id, Some(stop), &[]);
+fn reach_stop(fmu: &'static Fmu, id: &str, stop: f64) -> Case {
+    let inst = fmu.initialized(id, Some(stop), &[]);
     assert_eq!(inst.step_from(0.0), OK);
     let snapshot = snapshot(&inst);
     inst.take_log();
@@ -134,9 +139,10 @@ fn reach_stop(id: &str, stop: f64) -> Case {
 }
 
 /// fmi2DoStep with h <= 0 or not finite, a communication point that is not the current time, a
-/// step past the stop time.
-pub fn bad_do_step_arguments() {
-    let mut cat = Category::new("bad DoStep arguments");
+/// step past the stop time; and what is not an error: rounding noise on the communication point,
+/// steps that end at the stop time up to rounding.
+pub fn bad_do_step_arguments(fmu: &'static Fmu) {
+    let mut cat = Category::new(fmu, "bad DoStep arguments");
     let (stop, t0) = (1.0, DT);
     let cases: Vec<(&str, f64, f64, Vec<String>)> = vec![
         ("h = 0", t0, 0.0, value_words(0.0)),
@@ -163,16 +169,17 @@ pub fn bad_do_step_arguments() {
         ),
     ];
     for (id, t, h, words) in cases {
-        let case = reach_stop(id, stop);
+        let case = reach_stop(fmu, id, stop);
         let rc = case.inst.do_step(t, h);
         let log = case.inst.take_log();
         if cat.check(id, rc, &[ERROR], &log, "fmi2DoStep", &[words]) {
             cat.check_state(id, &case, Error);
         }
     }
-    // Rounding noise on the communication point is the current time.
+    // Rounding noise on the communication point is the current time: t off by 1 ulp or by
+    // 1e-13 s.
     for eps in [0.0, 1e-13, -1e-13, f64::EPSILON * t0, -f64::EPSILON * t0] {
-        let case = reach_stop(&format!("t0 + {eps:e}"), stop);
+        let case = reach_stop(fmu, &format!("t0 + {eps:e}"), stop);
         assert_eq!(
             case.inst.do_step(t0 + eps, DT),
             OK,
@@ -180,15 +187,25 @@ pub fn bad_do_step_arguments() {
             case.inst.log()
         );
     }
+    // A step ending at the stop time up to rounding is legal: 0.001 + 999 * 0.001 in floating
+    // point.
+    let case = reach_stop(fmu, "up to the stop time", stop);
+    let mut t = t0;
+    for _ in 0..999 {
+        assert_eq!(case.inst.do_step(t, DT), OK, "t = {t}: {:?}", case.inst.log());
+        t += DT;
+    }
+    assert!(case.inst.take_problems().is_empty());
     cat.finish();
 }
 
 /// fmi2Instantiate with a wrong GUID, a NULL or empty name, another FMU type, NULL callbacks:
-/// NULL, and one line at fmi2Error where there is a logger.
-pub fn bad_instantiate_arguments() {
-    let mut cat = Category::new("bad fmi2Instantiate");
-    let f = &fmu().f;
-    let guid = fmu().guid.to_str().unwrap().to_string();
+/// NULL, and one line at fmi2Error where there is a logger. And what is legal: no resource
+/// location or an empty one, no memory callbacks, printf directives in the instance name.
+pub fn bad_instantiate_arguments(fmu: &'static Fmu) {
+    let mut cat = Category::new(fmu, "bad fmi2Instantiate");
+    let f = &fmu.f;
+    let guid = fmu.guid.to_str().unwrap().to_string();
     let cs = |s: &str| CString::new(s).unwrap();
     let (wrong, empty, name) = (cs("{00000000-0000-0000-0000-000000000000}"), cs(""), cs("hostile"));
     let other_case = cs(&if guid.to_uppercase() != guid {
@@ -197,10 +214,11 @@ pub fn bad_instantiate_arguments() {
         guid.to_lowercase()
     });
     let truncated = cs(&guid[..guid.len() - 1]);
-    let good = fmu().guid.as_ptr();
+    let res = cs("file:///nonexistent/resources");
+    let good = fmu.guid.as_ptr();
     // The logger of a live recorder.
-    let probe = Inst::new("registry-probe");
-    let cb = Inst::callbacks(&probe.rec);
+    let probe = fmu.inst("registry-probe");
+    let cb = log::callbacks(&probe.rec);
     let rows: Vec<(&str, *const c_char, c_int, *const c_char, Vec<String>)> = vec![
         ("wrong GUID", name.as_ptr(), CO_SIMULATION, wrong.as_ptr(), w(&["guid"])),
         ("empty GUID", name.as_ptr(), CO_SIMULATION, empty.as_ptr(), w(&["guid"])),
@@ -224,29 +242,30 @@ pub fn bad_instantiate_arguments() {
             name.as_ptr(),
             MODEL_EXCHANGE,
             good,
-            w(&["fmuType", "Model Exchange", "0"]),
+            w(&["fmuType", "Model Exchange", "ModelExchange", "0"]),
         ),
         ("fmuType 2", name.as_ptr(), 2, good, w(&["2"])),
         ("fmuType -1", name.as_ptr(), -1, good, w(&["-1"])),
+        ("fmuType 12345", name.as_ptr(), 12345, good, w(&["12345"])),
         (
             "NULL instanceName",
             null(),
             CO_SIMULATION,
             good,
-            w(&["instanceName", "name"]),
+            w(&["instanceName", "instance name", "name"]),
         ),
         (
             "empty instanceName",
             empty.as_ptr(),
             CO_SIMULATION,
             good,
-            w(&["instanceName", "name"]),
+            w(&["instanceName", "instance name", "name"]),
         ),
     ];
     for (id, nm, ty, g, words) in rows {
         probe.take_log();
         // SAFETY: NULL or valid strings, valid callbacks.
-        let c = unsafe { (f.instantiate)(nm, ty, g, c"".as_ptr(), &*cb, 0, 0) };
+        let c = unsafe { (f.instantiate)(nm, ty, g, res.as_ptr(), &*cb, 0, 0) };
         if !c.is_null() {
             // SAFETY: the instance just made.
             unsafe { (f.free_instance)(c) };
@@ -263,7 +282,7 @@ pub fn bad_instantiate_arguments() {
         ("NULL logger", &no_logger as *const CallbackFunctions),
     ] {
         // SAFETY: valid strings; NULL or valid callbacks.
-        let c = unsafe { (f.instantiate)(name.as_ptr(), CO_SIMULATION, good, c"".as_ptr(), cbp, 0, 1) };
+        let c = unsafe { (f.instantiate)(name.as_ptr(), CO_SIMULATION, good, res.as_ptr(), cbp, 0, 1) };
         cat.tried += 1;
         if !c.is_null() {
             // SAFETY: the instance just made.
@@ -271,7 +290,8 @@ pub fn bad_instantiate_arguments() {
             cat.fail(id, "returned an instance".into());
         }
     }
-    // Legal: NULL resource location, NULL memory callbacks (canNotUseMemoryManagementFunctions),
+    // Legal: NULL resource location (importers pass it when the FMU has no resources) and an
+    // empty one, NULL memory callbacks (canNotUseMemoryManagementFunctions: they are ignored),
     // an instance name with printf directives (passed to the logger through "%s").
     let no_alloc = CallbackFunctions {
         allocate_memory: None,
@@ -279,19 +299,16 @@ pub fn bad_instantiate_arguments() {
         ..*cb
     };
     let fmt_name = cs("%s%n%s");
+    let with_logger: *const CallbackFunctions = &*cb;
     for (id, nm, loc, cbp) in [
-        (
-            "NULL fmuResourceLocation",
-            name.as_ptr(),
-            null(),
-            &*cb as *const CallbackFunctions,
-        ),
-        ("NULL allocateMemory/freeMemory", name.as_ptr(), c"".as_ptr(), &no_alloc),
+        ("NULL fmuResourceLocation", name.as_ptr(), null(), with_logger),
+        ("empty fmuResourceLocation", name.as_ptr(), empty.as_ptr(), with_logger),
+        ("NULL allocateMemory/freeMemory", name.as_ptr(), res.as_ptr(), &no_alloc),
         (
             "printf directives in instanceName",
             fmt_name.as_ptr(),
-            c"".as_ptr(),
-            &*cb,
+            res.as_ptr(),
+            with_logger,
         ),
     ] {
         // SAFETY: valid arguments; the instance is freed at the end of the block.
@@ -319,7 +336,6 @@ pub fn bad_instantiate_arguments() {
             "{id}: {log:?}"
         );
     }
-    // SAFETY: a counter of the shim.
-    assert_eq!(unsafe { (shim().alloc_calls)() }, 0, "allocateMemory is never called");
+    assert_eq!(log::memory_calls().0, 0, "allocateMemory is never called");
     cat.finish();
 }

@@ -1,9 +1,12 @@
 //! 10 000 instantiate/step/free cycles through the C API leave the resident set size where it
-//! was (issue 4, item 4). Alone in its test binary: other tests running in parallel threads
-//! would move the RSS. Valgrind memcheck of a whole simulation: scripts/valgrind.sh.
+//! was, measured in a process of its own (the test runs itself again, alone: other tests running
+//! in parallel threads would move the RSS); valgrind memcheck of a whole simulation by the native
+//! C host (scripts/valgrind.sh does the same for any binary).
 
-mod robust_support;
-use robust_support::*;
+use crate::robust::c_host;
+use crate::{fmu, input_vrs, paper_inputs};
+use fmi_host::{DT, OK, assert_no_violations, snapshot};
+use std::process::Command;
 
 fn rss_pages() -> i64 {
     let s = std::fs::read_to_string("/proc/self/statm").unwrap();
@@ -11,10 +14,9 @@ fn rss_pages() -> i64 {
 }
 
 fn cycle(k: usize) {
-    let i = Inst::initialized(&format!("cycle-{k}"), None);
-    let md = &fmu().md;
-    let vrs: Vec<u32> = INPUTS.iter().map(|n| md.vr(n)).collect();
-    let (reals, ints) = output_vrs();
+    let i = fmu().initialized(&format!("cycle-{k}"), None, &[]);
+    let vrs = input_vrs();
+    let (reals, ints) = fmu().md.output_vrs();
     for s in 0..10 {
         let t = s as f64 * DT;
         assert_eq!(i.set_reals(&vrs, &paper_inputs(t)), OK);
@@ -24,6 +26,7 @@ fn cycle(k: usize) {
     }
     let mut st = snapshot(&i);
     let mut n = 0;
+    // SAFETY: the instance's own state, a buffer of its size.
     unsafe {
         assert_eq!((fmu().f.serialized_fmu_state_size)(i.c, st, &mut n), OK);
         let mut buf = vec![0u8; n];
@@ -33,10 +36,29 @@ fn cycle(k: usize) {
     assert_eq!(i.terminate(), OK);
 }
 
+/// Set in the process that measures the RSS.
+const ALONE: &str = "ASST_MEMORY_TEST_ALONE";
+
 /// 10 000 cycles: after a warm-up of 1 000 the RSS may not grow by more than 64 pages (256 KiB,
 /// allocator noise); a leak of even 32 bytes per cycle would show as 70 pages.
 #[test]
 fn ten_thousand_instantiate_step_free_cycles_do_not_grow() {
+    if std::env::var_os(ALONE).is_none() {
+        let name = "memory::ten_thousand_instantiate_step_free_cycles_do_not_grow";
+        let out = Command::new(std::env::current_exe().unwrap())
+            .args([name, "--exact", "--test-threads=1", "--nocapture"])
+            .env(ALONE, "1")
+            .output()
+            .unwrap();
+        let (stdout, stderr) = (
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr),
+        );
+        eprintln!("{stderr}");
+        assert!(out.status.success(), "the test alone: {stdout}{stderr}");
+        assert!(stdout.contains("1 passed"), "the test alone ran: {stdout}");
+        return;
+    }
     for k in 0..1000 {
         cycle(k);
     }
@@ -63,17 +85,8 @@ fn ten_thousand_instantiate_step_free_cycles_do_not_grow() {
 /// scripts/valgrind.sh does the same for any binary, e.g. the packaged release build.
 #[test]
 fn valgrind_memcheck_of_a_full_simulation() {
-    use std::process::Command;
-    let host = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("vg-host-{}", std::process::id()));
-    let st = Command::new("gcc")
-        .args(["-O1", "-g", "-Wall", "-Werror", "-o"])
-        .arg(&host)
-        .arg(manifest_dir().join("tests/host/host.c"))
-        .args(["-ldl", "-lm"])
-        .status()
-        .unwrap();
-    assert!(st.success());
-    let xml = model_description_file();
+    let host = c_host("valgrind-host", &["-O1", "-g"]);
+    let xml = fmu().model_description_file();
     let out = Command::new("valgrind")
         .args([
             "--tool=memcheck",
@@ -84,7 +97,7 @@ fn valgrind_memcheck_of_a_full_simulation() {
             "-q",
         ])
         .arg(&host)
-        .arg(so_path())
+        .arg(fmu().so_path())
         .arg(&xml)
         .arg("simulate")
         .output()

@@ -1,13 +1,12 @@
 //! The derivatives ASST.fmu promises (canInterpolateInputs, maxOutputDerivativeOrder = 1) and the
-//! short last step of a master's rounded time, through the workspace's generic C-like host
-//! (`crates/fmi2/tests/host`, the companions' suites use it too): every Real input takes an
-//! order-1 derivative, every Real output's derivative is its rate along the inputs' motion (a
+//! short last step of a master's rounded time, through the host's `derivatives` room (the
+//! companions' suites use it too): every Real input takes an order-1 derivative (a generic test),
+//! every Real output's derivative is its rate along the inputs' motion (a
 //! finite difference over a short step), and a step of 1e-13 s after 10 000 steps moves the
 //! outputs by their physics, with values only, velocities or both derivatives.
 
-#[path = "../crates/fmi2/tests/host/mod.rs"]
-mod host;
-use host::derivatives::*;
+use crate::fmu;
+use fmi_host::derivatives::*;
 
 /// The tool activated and compressing at t0 = 0.3 s (Table 2, the top accelerating, the loads
 /// rising), with the energy tallies on: every output moves but the interface inertia, constant
@@ -26,11 +25,6 @@ const MOTION: &[Motion] = &[
 ];
 const STILL: &[&str] = &["J_tt", "J_tu", "J_ut", "J_uu", "D_impact"];
 
-#[test]
-fn every_real_input_takes_a_first_derivative() {
-    host::derivatives::every_real_input_takes_a_first_derivative();
-}
-
 /// The outputs' derivatives are those of the FMU's input model over the step: with values and
 /// both derivatives of a quadratic motion it is the motion itself, and the difference may set the
 /// inputs again after the short step; with velocities only (what OMSimulator passes) the top's
@@ -45,7 +39,7 @@ fn every_output_derivative_is_the_rate_along_the_inputs() {
             orders,
             unset: &[],
         };
-        let report = output_derivatives_are_the_rates_along_the_inputs(&drive, 300, 1e-6, STILL, reset);
+        let report = output_derivatives_are_the_rates_along_the_inputs(fmu(), &drive, 300, 1e-6, STILL, reset);
         for (name, rate, fd) in report {
             println!("orders {orders}, reset {reset}: {name:>12} derivative {rate:+.9e} finite difference {fd:+.9e}");
         }
@@ -61,7 +55,7 @@ fn a_rounding_step_moves_the_outputs_by_their_physics() {
             orders,
             unset: &[],
         };
-        for (name, change, bound) in a_rounding_step_moves_the_outputs_by_their_rates_only(&drive, 10_000) {
+        for (name, change, bound) in a_rounding_step_moves_the_outputs_by_their_rates_only(fmu(), &drive, 10_000) {
             println!("orders {orders}: {name:>12} moved {change:+.3e} (bound {bound:.3e})");
         }
     }

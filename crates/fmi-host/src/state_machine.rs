@@ -1,76 +1,98 @@
-//! The FMI 2.0 Co-Simulation state machine, written down from the standard and checked against the
-//! binary: every one of the 34 functions called in every state (issue 4, item 1).
+//! The FMI 2.0 Co-Simulation state machine, written down from the standard (`fmi2_table`) and
+//! checked against the binary: every one of the 34 functions called in every state, the
+//! conditions of the table on fmi2Set*, and the recovery from fmi2Error by a stored FMU state
+//! (FMI 2.0 s.2.1.3).
 //!
-//! Source of the expected table: FMI 2.0.4, section 4.2.4 "State Machine of Calling Sequence from
-//! Master to Slave" (modelica/fmi-standard, branch v2.0.x, docs/4_2_co-simulation_api.adoc), and
-//! section 2.1.3 for what fmi2Error and fmi2Fatal do to an instance. It is typed in here by hand,
-//! independently of the implementation's own table.
-//!
-//! States our FMU cannot enter: `stepInProgress` and `stepCanceled` exist only after fmi2DoStep
-//! returned fmi2Pending, which a synchronous slave never does (asserted below: no DoStep of the
-//! whole suite returns fmi2Pending). `stepFailed` follows an fmi2Discard from fmi2DoStep; the
-//! tests reach it only if the FMU has a way to discard a step (see `reach_step_failed`).
+//! States a synchronous FMU cannot enter: `stepInProgress` and `stepCanceled` exist only after
+//! fmi2DoStep returned fmi2Pending, which a synchronous slave never does (asserted: no fmi2DoStep
+//! of the suite returns fmi2Pending). `stepFailed` follows an fmi2Discard from fmi2DoStep, which
+//! these FMUs never return ([`Fmu::reach`]).
 
-mod robust_support;
-use robust_support::*;
-use std::ffi::{c_char, c_int};
+use crate::c_api::*;
+use crate::case::{Case, assert_in_state, snapshot};
+use crate::category::panic_text;
+use crate::description::Var;
+use crate::fmi2_table::*;
+use crate::fmu::Fmu;
+use crate::fmu_states::serialized_snapshot;
+use crate::inst::DT;
+use crate::log::{LogLine, assert_no_violations};
+use std::ffi::{CStr, c_char, c_int};
 use std::ptr::{null, null_mut};
 
-#[test]
-fn the_table_lists_exactly_the_34_exported_functions() {
+/// The table names exactly the 34 functions the host loads, which the FMU exports (loading
+/// resolves every symbol, or panics naming the missing one).
+pub fn the_table_lists_exactly_the_34_exported_functions(fmu: &'static Fmu) {
     let names: Vec<&str> = TABLE.iter().map(|r| r.0).collect();
     assert_eq!(names, ALL_FUNCTIONS, "table and loader disagree");
-    // Loading resolves every symbol, or panics naming the missing one (DESIGN s.4 pitfall 1).
-    let _ = fmu();
+    assert_eq!(names.len(), 34);
+    assert!(!fmu.guid.is_empty());
 }
 
-// ---------------------------------------------------------------------------------------------
-// One legal-argument call of each function
+/// The variable a legal fmi2SetReal sets in `state`: a parameter that may be set before the end
+/// of initialization (conditions 1 and 3 of the table), an input after it (condition 6).
+fn settable(fmu: &Fmu, state: St) -> Var {
+    let md = &fmu.md;
+    if matches!(state, Instantiated | InitializationMode) {
+        let p = |v: &&Var| {
+            v.ty == "Real" && v.causality == "parameter" && v.variability != "constant" && v.initial == "exact"
+        };
+        md.vars
+            .iter()
+            .find(p)
+            .cloned()
+            .expect("a Real parameter with initial = exact")
+    } else {
+        md.first("Real", "input")
+    }
+}
 
 /// Calls `f` with arguments that are valid apart from the state: for the Set functions a
 /// variable that meets the table's condition in `state` (so that only the state decides).
 /// Returns None for fmi2FreeInstance (void).
 fn call(f: &str, case: &mut Case, state: St) -> Option<Status> {
-    let fns = &fmu().f;
-    let md = &fmu().md;
+    let fmu = case.inst.fmu;
+    let fns = &fmu.f;
+    let md = &fmu.md;
     let c = case.inst.c;
-    let out_real = md.by("Real", "output")[0].vr;
-    let out_int = md.by("Integer", "output")[0].vr;
-    let param = md.var("M_b").clone();
-    let input = md.var("Phi_t").clone();
-    // The variable to set: a fixed parameter before the end of initialization (conditions 1, 3),
-    // an input after it (condition 6).
-    let settable = if matches!(state, Instantiated | InitializationMode) {
-        &param
+    let out_real = md.first("Real", "output").vr;
+    // An Integer to read: an output, else any Integer variable (none: nothing to read).
+    let ints = md.by("Integer", "output");
+    let int = ints
+        .first()
+        .copied()
+        .or_else(|| md.vars.iter().find(|v| v.ty == "Integer"));
+    let (out_int, n_int) = int.map_or((0, 0), |v| (v.vr, 1));
+    let input = md.first("Real", "input");
+    let var = settable(fmu, state);
+    let set_value = if var.causality == "input" {
+        let (vrs, values) = fmu.inputs_at(case.t);
+        values[vrs.iter().position(|vr| *vr == var.vr).unwrap()]
     } else {
-        &input
-    };
-    let set_value = if settable.name == "Phi_t" {
-        std::f64::consts::PI * case.t
-    } else {
-        param.start.unwrap()
+        var.start.unwrap()
     };
     let mut r = [0.0f64];
     let mut i = [0 as c_int];
     let mut s: *const c_char = null();
     let mut size = 0usize;
+    // SAFETY: a live instance (or one the test frees here) and valid pointers throughout.
     unsafe {
         Some(match f {
             "fmi2GetTypesPlatform" => {
                 let p = (fns.get_types_platform)();
-                assert_eq!(std::ffi::CStr::from_ptr(p).to_str().unwrap(), "default");
+                assert_eq!(CStr::from_ptr(p).to_str().unwrap(), "default");
                 OK
             }
             "fmi2GetVersion" => {
                 let p = (fns.get_version)();
-                assert_eq!(std::ffi::CStr::from_ptr(p).to_str().unwrap(), "2.0");
+                assert_eq!(CStr::from_ptr(p).to_str().unwrap(), "2.0");
                 OK
             }
             "fmi2SetDebugLogging" => (fns.set_debug_logging)(c, 1, 0, null()),
             "fmi2Instantiate" => unreachable!(),
             "fmi2FreeInstance" => {
                 (fns.free_instance)(c);
-                case.inst.freed = true;
+                case.inst.forget();
                 return None;
             }
             "fmi2SetupExperiment" => (fns.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0),
@@ -79,10 +101,10 @@ fn call(f: &str, case: &mut Case, state: St) -> Option<Status> {
             "fmi2Terminate" => (fns.terminate)(c),
             "fmi2Reset" => (fns.reset)(c),
             "fmi2GetReal" => (fns.get_real)(c, &out_real, 1, r.as_mut_ptr()),
-            "fmi2GetInteger" => (fns.get_integer)(c, &out_int, 1, i.as_mut_ptr()),
+            "fmi2GetInteger" => (fns.get_integer)(c, &out_int, n_int, i.as_mut_ptr()),
             "fmi2GetBoolean" => (fns.get_boolean)(c, null(), 0, null_mut()),
             "fmi2GetString" => (fns.get_string)(c, null(), 0, null_mut()),
-            "fmi2SetReal" => (fns.set_real)(c, &settable.vr, 1, &set_value),
+            "fmi2SetReal" => (fns.set_real)(c, &var.vr, 1, &set_value),
             "fmi2SetInteger" => (fns.set_integer)(c, null(), 0, null()),
             "fmi2SetBoolean" => (fns.set_boolean)(c, null(), 0, null()),
             "fmi2SetString" => (fns.set_string)(c, null(), 0, null()),
@@ -115,7 +137,7 @@ fn call(f: &str, case: &mut Case, state: St) -> Option<Status> {
                 (fns.serialize_fmu_state)(c, case.snapshot, buf.as_mut_ptr(), n)
             }
             "fmi2DeSerializeFMUstate" => {
-                let bytes = serialized_snapshot();
+                let bytes = serialized_snapshot(fmu, None);
                 let mut st = null_mut();
                 let rc = (fns.de_serialize_fmu_state)(c, bytes.as_ptr(), bytes.len(), &mut st);
                 if rc <= WARNING {
@@ -155,9 +177,9 @@ fn call(f: &str, case: &mut Case, state: St) -> Option<Status> {
 /// What a legal call does, when the FMU supports the function at all.
 /// `Some(st)`: returns fmi2OK and the instance is then in `st`.
 /// `None`: the standard leaves the status open (a status that the slave cannot give) or the
-/// capability is absent (fmi2GetDirectionalDerivative: providesDirectionalDerivative is false):
+/// capability is absent (fmi2GetDirectionalDerivative without providesDirectionalDerivative):
 /// any non-fatal answer, and fmi2Error only with a log line.
-fn legal_outcome(f: &str, s: St) -> Option<St> {
+fn legal_outcome(fmu: &Fmu, f: &str, s: St) -> Option<St> {
     match f {
         "fmi2SetupExperiment" => Some(Instantiated),
         "fmi2EnterInitializationMode" => Some(InitializationMode),
@@ -171,13 +193,7 @@ fn legal_outcome(f: &str, s: St) -> Option<St> {
             Terminated | Error | Fatal => StepComplete,
             other => other,
         }),
-        "fmi2GetDirectionalDerivative" => {
-            if fmu().md.raw.contains("providesDirectionalDerivative=\"true\"") {
-                Some(s)
-            } else {
-                None
-            }
-        }
+        "fmi2GetDirectionalDerivative" => fmu.md.provides_directional_derivative.then_some(s),
         // DoStepStatus / PendingStatus are defined only after fmi2Pending; no Integer status
         // kind exists: the slave may answer fmi2Discard (FMI 2.0 s.4.2.3).
         "fmi2GetStatus" | "fmi2GetIntegerStatus" | "fmi2GetStringStatus" => None,
@@ -189,14 +205,20 @@ fn errors_of(lines: &[LogLine]) -> Vec<&LogLine> {
     lines.iter().filter(|l| l.status >= ERROR).collect()
 }
 
+/// Runs `check` on a case, a failure (a panic) recorded with `ctx`.
+fn checked(failures: &mut Vec<String>, ctx: &str, what: &str, check: impl FnOnce()) {
+    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(check));
+    if let Err(e) = r {
+        failures.push(format!("{ctx}: {what}: {}", panic_text(&e)));
+    }
+}
+
 /// Every function (but fmi2Instantiate, which has no instance) in every reachable state: a legal
 /// call succeeds and moves to the standard's next state; an illegal one returns fmi2Error, logs
-/// exactly one error line naming the function and the state, and leaves the instance in error
-/// (or fatal, once fatal).
-#[test]
-fn every_function_in_every_state() {
-    let mut tried = 0;
-    let mut illegal = 0;
+/// exactly one error line naming the function, and leaves the instance in error (or fatal, once
+/// fatal).
+pub fn every_function_in_every_state(fmu: &'static Fmu) {
+    let (mut tried, mut illegal) = (0, 0);
     let mut unreachable = Vec::new();
     let mut failures = Vec::new();
     for state in STATES {
@@ -204,20 +226,17 @@ fn every_function_in_every_state() {
             if *f == "fmi2Instantiate" {
                 continue;
             }
-            let Some(mut case) = reach(state, &format!("sm-{f}-{state:?}")) else {
+            let Some(mut case) = fmu.reach(state, &format!("sm-{f}-{state:?}")) else {
                 if !unreachable.contains(&state) {
                     unreachable.push(state);
                 }
                 continue;
             };
-            // For fmi2SerializeFMUstate the size query must have been legal; not needed with a
-            // buffer large enough.
             tried += 1;
             let a = cell(f, state);
             let ctx = format!("{f} in {state:?} (table: {a:?})");
             let rc = call(f, &mut case, state);
             let log = case.inst.take_log();
-            let allowed = a != N;
             if *f == "fmi2GetTypesPlatform" || *f == "fmi2GetVersion" {
                 continue; // no instance argument: allowed everywhere, checked in `call`
             }
@@ -226,40 +245,7 @@ fn every_function_in_every_state() {
                 // fatal instance must at least not crash the host (it just did not).
                 continue;
             };
-            if allowed {
-                match legal_outcome(f, state) {
-                    Some(next) if state != Fatal => {
-                        if rc != OK {
-                            failures.push(format!("{ctx}: legal call gave {}: {log:?}", status_name(rc)));
-                            continue;
-                        }
-                        if !errors_of(&log).is_empty() {
-                            failures.push(format!("{ctx}: legal call logged errors: {log:?}"));
-                        }
-                        let mut c2 = case;
-                        if *f == "fmi2DoStep" {
-                            c2.t += DT;
-                        }
-                        let r =
-                            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| assert_in_state(&c2, next, &ctx)));
-                        if let Err(e) = r {
-                            failures.push(format!("{ctx}: after the legal call: {}", panic_text(&e)));
-                        }
-                    }
-                    _ => {
-                        if rc == FATAL || rc == PENDING || !(0..=5).contains(&rc) {
-                            failures.push(format!("{ctx}: gave {}: {log:?}", status_name(rc)));
-                        } else if rc >= ERROR && errors_of(&log).len() != 1 {
-                            failures.push(format!(
-                                "{ctx}: {} without exactly one error line: {log:?}",
-                                status_name(rc)
-                            ));
-                        } else if rc == DISCARD && log.iter().filter(|l| l.status == DISCARD).count() > 1 {
-                            failures.push(format!("{ctx}: discard logged more than once: {log:?}"));
-                        }
-                    }
-                }
-            } else {
+            if a == N {
                 illegal += 1;
                 let expect = if state == Fatal { [ERROR, FATAL] } else { [ERROR, ERROR] };
                 if !expect.contains(&rc) {
@@ -273,9 +259,38 @@ fn every_function_in_every_state() {
                     failures.push(format!("{ctx}: the log line does not name {f}: {:?}", errs[0].text));
                 }
                 let next = if state == Fatal { Fatal } else { Error };
-                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| assert_in_state(&case, next, &ctx)));
-                if let Err(e) = r {
-                    failures.push(format!("{ctx}: after the illegal call: {}", panic_text(&e)));
+                checked(&mut failures, &ctx, "after the illegal call", || {
+                    assert_in_state(&case, next, &ctx)
+                });
+                continue;
+            }
+            match legal_outcome(fmu, f, state) {
+                Some(next) if state != Fatal => {
+                    if rc != OK {
+                        failures.push(format!("{ctx}: legal call gave {}: {log:?}", status_name(rc)));
+                        continue;
+                    }
+                    if !errors_of(&log).is_empty() {
+                        failures.push(format!("{ctx}: legal call logged errors: {log:?}"));
+                    }
+                    if *f == "fmi2DoStep" {
+                        case.t += DT;
+                    }
+                    checked(&mut failures, &ctx, "after the legal call", || {
+                        assert_in_state(&case, next, &ctx)
+                    });
+                }
+                _ => {
+                    if rc == FATAL || rc == PENDING || !(0..=5).contains(&rc) {
+                        failures.push(format!("{ctx}: gave {}: {log:?}", status_name(rc)));
+                    } else if rc >= ERROR && errors_of(&log).len() != 1 {
+                        failures.push(format!(
+                            "{ctx}: {} without exactly one error line: {log:?}",
+                            status_name(rc)
+                        ));
+                    } else if rc == DISCARD && log.iter().filter(|l| l.status == DISCARD).count() > 1 {
+                        failures.push(format!("{ctx}: discard logged more than once: {log:?}"));
+                    }
                 }
             }
         }
@@ -293,25 +308,15 @@ fn every_function_in_every_state() {
     );
 }
 
-fn panic_text(e: &Box<dyn std::any::Any + Send>) -> String {
-    e.downcast_ref::<String>()
-        .cloned()
-        .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
-        .unwrap_or_default()
-}
-
 /// Setting variables that the table's footnotes exclude in a state: (1) before initialization
-/// only initial=exact/approx; (3) in Initialization Mode initial=exact or inputs; (6) after it
-/// only inputs and tunable parameters (we have none). Calculated parameters and outputs never.
-#[test]
-fn set_conditions_of_the_table() {
-    let md = &fmu().md;
+/// only initial = exact or approx; (3) in Initialization Mode initial = exact, or inputs; (6)
+/// after it only inputs and tunable parameters. Calculated parameters and outputs never.
+pub fn set_conditions_of_the_table(fmu: &'static Fmu) {
     let mut tried = 0;
     let mut failures = Vec::new();
     for state in [Instantiated, InitializationMode, StepComplete] {
-        for v in md.vars.iter().filter(|v| v.ty == "Real" || v.ty == "Integer") {
-            let cond = cell("fmi2SetReal", state);
-            let ok = match cond {
+        for v in fmu.md.vars.iter().filter(|v| v.ty == "Real" || v.ty == "Integer") {
+            let ok = match cell("fmi2SetReal", state) {
                 C1 => v.variability != "constant" && (v.initial == "exact" || v.initial == "approx"),
                 C3 => v.variability != "constant" && v.initial == "exact" || v.causality == "input",
                 C6 => v.causality == "input" || (v.causality == "parameter" && v.variability == "tunable"),
@@ -322,16 +327,9 @@ fn set_conditions_of_the_table() {
             if state == Instantiated && v.causality == "input" {
                 continue;
             }
-            let case = reach(state, &format!("cond-{}-{state:?}", v.name)).unwrap();
+            let case = fmu.at(state, &format!("cond-{}-{state:?}", v.name));
             let value = v.start.unwrap_or(if v.causality == "input" { 0.0 } else { 1.0 });
-            let rc = unsafe {
-                if v.ty == "Real" {
-                    (fmu().f.set_real)(case.inst.c, &v.vr, 1, &value)
-                } else {
-                    let iv = value as c_int;
-                    (fmu().f.set_integer)(case.inst.c, &v.vr, 1, &iv)
-                }
-            };
+            let rc = case.inst.set(&v.name, value);
             tried += 1;
             let log = case.inst.take_log();
             let ctx = format!(
@@ -350,10 +348,9 @@ fn set_conditions_of_the_table() {
                     v.name
                 ));
             } else {
-                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| assert_in_state(&case, Error, &ctx)));
-                if let Err(e) = r {
-                    failures.push(format!("{ctx}: {}", panic_text(&e)));
-                }
+                checked(&mut failures, &ctx, "after the call", || {
+                    assert_in_state(&case, Error, &ctx)
+                });
             }
         }
     }
@@ -367,16 +364,15 @@ fn set_conditions_of_the_table() {
 }
 
 /// FMI 2.0 s.2.1.3: after fmi2Error the simulation can restart from an FMU state stored before,
-/// and continues as if the error had not happened.
-#[test]
-fn set_fmu_state_recovers_from_error_bit_for_bit() {
-    let a = Inst::initialized("recover-a", None);
-    let b = Inst::initialized("recover-b", None);
-    let (reals, _) = output_vrs();
+/// and continues as if the error had not happened: bit for bit the outputs of an instance that
+/// never erred.
+pub fn set_fmu_state_recovers_from_error_bit_for_bit(fmu: &'static Fmu) {
+    let a = fmu.initialized("recover-a", None, &[]);
+    let b = fmu.initialized("recover-b", None, &[]);
     let mut t = 0.0;
     for _ in 0..100 {
-        assert_eq!(step_paper(&a, t), OK);
-        assert_eq!(step_paper(&b, t), OK);
+        assert_eq!(a.step_from(t), OK);
+        assert_eq!(b.step_from(t), OK);
         t += DT;
     }
     let mut snap = snapshot(&a);
@@ -387,18 +383,19 @@ fn set_fmu_state_recovers_from_error_bit_for_bit() {
     );
     assert_eq!(a.take_problems().len(), 1);
     assert_eq!(a.do_step(t, DT), ERROR, "the instance is in the error state");
-    assert_eq!(unsafe { (fmu().f.set_fmu_state)(a.c, snap) }, OK, "{:?}", a.log());
+    // SAFETY: a's own state.
+    let rc = a.call("fmi2SetFMUstate", |f, c| unsafe { (f.set_fmu_state)(c, snap) });
+    assert_eq!(rc, OK, "{:?}", a.log());
+    let bits = |y: Vec<f64>| y.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
     for _ in 0..100 {
-        assert_eq!(step_paper(&a, t), OK, "{:?}", a.log());
-        assert_eq!(step_paper(&b, t), OK);
+        assert_eq!(a.step_from(t), OK, "{:?}", a.log());
+        assert_eq!(b.step_from(t), OK);
         t += DT;
-        let (ra, ya) = a.get_reals(&reals);
-        let (rb, yb) = b.get_reals(&reals);
+        let ((ra, ya), (rb, yb)) = (a.outputs(), b.outputs());
         assert_eq!((ra, rb), (OK, OK));
-        assert_eq!(
-            ya.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-            yb.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
-        );
+        assert_eq!(bits(ya), bits(yb));
     }
-    assert_eq!(unsafe { (fmu().f.free_fmu_state)(a.c, &mut snap) }, OK);
+    // SAFETY: a's own state, freed once.
+    let rc = a.call("fmi2FreeFMUstate", |f, c| unsafe { (f.free_fmu_state)(c, &mut snap) });
+    assert_eq!(rc, OK);
 }

@@ -1,35 +1,41 @@
-//! Memory, threads and divergent input through the C API (issue 4, items 4, 5 and 6).
+//! Threads and divergent input through the C API, and the native C host.
 //!
-//! * 10 000 instantiate/step/free cycles leave the resident set size where it was
-//!   (tests/fmi_memory.rs, alone in its process so that no other test moves the RSS).
 //! * The native host (tests/host/host.c) runs a full Figure 7 simulation; under valgrind in
-//!   scripts/valgrind.sh, natively here.
+//!   `memory` and scripts/valgrind.sh, natively here.
 //! * 8 instances stepped at once in 8 threads give bit-identical results to stepping them one
 //!   after another.
 //! * Non-monotonic or wildly jumping top rotation, huge torques, a stop time far past the
 //!   default: every step is fmi2OK or fmi2Warning, or a refused input (fmi2Error with its line),
 //!   and no output is ever NaN.
 
-mod robust_support;
-use robust_support::*;
+use crate::{fmu, input_vrs, paper_inputs};
+use fmi_host::{DT, ERROR, OK, WARNING, assert_no_violations, status_name};
+use std::path::PathBuf;
 use std::process::Command;
+
+/// tests/host/host.c compiled by gcc with `flags` into the target's temporary directory as `name`.
+pub fn c_host(name: &str, flags: &[&str]) -> PathBuf {
+    let out = fmu().tmp_file(name);
+    let st = Command::new("gcc")
+        .args(flags)
+        .args(["-Wall", "-Werror", "-o"])
+        .arg(&out)
+        .arg(fmu().manifest_dir().join("tests/host/host.c"))
+        .args(["-ldl", "-lm"])
+        .status()
+        .expect("gcc must be installed for the C host");
+    assert!(st.success(), "gcc failed on tests/host/host.c");
+    out
+}
 
 /// The native C host runs Figure 7 to the end: 5000 steps, every output finite, the FMU state
 /// serialized, restored and stepped, then reset and freed. (valgrind: scripts/valgrind.sh)
 #[test]
 fn native_host_runs_figure7() {
-    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("host-{}", std::process::id()));
-    let st = Command::new("gcc")
-        .args(["-O1", "-Wall", "-Werror", "-o"])
-        .arg(&out)
-        .arg(manifest_dir().join("tests/host/host.c"))
-        .args(["-ldl", "-lm"])
-        .status()
-        .unwrap();
-    assert!(st.success());
-    let xml = model_description_file();
+    let out = c_host("host", &["-O1"]);
+    let xml = fmu().model_description_file();
     let run = Command::new(&out)
-        .arg(so_path())
+        .arg(fmu().so_path())
         .arg(&xml)
         .arg("simulate")
         .output()
@@ -42,7 +48,7 @@ fn native_host_runs_figure7() {
         "{stdout}"
     );
     let run = Command::new(&out)
-        .arg(so_path())
+        .arg(fmu().so_path())
         .arg(&xml)
         .args(["cycles", "2000"])
         .output()
@@ -57,14 +63,13 @@ fn native_host_runs_figure7() {
 /// One run: instance `k` with its own pre-load P (Figure 8's range), Figure 7 loading, `steps`
 /// steps; returns the bits of every output after every step.
 fn run_trace(k: usize, steps: usize) -> Vec<u64> {
-    let i = Inst::new(&format!("thread-{k}"));
+    let i = fmu().inst(&format!("thread-{k}"));
     assert_eq!(i.setup(0.0, None), OK);
     assert_eq!(i.set_real("P", 0.5e5 + 0.1e5 * k as f64), OK);
     assert_eq!(i.enter_init(), OK);
     assert_eq!(i.exit_init(), OK);
-    let md = &fmu().md;
-    let vrs: Vec<u32> = INPUTS.iter().map(|n| md.vr(n)).collect();
-    let (reals, ints) = output_vrs();
+    let vrs = input_vrs();
+    let (reals, ints) = fmu().md.output_vrs();
     let mut trace = Vec::with_capacity(steps * (reals.len() + ints.len()));
     for s in 0..steps {
         let t = s as f64 * DT;
@@ -111,14 +116,13 @@ fn eight_threads_give_the_sequential_results_bit_for_bit() {
 fn instances_move_between_threads() {
     let steps = 500;
     let reference = run_trace(3, steps);
-    let i = Inst::new("migrant");
+    let i = fmu().inst("migrant");
     assert_eq!(i.setup(0.0, None), OK);
     assert_eq!(i.set_real("P", 0.5e5 + 0.1e5 * 3.0), OK);
     assert_eq!(i.enter_init(), OK);
     assert_eq!(i.exit_init(), OK);
-    let md = &fmu().md;
-    let vrs: Vec<u32> = INPUTS.iter().map(|n| md.vr(n)).collect();
-    let (reals, ints) = output_vrs();
+    let vrs = input_vrs();
+    let (reals, ints) = fmu().md.output_vrs();
     let mut trace = Vec::new();
     let mut inst = i;
     for s in 0..steps {
@@ -169,14 +173,13 @@ fn drive_ext(
     input: &dyn Fn(f64) -> [f64; 4],
     may_refuse_step: bool,
 ) -> Watch {
-    let i = Inst::new(id);
+    let i = fmu().inst(id);
     assert_eq!(i.setup(0.0, stop), OK);
     assert_eq!(i.enter_init(), OK);
     assert_eq!(i.exit_init(), OK);
-    let md = &fmu().md;
-    let vrs: Vec<u32> = INPUTS.iter().map(|n| md.vr(n)).collect();
-    let (reals, ints) = output_vrs();
-    let names: Vec<String> = md.by("Real", "output").iter().map(|v| v.name.clone()).collect();
+    let vrs = input_vrs();
+    let (reals, ints) = fmu().md.output_vrs();
+    let names: Vec<String> = fmu().md.by("Real", "output").iter().map(|v| v.name.clone()).collect();
     let mut w = Watch {
         steps: 0,
         warnings: 0,
@@ -385,7 +388,7 @@ fn stop_time_far_past_the_default() {
     // re-activating (a few events per second), so a long enough step exceeds the solver's cap on
     // events per step (1e4 s) or its bound on root-search cells (1e5 and 1e6 s, refused before any
     // work) and is refused with one line: defined, within the timing guard of every call, and the
-    // instance recovers by fmi2SetFMUstate or fmi2Reset (checked in fmi_state_machine.rs).
+    // instance recovers by fmi2SetFMUstate or fmi2Reset (checked by the host's state machine).
     for h in [1e3, 1e4, 1e5, 1e6] {
         let w = drive_ext(&format!("one step of {h:e} s"), Some(1e6), h, 1, &paper_inputs, true);
         eprintln!("one step of {h:e} s: {} steps, {} refused", w.steps, w.refused);

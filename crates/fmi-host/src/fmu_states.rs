@@ -4,7 +4,12 @@
 //! freed twice or foreign. Never a crash, never a hang: a state is refused with one line, or
 //! accepted as a state that then steps finitely (or refuses the step with one line).
 
-use super::*;
+use crate::c_api::*;
+use crate::case::{Case, assert_in_state, snapshot};
+use crate::category::{Category, Rng, w};
+use crate::fmi2_table::St::*;
+use crate::fmu::Fmu;
+use crate::inst::{DT, Inst};
 use std::ffi::c_void;
 use std::ptr::null_mut;
 
@@ -38,9 +43,10 @@ pub fn reseal(b: &mut [u8]) {
     b[n - 8..].copy_from_slice(&sum.to_le_bytes());
 }
 
-/// The bytes of a serialized FMU state: of `source`, or of a fresh instance after one step.
-pub fn serialized_snapshot(source: Option<&Source>) -> Vec<u8> {
-    let i = Inst::initialized("snapshot-source", None, source.map_or(&[], |s| s.params));
+/// The bytes of a serialized FMU state: of `source`, or of a fresh instance after the host's
+/// ordinary first step.
+pub fn serialized_snapshot(fmu: &'static Fmu, source: Option<&Source>) -> Vec<u8> {
+    let i = fmu.initialized("snapshot-source", None, source.map_or(&[], |s| s.params));
     match source {
         Some(s) => (s.drive)(&i),
         None => assert_eq!(i.step_from(0.0), OK),
@@ -49,7 +55,7 @@ pub fn serialized_snapshot(source: Option<&Source>) -> Vec<u8> {
     let mut n = 0;
     // SAFETY: the instance's own state, a buffer of its size.
     unsafe {
-        let f = &fmu().f;
+        let f = &fmu.f;
         assert_eq!((f.serialized_fmu_state_size)(i.c, s, &mut n), OK);
         let mut buf = vec![0u8; n];
         assert_eq!((f.serialize_fmu_state)(i.c, s, buf.as_mut_ptr(), n), OK);
@@ -97,15 +103,11 @@ fn exercise(case: &Case, st: *mut c_void) -> Result<(), String> {
     Ok(())
 }
 
-/// Bad serialized states of `source` (a snapshot with what the FMU holds at its richest).
-pub fn bad_serialized_states(source: &Source) {
-    let mut cat = Category::new("bad serialized states");
-    let good = serialized_snapshot(Some(source));
+/// The bad bytes made of `good`: (what, bytes, must be refused). Those that need not be refused
+/// (a change a forger made consistent, a byte of the header that may be no field's) must be
+/// harmless.
+fn forgeries(good: &[u8]) -> Vec<(String, Vec<u8>, bool)> {
     let n = good.len();
-    let mut resealed = good.clone();
-    reseal(&mut resealed);
-    assert_eq!(resealed, good, "the layout of the layer's header as this host knows it");
-    // (what, bytes, must be refused)
     let mut inputs: Vec<(String, Vec<u8>, bool)> = Vec::new();
     for k in 0..n {
         inputs.push((format!("truncated to {k} of {n} bytes"), good[..k].to_vec(), true));
@@ -119,8 +121,8 @@ pub fn bad_serialized_states(source: &Source) {
             true,
         ));
     }
-    for extra in [1usize, 8, 1000] {
-        let mut b = good.clone();
+    for extra in [1usize, 7, 8, 1000] {
+        let mut b = good.to_vec();
         b.extend(std::iter::repeat_n(0xA5u8, extra));
         inputs.push((format!("oversized by {extra} bytes"), b.clone(), true));
         let tail = b.split_off(n - 8);
@@ -129,32 +131,62 @@ pub fn bad_serialized_states(source: &Source) {
         reseal(&mut b);
         inputs.push((format!("model section longer by {extra} zero bytes, resealed"), b, true));
     }
+    // The magic and the version: every byte of the first 16 set to 0, 0xFF, one bit off and one
+    // more.
+    for k in 0..n.min(16) {
+        for x in [0x00u8, 0xFF, good[k] ^ 0x01, good[k].wrapping_add(1)] {
+            if x != good[k] {
+                let mut b = good.to_vec();
+                b[k] = x;
+                inputs.push((format!("header byte {k} = {x:#04x}"), b, false));
+            }
+        }
+    }
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     for k in 0..300 {
         let len = rng.below(2 * n as u64 + 16) as usize;
-        let mut b: Vec<u8> = (0..len).map(|_| rng.next() as u8).collect();
+        let mut b: Vec<u8> = (0..len).map(|_| rng.next_u64() as u8).collect();
+        inputs.push((format!("random #{k} ({len} bytes)"), b.clone(), true));
         if k % 2 == 1 && len >= 8 {
             b[..8].copy_from_slice(b"FMI2STAT"); // past the magic
+            inputs.push((format!("random #{k} ({len} bytes) after the magic"), b, true));
         }
-        inputs.push((format!("random #{k} ({len} bytes)"), b, true));
+    }
+    for k in 0..400 {
+        let mut b = good.to_vec();
+        let bit = rng.below(8 * n as u64) as usize;
+        b[bit / 8] ^= 1 << (bit % 8);
+        inputs.push((format!("bit flip #{k} at bit {bit}"), b, false));
     }
     for k in 0..n {
-        let mut b = good.clone();
+        let mut b = good.to_vec();
         b[k] ^= 0xFF;
         inputs.push((format!("byte {k} flipped"), b.clone(), true));
         if (28..n - 8).contains(&k) {
             // past the layer's identity and length fields, made consistent: any outcome but harm
             reseal(&mut b);
             inputs.push((format!("byte {k} flipped, resealed"), b, false));
-            let mut b = good.clone();
+            let mut b = good.to_vec();
             b[k] ^= 0x01;
             reseal(&mut b);
             inputs.push((format!("bit 0 of byte {k} flipped, resealed"), b, false));
         }
     }
+    inputs
+}
+
+/// Bad serialized states of `source` (a snapshot with what the FMU holds at its richest), or of
+/// the host's ordinary first step.
+pub fn bad_serialized_states(fmu: &'static Fmu, source: Option<&Source>) {
+    let mut cat = Category::new(fmu, "bad serialized states");
+    let good = serialized_snapshot(fmu, source);
+    let n = good.len();
+    let mut resealed = good.clone();
+    reseal(&mut resealed);
+    assert_eq!(resealed, good, "the layout of the layer's header as this host knows it");
     let mut accepted = 0;
-    for (id, bytes, must_refuse) in &inputs {
-        let case = at(StepComplete, id);
+    for (id, bytes, must_refuse) in &forgeries(&good) {
+        let case = fmu.at(StepComplete, id);
         let mut st = null_mut();
         // SAFETY: bytes.len() readable bytes, a valid out pointer.
         let rc = case.inst.call("fmi2DeSerializeFMUstate", |f, c| unsafe {
@@ -178,10 +210,10 @@ pub fn bad_serialized_states(source: &Source) {
     }
     eprintln!("serialized state of {n} bytes: {accepted} forged changes accepted as valid states (and harmless)");
     // The good bytes restore into a fresh instance, which steps on.
-    let case = at(StepComplete, "good bytes");
+    let case = fmu.at(StepComplete, "good bytes");
     let mut st = null_mut();
     // SAFETY: n readable bytes, a valid out pointer.
-    let rc = unsafe { (fmu().f.de_serialize_fmu_state)(case.inst.c, good.as_ptr(), n, &mut st) };
+    let rc = unsafe { (fmu.f.de_serialize_fmu_state)(case.inst.c, good.as_ptr(), n, &mut st) };
     assert_eq!(rc, OK, "{:?}", case.inst.log());
     exercise(&case, st).unwrap();
     // Serialize into a buffer that is too small.
@@ -205,12 +237,12 @@ pub fn bad_serialized_states(source: &Source) {
 }
 
 /// FMU states freed twice, used after being freed, of another instance, or garbage pointers.
-pub fn fmu_states_freed_twice_or_foreign() {
-    let mut cat = Category::new("double free / foreign state");
-    let f = &fmu().f;
+pub fn fmu_states_freed_twice_or_foreign(fmu: &'static Fmu) {
+    let mut cat = Category::new(fmu, "double free / foreign state");
+    let f = &fmu.f;
     // Freed twice through the same variable: the first free sets it to NULL, freeing NULL is
     // ignored.
-    let case = at(StepComplete, "free twice via the same pointer");
+    let case = fmu.at(StepComplete, "free twice via the same pointer");
     let mut st = snapshot(&case.inst);
     // SAFETY: the instance's own state, then NULL.
     unsafe {
@@ -242,7 +274,7 @@ pub fn fmu_states_freed_twice_or_foreign() {
         // A stale copy of a freed handle (a second live state first, so that its address is not
         // the freed one's).
         let id = format!("{what} a state already freed");
-        let case = at(StepComplete, &id);
+        let case = fmu.at(StepComplete, &id);
         let keep = snapshot(&case.inst);
         let mut st = snapshot(&case.inst);
         let stale = st;
@@ -256,8 +288,8 @@ pub fn fmu_states_freed_twice_or_foreign() {
         }
         // A state of instance A handed to instance B; A keeps it intact.
         let id = format!("{what} a state of another instance");
-        let a = at(StepComplete, &format!("{id} (owner)"));
-        let b = at(StepComplete, &id);
+        let a = fmu.at(StepComplete, &format!("{id} (owner)"));
+        let b = fmu.at(StepComplete, &id);
         let mut st = snapshot(&a.inst);
         let (fname, rc) = call(what, b.inst.c, st);
         let log = b.inst.take_log();

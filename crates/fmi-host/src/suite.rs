@@ -1,10 +1,19 @@
-//! The generic categories of bad calls (the FMU states' ones are in `states.rs`): each bad call is
-//! answered with fmi2Error (fmi2Fatal only for an internal panic) and exactly one log line at that
-//! status naming the function and, where there is one, the variable and the value, with debug
-//! logging off; after it the instance is in the error state (`assert_in_state`). The variables
-//! come from the XML, so the same calls hold for every FMU on the layer.
+//! The categories of bad calls on pointers, value references and the log (the bad values are in
+//! `values`, the FMU states in `fmu_states`): each bad call is answered with fmi2Error (fmi2Fatal
+//! only for an internal panic) and exactly one log line at that status naming the function and,
+//! where there is one, the variable and the value, with debug logging off; after it the instance
+//! is in the error state (`assert_in_state`). The variables come from the XML, so the same calls
+//! hold for every FMU on the layer.
 
-use super::*;
+use crate::c_api::*;
+use crate::case::{Case, assert_in_state, trigger_panic};
+use crate::category::{Category, name_words, w};
+use crate::description::Var;
+use crate::fmi2_table::St::{self, *};
+use crate::fmu::Fmu;
+use crate::fmu_states::serialized_snapshot;
+use crate::inst::{DT, Inst};
+use crate::log::{LogLine, assert_no_violations};
 use std::ffi::{CString, c_char, c_int, c_void};
 use std::ptr::{null, null_mut};
 
@@ -17,9 +26,9 @@ fn nul() -> Vec<String> {
 }
 
 /// Every function that takes a component, with NULL: fmi2Error (there is no logger to tell).
-pub fn null_component() {
-    let mut cat = Category::new("NULL component");
-    let f = &fmu().f;
+pub fn null_component(fmu: &'static Fmu) {
+    let mut cat = Category::new(fmu, "NULL component");
+    let f = &fmu.f;
     let c: Component = null_mut();
     let (vr, ord) = (0u32, 1 as c_int);
     let (mut r, mut i, mut n) = (0.0f64, 0 as c_int, 0usize);
@@ -100,23 +109,29 @@ pub fn null_component() {
 }
 
 /// The NULL-pointer cases: the function, the argument that is NULL, the state it is called in.
+/// The array arguments are NULL with nvr = 1 and with nvr = 2.
 #[rustfmt::skip]
 const NULL_CASES: &[(&str, &str, St)] = &[
     ("fmi2GetReal", "vr", StepComplete), ("fmi2GetReal", "value", StepComplete),
-    ("fmi2GetReal", "both", InitializationMode), ("fmi2GetInteger", "vr", StepComplete),
-    ("fmi2GetInteger", "value", InitializationMode), ("fmi2GetBoolean", "vr", StepComplete),
-    ("fmi2GetBoolean", "value", StepComplete), ("fmi2GetString", "vr", StepComplete),
-    ("fmi2GetString", "value", StepComplete), ("fmi2SetReal", "vr", StepComplete),
-    ("fmi2SetReal", "value", StepComplete), ("fmi2SetReal", "both", InitializationMode),
-    ("fmi2SetReal", "value", Instantiated), ("fmi2SetInteger", "vr", Instantiated),
-    ("fmi2SetInteger", "value", InitializationMode), ("fmi2SetInteger", "both", StepComplete),
+    ("fmi2GetReal", "both", StepComplete), ("fmi2GetReal", "both", InitializationMode),
+    ("fmi2GetInteger", "vr", StepComplete), ("fmi2GetInteger", "value", StepComplete),
+    ("fmi2GetInteger", "value", InitializationMode), ("fmi2GetInteger", "both", StepComplete),
+    ("fmi2GetBoolean", "vr", StepComplete), ("fmi2GetBoolean", "value", StepComplete),
+    ("fmi2GetString", "vr", StepComplete), ("fmi2GetString", "value", StepComplete),
+    ("fmi2SetReal", "vr", StepComplete), ("fmi2SetReal", "value", StepComplete),
+    ("fmi2SetReal", "both", InitializationMode), ("fmi2SetReal", "value", Instantiated),
+    ("fmi2SetInteger", "vr", StepComplete), ("fmi2SetInteger", "vr", Instantiated),
+    ("fmi2SetInteger", "value", StepComplete), ("fmi2SetInteger", "value", InitializationMode),
+    ("fmi2SetInteger", "both", StepComplete),
     ("fmi2SetBoolean", "vr", StepComplete), ("fmi2SetBoolean", "value", StepComplete),
     ("fmi2SetString", "vr", StepComplete), ("fmi2SetString", "value", StepComplete),
     ("fmi2SetRealInputDerivatives", "vr", StepComplete), ("fmi2SetRealInputDerivatives", "order", StepComplete),
+    ("fmi2SetRealInputDerivatives", "value", StepComplete),
     ("fmi2SetRealInputDerivatives", "value", InitializationMode),
     ("fmi2GetRealOutputDerivatives", "vr", StepComplete), ("fmi2GetRealOutputDerivatives", "order", StepComplete),
     ("fmi2GetRealOutputDerivatives", "value", StepComplete), ("fmi2GetDirectionalDerivative", "all", StepComplete),
-    ("fmi2SetDebugLogging", "categories", StepComplete), ("fmi2SetDebugLogging", "a category", Instantiated),
+    ("fmi2SetDebugLogging", "categories", StepComplete), ("fmi2SetDebugLogging", "a category", StepComplete),
+    ("fmi2SetDebugLogging", "a category", Instantiated),
     ("fmi2GetFMUstate", "FMUstate", StepComplete), ("fmi2SetFMUstate", "FMUstate", StepComplete),
     ("fmi2FreeFMUstate", "FMUstate", StepComplete), ("fmi2SerializedFMUstateSize", "FMUstate", StepComplete),
     ("fmi2SerializedFMUstateSize", "size", StepComplete), ("fmi2SerializeFMUstate", "FMUstate", StepComplete),
@@ -127,11 +142,42 @@ const NULL_CASES: &[(&str, &str, St)] = &[
     ("fmi2GetStringStatus", "value", StepComplete),
 ];
 
-/// `fname` called on `case` with its argument `which` NULL (nvr = 2 for the arrays).
-fn null_call(fname: &str, which: &str, case: &Case, good: &[u8]) -> Status {
-    let f = &fmu().f;
+/// The functions whose NULL argument is an array of nvr elements.
+const ARRAY_FUNCTIONS: &[&str] = &[
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+];
+
+/// The value reference a host would pass to `fname`: a variable of its type that it reads (an
+/// output) or sets (an input), else the first Real output.
+fn vr_for(fmu: &Fmu, fname: &str) -> u32 {
+    let md = &fmu.md;
+    let ty = ["Real", "Integer", "Boolean", "String"]
+        .into_iter()
+        .find(|t| fname.ends_with(t))
+        .unwrap_or("Real");
+    let causality = if fname.starts_with("fmi2Set") {
+        "input"
+    } else {
+        "output"
+    };
+    let same = md.by(ty, causality).first().map(|v| v.vr);
+    same.unwrap_or_else(|| md.first("Real", "output").vr)
+}
+
+/// `fname` called on `case` with its argument `which` NULL, the arrays of `nvr` elements.
+fn null_call(fname: &str, which: &str, nvr: usize, case: &Case, good: &[u8]) -> Status {
+    let f = &case.inst.fmu.f;
     let (c, s) = (case.inst.c, case.snapshot);
-    let vrs = [fmu().md.first("Real", "output").vr; 2];
+    let vrs = [vr_for(case.inst.fmu, fname); 2];
     let v = if matches!(which, "vr" | "both") {
         null()
     } else {
@@ -150,16 +196,16 @@ fn null_call(fname: &str, which: &str, case: &Case, good: &[u8]) -> Status {
     // size passed), and the instance's own FMU state.
     unsafe {
         match fname {
-            "fmi2GetReal" => (f.get_real)(c, v, 2, r),
-            "fmi2GetInteger" => (f.get_integer)(c, v, 2, i),
-            "fmi2GetBoolean" => (f.get_boolean)(c, v, 2, i),
-            "fmi2GetString" => (f.get_string)(c, v, 2, t),
-            "fmi2SetReal" => (f.set_real)(c, v, 2, r),
-            "fmi2SetInteger" => (f.set_integer)(c, v, 2, i),
-            "fmi2SetBoolean" => (f.set_boolean)(c, v, 2, i),
-            "fmi2SetString" => (f.set_string)(c, v, 2, t),
-            "fmi2SetRealInputDerivatives" => (f.set_real_input_derivatives)(c, v, 2, o, r),
-            "fmi2GetRealOutputDerivatives" => (f.get_real_output_derivatives)(c, v, 2, o, r),
+            "fmi2GetReal" => (f.get_real)(c, v, nvr, r),
+            "fmi2GetInteger" => (f.get_integer)(c, v, nvr, i),
+            "fmi2GetBoolean" => (f.get_boolean)(c, v, nvr, i),
+            "fmi2GetString" => (f.get_string)(c, v, nvr, t),
+            "fmi2SetReal" => (f.set_real)(c, v, nvr, r),
+            "fmi2SetInteger" => (f.set_integer)(c, v, nvr, i),
+            "fmi2SetBoolean" => (f.set_boolean)(c, v, nvr, i),
+            "fmi2SetString" => (f.set_string)(c, v, nvr, t),
+            "fmi2SetRealInputDerivatives" => (f.set_real_input_derivatives)(c, v, nvr, o, r),
+            "fmi2GetRealOutputDerivatives" => (f.get_real_output_derivatives)(c, v, nvr, o, r),
             "fmi2GetDirectionalDerivative" => (f.get_directional_derivative)(c, null(), 1, null(), 1, null(), r),
             "fmi2SetDebugLogging" if which == "categories" => (f.set_debug_logging)(c, 1, 2, null()),
             "fmi2SetDebugLogging" => (f.set_debug_logging)(c, 1, 1, [null::<c_char>()].as_ptr()),
@@ -184,22 +230,31 @@ fn null_call(fname: &str, which: &str, case: &Case, good: &[u8]) -> Status {
 }
 
 /// NULL vr[] / value[] arrays with nvr > 0, and the other NULL pointer arguments.
-pub fn null_arrays() {
-    let mut cat = Category::new("NULL arrays / pointers");
-    let f = &fmu().f;
-    let good = super::states::serialized_snapshot(None);
+pub fn null_arrays(fmu: &'static Fmu) {
+    let mut cat = Category::new(fmu, "NULL arrays / pointers");
+    let f = &fmu.f;
+    let good = serialized_snapshot(fmu, None);
     for &(fname, which, state) in NULL_CASES {
-        let id = format!("{fname} with {which} NULL in {state:?}");
         // an unsupported function just says so; the others say which argument is NULL
         let words = if fname == "fmi2GetDirectionalDerivative" {
             vec![]
         } else {
             vec![nul()]
         };
-        cat.on(&id, state, fname, &words, |case| null_call(fname, which, case, &good));
+        let lengths: &[usize] = if ARRAY_FUNCTIONS.contains(&fname) {
+            &[1, 2]
+        } else {
+            &[1]
+        };
+        for &nvr in lengths {
+            let id = format!("{fname} with {which} NULL (nvr = {nvr}) in {state:?}");
+            cat.on(&id, state, fname, &words, |case| {
+                null_call(fname, which, nvr, case, &good)
+            });
+        }
     }
     // nvr = 0 with NULL arrays is legal: nothing to read or write.
-    let case = at(StepComplete, "nvr=0");
+    let case = fmu.at(StepComplete, "nvr=0");
     let c = case.inst.c;
     // SAFETY: no element is read or written for nvr = 0.
     let calls = unsafe {
@@ -228,10 +283,10 @@ pub fn null_arrays() {
 
 /// Unknown value references, value references of another type, derivatives of what has none and
 /// derivative orders out of range.
-pub fn unknown_and_wrong_type_value_references() {
-    let mut cat = Category::new("unknown / wrong-type vr");
-    let f = &fmu().f;
-    let md = &fmu().md;
+pub fn unknown_and_wrong_type_value_references(fmu: &'static Fmu) {
+    let mut cat = Category::new(fmu, "unknown / wrong-type vr");
+    let f = &fmu.f;
+    let md = &fmu.md;
     let unknown = [md.unused_vr(), u32::MAX, u32::MAX - 1, 1 << 31];
     for ty in ["Real", "Integer", "Boolean", "String"] {
         let mut vrs: Vec<(u32, &str)> = unknown.iter().map(|v| (*v, "unknown")).collect();
@@ -344,11 +399,13 @@ pub fn unknown_and_wrong_type_value_references() {
     cat.finish();
 }
 
-/// Outputs set in any state, fixed parameters set after initialization.
-pub fn setting_what_may_not_be_set() {
-    let mut cat = Category::new("set output / fixed parameter");
-    for v in fmu().md.vars.iter().filter(|v| v.ty == "Real" || v.ty == "Integer") {
+/// Outputs, calculated parameters and locals set in any state, fixed parameters set after
+/// initialization.
+pub fn setting_what_may_not_be_set(fmu: &'static Fmu) {
+    let mut cat = Category::new(fmu, "set output / fixed parameter");
+    for v in fmu.md.vars.iter().filter(|v| v.ty == "Real" || v.ty == "Integer") {
         let states: &[St] = match v.causality.as_str() {
+            // (in states where no fmi2Set* is legal at all, the state machine covers them)
             "output" | "calculatedParameter" | "local" => &[Instantiated, InitializationMode, StepComplete],
             "parameter" if v.variability == "fixed" => &[StepComplete],
             _ => &[],
@@ -359,18 +416,21 @@ pub fn setting_what_may_not_be_set() {
                 "set {} ({}/{}) = {value} in {state:?}",
                 v.name, v.causality, v.variability
             );
-            cat.on(&id, state, Inst::setter(&v.name), &[name_words(v)], |case| {
-                case.inst.set(&v.name, value)
-            });
+            let func = if v.ty == "Integer" {
+                "fmi2SetInteger"
+            } else {
+                "fmi2SetReal"
+            };
+            cat.on(&id, state, func, &[name_words(v)], |case| case.inst.set(&v.name, value));
         }
     }
     cat.finish();
 }
 
 /// fmi2SetDebugLogging with categories the XML does not declare.
-pub fn unknown_log_categories() {
-    let mut cat = Category::new("unknown log categories");
-    let known = fmu().md.log_categories.clone();
+pub fn unknown_log_categories(fmu: &'static Fmu) {
+    let mut cat = Category::new(fmu, "unknown log categories");
+    let known = fmu.md.log_categories.clone();
     assert!(!known.is_empty(), "the XML declares LogCategories");
     let bad: Vec<(&str, Vec<String>)> = vec![
         ("unknown", w(&["logNothingSuchExists"])),
@@ -400,8 +460,8 @@ pub fn unknown_log_categories() {
             });
         }
     }
-    // Every declared category is accepted.
-    let case = at(StepComplete, "known categories");
+    // Every declared category is accepted, one after the other.
+    let case = fmu.at(StepComplete, "known categories");
     for k in &known {
         let c = CString::new(k.as_str()).unwrap();
         let p = [c.as_ptr()];
@@ -417,10 +477,10 @@ pub fn unknown_log_categories() {
 
 /// An internal panic (the layer's debug-build trigger) is fmi2Fatal with one line, and harms
 /// neither the host nor another instance.
-pub fn an_internal_panic_is_fatal_not_a_crash() {
-    let bystander = Inst::initialized("bystander", None, &[]);
+pub fn an_internal_panic_is_fatal_not_a_crash(fmu: &'static Fmu) {
+    let bystander = fmu.initialized("bystander", None, &[]);
     assert_eq!(bystander.step_from(0.0), OK);
-    let victim = Inst::initialized("victim", None, &[]);
+    let victim = fmu.initialized("victim", None, &[]);
     assert_eq!(victim.step_from(0.0), OK);
     assert_eq!(trigger_panic(&victim), FATAL, "{:?}", victim.log());
     let log = victim.take_log();
@@ -430,12 +490,14 @@ pub fn an_internal_panic_is_fatal_not_a_crash() {
         log[0].text.contains("fmi2SetDebugLogging") && log[0].text.to_lowercase().contains("panic"),
         "{log:?}"
     );
+    // Fatal: the instance does nothing any more, and says so.
     let case = Case {
         inst: victim,
         t: DT,
         snapshot: null_mut(),
     };
     assert_in_state(&case, Fatal, "after a panic");
+    // The host and the other instance are unharmed.
     assert_eq!(bystander.step_from(DT), OK, "{:?}", bystander.log());
     let (rc, y) = bystander.outputs();
     assert!(rc == OK && y.iter().all(|v| v.is_finite()), "{y:?}");
@@ -445,9 +507,10 @@ pub fn an_internal_panic_is_fatal_not_a_crash() {
 
 /// With debug logging on (the call trace of logAll too), a bad call still gives exactly one line
 /// at fmi2Error among the trace lines at fmi2OK.
-pub fn one_error_line_also_with_debug_logging_on() {
-    let mut cat = Category::new("bad calls, logging on");
-    let input = fmu().md.first("Real", "input").vr;
+pub fn one_error_line_also_with_debug_logging_on(fmu: &'static Fmu) {
+    let mut cat = Category::new(fmu, "bad calls, logging on");
+    let input = fmu.md.first("Real", "input").vr;
+    let unused = fmu.md.unused_vr();
     type Call = Box<dyn Fn(&Inst) -> Status>;
     let bad: Vec<(&str, &str, Call)> = vec![
         (
@@ -455,11 +518,7 @@ pub fn one_error_line_also_with_debug_logging_on() {
             "fmi2SetReal",
             Box::new(move |i| i.set_reals(&[input], &[f64::NAN])),
         ),
-        (
-            "unknown vr",
-            "fmi2GetReal",
-            Box::new(|i| i.get_reals(&[fmu().md.unused_vr()]).0),
-        ),
+        ("unknown vr", "fmi2GetReal", Box::new(move |i| i.get_reals(&[unused]).0)),
         ("h < 0", "fmi2DoStep", Box::new(|i| i.do_step(DT, -1.0))),
         (
             "illegal state",
@@ -468,7 +527,7 @@ pub fn one_error_line_also_with_debug_logging_on() {
         ),
     ];
     for (id, fname, call) in bad {
-        let i = Inst::try_new(id, true).unwrap();
+        let i = fmu.try_inst(id, true).unwrap();
         assert_eq!(i.setup(0.0, None), OK);
         assert_eq!(i.enter_init(), OK);
         assert_eq!(i.exit_init(), OK);

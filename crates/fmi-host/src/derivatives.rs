@@ -10,8 +10,13 @@
 //!   1 ms to 10 - 1.03e-13 s and takes the rest as a last step) moves the outputs by their rates
 //!   over it and by what rounding the inputs can do, nothing more.
 
-use super::*;
-use std::ffi::c_void;
+use crate::c_api::OK;
+use crate::case::snapshot;
+use crate::description::Var;
+use crate::fmu::Fmu;
+use crate::inst::{DT, Inst};
+use crate::log::assert_no_violations;
+use std::ffi::{c_int, c_void};
 
 /// An input moving as value + rate t + curvature t^2 / 2.
 #[derive(Clone, Copy, Debug)]
@@ -58,14 +63,14 @@ pub struct Drive<'a> {
 /// (its derivative is 0 there, and a step redefines it).
 pub const CONSTANT_BETWEEN_POINTS: &str = "Constant between communication points";
 
-fn real_outputs() -> Vec<&'static Var> {
-    fmu().md.by("Real", "output")
+fn real_outputs(fmu: &'static Fmu) -> Vec<&'static Var> {
+    fmu.md.by("Real", "output")
 }
 
 impl Drive<'_> {
     /// Every Real input's value and derivatives at t, in the XML's order.
-    fn inputs_at(&self, t: f64) -> Vec<(u32, [f64; 3])> {
-        let md = &fmu().md;
+    fn inputs_at(&self, fmu: &Fmu, t: f64) -> Vec<(u32, [f64; 3])> {
+        let md = &fmu.md;
         md.by("Real", "input")
             .iter()
             .filter(|v| !self.unset.contains(&v.name.as_str()))
@@ -80,7 +85,7 @@ impl Drive<'_> {
     /// Sets the inputs at t: values, then the derivatives of orders 1 to `orders`; `bump` moves
     /// the value of input k by that many ulps.
     pub fn set_inputs(&self, i: &Inst, t: f64, bump: Option<(usize, i32)>) {
-        let inputs = self.inputs_at(t);
+        let inputs = self.inputs_at(i.fmu, t);
         let vrs: Vec<u32> = inputs.iter().map(|(vr, _)| *vr).collect();
         let mut values: Vec<f64> = inputs.iter().map(|(_, d)| d[0]).collect();
         if let Some((k, ulps)) = bump {
@@ -101,14 +106,14 @@ impl Drive<'_> {
     }
 
     /// An instance initialized with the parameters and the inputs at t = 0 (no stop time).
-    pub fn start(&self, name: &str) -> Inst {
-        let i = Inst::new(name);
+    pub fn start(&self, fmu: &'static Fmu, name: &str) -> Inst {
+        let i = fmu.inst(name);
         assert_eq!(i.setup(0.0, None), OK);
         assert_eq!(i.enter_init(), OK);
         for (p, v) in self.params {
             assert_eq!(i.set(p, *v), OK, "{p} = {v}: {:?}", i.log());
         }
-        let inputs = self.inputs_at(0.0);
+        let inputs = self.inputs_at(fmu, 0.0);
         let (vrs, values): (Vec<u32>, Vec<f64>) = inputs.iter().map(|(vr, d)| (*vr, d[0])).unzip();
         assert_eq!(i.set_reals(&vrs, &values), OK, "{:?}", i.log());
         assert_eq!(i.exit_init(), OK, "{:?}", i.log());
@@ -145,9 +150,9 @@ fn free_state(i: &Inst, mut s: *mut c_void) {
 
 /// Every Real input takes an order-1 derivative in every state a master sets one (initialization
 /// mode and after a step), with no error and no warning logged; and the step after it succeeds.
-pub fn every_real_input_takes_a_first_derivative() {
-    for v in fmu().md.by("Real", "input") {
-        let i = Inst::try_new("d1", true).expect("instantiate");
+pub fn every_real_input_takes_a_first_derivative(fmu: &'static Fmu) {
+    for v in fmu.md.by("Real", "input") {
+        let i = fmu.try_inst("d1", true).expect("instantiate");
         assert_eq!(i.setup(0.0, None), OK);
         assert_eq!(i.enter_init(), OK);
         let set = |value: f64| {
@@ -177,14 +182,15 @@ pub fn every_real_input_takes_a_first_derivative() {
 /// must move (a rate that is not 0), so that the check says something of each. Returns the
 /// names with the derivative and the difference, for a report.
 pub fn output_derivatives_are_the_rates_along_the_inputs(
+    fmu: &'static Fmu,
     drive: &Drive,
     n: usize,
     delta: f64,
     still: &[&str],
     reset: bool,
 ) -> Vec<(String, f64, f64)> {
-    let outs = real_outputs();
-    let i = drive.start("rates");
+    let outs = real_outputs(fmu);
+    let i = drive.start(fmu, "rates");
     drive.run(&i, n);
     let t0 = n as f64 * DT;
     drive.set_inputs(&i, t0, None);
@@ -264,9 +270,13 @@ pub fn output_derivatives_are_the_rates_along_the_inputs(
 /// steps of r and of 2 r, ..., 8 r under the FMU's own input model (no new inputs), less their
 /// rates over the difference; and 8 ulps of the output. Outputs constant between communication
 /// points are left out. Returns, per output, the change across the short step and its bound.
-pub fn a_rounding_step_moves_the_outputs_by_their_rates_only(drive: &Drive, n: usize) -> Vec<(String, f64, f64)> {
-    let outs = real_outputs();
-    let i = drive.start("rounding");
+pub fn a_rounding_step_moves_the_outputs_by_their_rates_only(
+    fmu: &'static Fmu,
+    drive: &Drive,
+    n: usize,
+) -> Vec<(String, f64, f64)> {
+    let outs = real_outputs(fmu);
+    let i = drive.start(fmu, "rounding");
     let mut t = 0.0;
     let mut y0 = Vec::new();
     for k in 0..n {
@@ -284,7 +294,7 @@ pub fn a_rounding_step_moves_the_outputs_by_their_rates_only(drive: &Drive, n: u
     let y1 = outputs(&i);
     let rate: Vec<f64> = y1.iter().zip(&y0).map(|(a, b)| (a - b) / DT).collect();
     let mut inputs = vec![0.0; outs.len()];
-    for k in 0..drive.inputs_at(t).len() {
+    for k in 0..drive.inputs_at(fmu, t).len() {
         restore(&i, unset);
         drive.set_inputs(&i, t, Some((k, 4)));
         for (r, (a, b)) in inputs.iter_mut().zip(outputs(&i).iter().zip(&y1)) {
