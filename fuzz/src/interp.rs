@@ -2,7 +2,7 @@
 //! the real exported `fmi2*` symbols (linked from the `asst` rlib), checked by oracles.
 //!
 //! Shared by the libFuzzer target `fuzz/fuzz_targets/api_sequence.rs` (nightly, cargo-fuzz) and
-//! the deterministic corpus replay `tests/fuzz_replay.rs` (stable, part of `cargo test`); both
+//! the deterministic corpus replay `tests/api/fuzz_replay.rs` (stable, part of `cargo test`); both
 //! include this file with `#[path]`, and both link the crate with `extern crate asst`.
 //!
 //! Oracles, beyond "no crash, no sanitizer report, no panic":
@@ -111,7 +111,7 @@ mod input;
 mod steps;
 use input::CATEGORIES;
 pub use input::Input;
-// The deserializer target uses them all; other includers of this file (tests/fuzz_replay.rs) some.
+// The deserializer target uses them all; other includers of this file (tests/api/fuzz_replay.rs) some.
 #[allow(unused_imports)]
 pub use steps::{deserialize_target, fix_up, fnv1a64, model_description};
 

@@ -25,8 +25,7 @@ unsafe impl Send for Inst {}
 impl Fmu {
     /// An instance (`None` if fmi2Instantiate returns NULL) with its own recorder.
     pub fn try_inst(&'static self, name: &str, logging_on: bool) -> Option<Inst> {
-        let rec = Box::<Recorder>::default();
-        log::register(&rec);
+        let rec = Recorder::new();
         let cb = log::callbacks(&rec);
         let name = CString::new(name).unwrap();
         let resources = CString::new(format!("file://{}/fmu/resources", self.target.manifest_dir)).unwrap();
@@ -78,7 +77,7 @@ impl Inst {
         self.rec.lines.lock().unwrap().clone()
     }
     pub fn take_log(&self) -> Vec<LogLine> {
-        std::mem::take(&mut *self.rec.lines.lock().unwrap())
+        self.rec.take()
     }
     /// The log lines with status fmi2Warning or worse.
     pub fn take_problems(&self) -> Vec<LogLine> {
@@ -207,8 +206,8 @@ impl Inst {
 }
 
 impl Drop for Inst {
+    /// fmi2FreeInstance before the recorder goes (the fields drop after this).
     fn drop(&mut self) {
         self.free();
-        log::forget(&self.rec);
     }
 }

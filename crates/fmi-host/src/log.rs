@@ -36,8 +36,8 @@ pub struct LogLine {
     pub text: String,
 }
 
-/// One instance's log lines, reached by the logger through componentEnvironment.
-#[derive(Default)]
+/// One instance's log lines, reached by the logger through componentEnvironment: the logger
+/// takes it for one while it lives.
 pub struct Recorder {
     pub lines: Mutex<Vec<LogLine>>,
 }
@@ -47,13 +47,24 @@ fn live_envs() -> &'static Mutex<HashSet<usize>> {
     S.get_or_init(Default::default)
 }
 
-/// `rec` may be handed to the FMU as componentEnvironment until [`forget`].
-pub(crate) fn register(rec: &Recorder) {
-    live_envs().lock().unwrap().insert(rec as *const Recorder as usize);
+impl Recorder {
+    pub fn new() -> Box<Recorder> {
+        let rec = Box::new(Recorder {
+            lines: Mutex::default(),
+        });
+        live_envs().lock().unwrap().insert(&*rec as *const Recorder as usize);
+        rec
+    }
+
+    pub fn take(&self) -> Vec<LogLine> {
+        std::mem::take(&mut *self.lines.lock().unwrap())
+    }
 }
 
-pub(crate) fn forget(rec: &Recorder) {
-    live_envs().lock().unwrap().remove(&(rec as *const Recorder as usize));
+impl Drop for Recorder {
+    fn drop(&mut self) {
+        live_envs().lock().unwrap().remove(&(self as *const Recorder as usize));
+    }
 }
 
 /// The callbacks of an instance: the C logger with `rec` as componentEnvironment, the counting

@@ -1,13 +1,13 @@
 //! The derivatives DrillString.fmu promises (canInterpolateInputs, maxOutputDerivativeOrder = 1)
 //! and the short last step of a master's rounded time, through the workspace's generic C-like
 //! host: every Real input takes an order-1 derivative (those of the inputs held over a step are
-//! ignored, `tests/hostile.rs`), every Real output's derivative is its rate along the inputs'
+//! ignored, `hostile`), every Real output's derivative is its rate along the inputs'
 //! motion, in speed and in torque and load mode, for the pendulum and the distributed string; a
 //! step of 1e-13 s moves the outputs by their physics.
 
 use fmi_host::derivatives::*;
 
-fmi_host::fmu_under_test!();
+use crate::fmu;
 
 /// The inputs linear in time (the string takes order-1 derivatives), the tool's split loads of an
 /// activated ASST (docs/coupling.md), its interface inertia held.

@@ -12,10 +12,7 @@
 use fmi_host::fmu_states::{self, Source};
 use fmi_host::*;
 
-fmi_host::fmu_under_test!();
-
-// The categories that need nothing of this FMU but its XML, and the state machine.
-fmi_host::generic_tests!(fmu);
+use crate::fmu;
 
 /// Table entries with one parameter changed (value, why); the Integer ones go through
 /// fmi2SetInteger, which does not check the XML's min and max: validation at

@@ -10,7 +10,7 @@
 use fmi_host::fmu_states::{self, Source};
 use fmi_host::*;
 
-fmi_host::fmu_under_test!();
+use crate::fmu;
 
 // The categories that need nothing of this FMU but its XML, and the state machine.
 fmi_host::generic_tests!(fmu);

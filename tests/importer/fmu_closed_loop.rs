@@ -6,14 +6,10 @@
 //! of the model library for the same top motion (crates/asst-model/tests/model/common), the momentum balance of the
 //! coupled system, and the rigid body at rest.
 
-mod closed_loop;
-#[path = "../crates/asst-model/tests/model/common/mod.rs"]
-mod common;
-mod fmu_host;
-
+use crate::closed_loop::{Couple, Drill, Pass, run};
+use crate::common;
+use crate::fmu_host::{Fmu, Host, OK, load, vr};
 use asst_model::{EventKind, Harmonic, HarmonicLoading, Inputs, Loading, Params, Signal};
-use closed_loop::{Couple, Drill, Pass, run};
-use fmu_host::{Fmu, Host, OK, load, vr};
 
 /// Table 2 (the defaults) with a pre-load so large (T_a = r_i (P + M_b g) = 5.5e6 N m) that the
 /// tool never activates under drilling loads: a rigid tool.

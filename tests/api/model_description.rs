@@ -1,5 +1,5 @@
 //! The committed modelDescription/modelDescription.xml is the one build.rs generates from the
-//! variable table. Regenerate it with `UPDATE_MODEL_DESCRIPTION=1 cargo test --test model_description`.
+//! variable table. Regenerate it with `UPDATE_MODEL_DESCRIPTION=1 cargo test --test api model_description`.
 
 use asst::{GUID, VARIABLES};
 use fmi2::variables::{Causality, check_table};
@@ -15,7 +15,7 @@ fn committed_copy_is_current() {
     let committed = std::fs::read_to_string(COMMITTED).unwrap_or_default();
     assert!(
         committed == generated,
-        "{COMMITTED} is stale: run `UPDATE_MODEL_DESCRIPTION=1 cargo test --test model_description` and commit it"
+        "{COMMITTED} is stale: run `UPDATE_MODEL_DESCRIPTION=1 cargo test --test api model_description` and commit it"
     );
 }
 

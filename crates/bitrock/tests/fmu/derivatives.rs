@@ -6,7 +6,7 @@
 
 use fmi_host::derivatives::*;
 
-fmi_host::fmu_under_test!();
+use crate::fmu;
 
 /// The bit turning at about 2 rad/s and drilling down at about 1 cm/s, both accelerating.
 const MOTION: &[Motion] = &[

@@ -1,10 +1,8 @@
 //! The packaged FMU through a real importer (the `fmi` crate unzips it, parses the XML and loads
 //! binaries/linux64/ASST.so), against the model library driven by the same inputs.
 
-mod fmu_host;
-
+use crate::fmu_host::*;
 use asst_model::{Inputs, Loading, Signal, Tool, scenario};
-use fmu_host::*;
 
 const DT: f64 = 1e-3;
 
@@ -314,7 +312,7 @@ fn serialized_state_continues_identically_in_another_process() {
     let status = std::process::Command::new(std::env::current_exe().unwrap())
         .args([
             "--exact",
-            "child_continue_from_serialized_state",
+            "fmu_import::child_continue_from_serialized_state",
             "--ignored",
             "--quiet",
         ])

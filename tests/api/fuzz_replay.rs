@@ -4,7 +4,7 @@
 //! docs/fuzzing.md.
 extern crate asst;
 
-#[path = "../fuzz/src/interp.rs"]
+#[path = "../../fuzz/src/interp.rs"]
 mod interp;
 
 use std::path::PathBuf;
@@ -115,7 +115,7 @@ fn deserialize_state_seeds() {
 /// Initialization Mode, terminated, in error, with input derivatives set) into
 /// fuzz/seeds/deserialize_state/, prefixed with the byte 1 (framing fixed up after mutation), as
 /// starting points for the deserializer fuzzer. Run by hand:
-/// `cargo test --test fuzz_replay -- --ignored write_deserialize_seeds`.
+/// `cargo test --test api -- --ignored write_deserialize_seeds`.
 #[test]
 #[ignore = "a tool: writes the deserializer seeds"]
 fn write_deserialize_seeds() {

@@ -2,7 +2,7 @@
 //! torsional spring from an imposed top-drive speed and an axial spring from a hook moving down at
 //! the rate of penetration, and a bit-rock law below (a rock spring under the bit, Stribeck
 //! friction regularised at zero speed). It drives the packaged FMU through the `fmi` crate
-//! (tests/fmu_host) with a fixed communication step, explicitly: the BHA is advanced from what
+//! (`fmu_host`) with a fixed communication step, explicitly: the BHA is advanced from what
 //! the FMU gave back, the FMU from what the BHA stated. `python/closed_loop.py` is the same master
 //! for FMPy users.
 

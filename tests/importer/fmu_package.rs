@@ -2,8 +2,7 @@
 //! archive, unchanged; a bare `--binary PATH` is linux64; and it refuses a library of another
 //! platform's format, one without the GUID, a platform named twice and an unknown platform.
 
-mod fmu_host;
-
+use crate::fmu_host;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 

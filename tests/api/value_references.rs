@@ -1,7 +1,7 @@
 //! No value reference of the ASST ever moves and none is reused: a user's stored references,
 //! saved FMU states and SSP bindings keep their meaning. tests/value_references/ASST.txt holds
 //! every released one (`fmi2::variables::check_released`); a new variable is added to it with
-//! `UPDATE_VALUE_REFERENCES=1 cargo test --test value_references`, which only ever appends.
+//! `UPDATE_VALUE_REFERENCES=1 cargo test --test api value_references`, which only ever appends.
 
 #[test]
 fn every_released_value_reference_keeps_its_variable() {
@@ -13,7 +13,7 @@ fn every_released_value_reference_keeps_its_variable() {
     }
     assert!(
         std::env::var_os("UPDATE_VALUE_REFERENCES").is_some(),
-        "new variables {new:?}: add them with UPDATE_VALUE_REFERENCES=1 cargo test --test value_references"
+        "new variables {new:?}: add them with UPDATE_VALUE_REFERENCES=1 cargo test --test api value_references"
     );
     let lines: String = new.iter().map(|(vr, name)| format!("{vr} {name}\n")).collect();
     std::fs::write(path, list + &lines).unwrap();

@@ -1,0 +1,12 @@
+//! BitRock.fmu's tests, one test binary: through the C API on the workspace's hostile host
+//! (`hostile`, `derivatives`; the categories every FMU runs, `fmi_host::generic_tests!`), and its
+//! released value references.
+
+mod derivatives;
+mod hostile;
+mod value_references;
+
+fmi_host::fmu_under_test!();
+
+// The categories that need nothing of this FMU but its XML, and the state machine.
+fmi_host::generic_tests!(fmu);
