@@ -20,7 +20,9 @@ if [[ ${1:-} == --quick ]]; then
     quick=1
     shift
 fi
-out=${1:-out/study$([[ $quick == 1 ]] && echo -quick)}
+out=out/study
+[[ $quick == 1 ]] && out=out/study-quick
+out=${1:-$out}
 ssp=fmu/DrillingSystem.ssp
 [[ -f $ssp ]] || { echo "error: $ssp is missing: build it with scripts/build-fmu.sh" >&2; exit 2; }
 cargo build --release --locked --quiet -p asst-cli
