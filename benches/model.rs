@@ -1,4 +1,4 @@
-//! Figures for issue 2, "Benchmark": the exact solver of the `asst-model` crate on the paper's
+//! Figures of the exact solver of the `asst-model` crate on the paper's
 //! scenarios (Section 4), and a table of error against cost beside two fixed-step RK4 baselines of
 //! Eq (16) written here, independently of the model crate.
 //!

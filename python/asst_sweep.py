@@ -1,4 +1,4 @@
-"""Sweeps beyond one machine (issue 11): the design of `asst sweep`, split into chunks of point
+"""Sweeps beyond one machine: the design of `asst sweep`, split into chunks of point
 indices, each chunk run on a Dask distributed worker by the same `asst sweep` code
 (`asst sweep ... --indices A:B --threads 1`), and merged into DIR/sweep.csv and DIR/sweep.json,
 byte for byte the files a local `asst sweep` writes.

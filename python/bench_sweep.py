@@ -1,4 +1,4 @@
-"""Scale figures of the sweeps (issue 11): runs per CPU-second of the ASST scenarios, the speed-up
+"""Scale figures of the sweeps: runs per CPU-second of the ASST scenarios, the speed-up
 from one thread to all cores, the Dask LocalCluster against the local run, and the overhead of one
 chunk, so that a cluster can be sized for 1e6 or 1e8 runs.
 

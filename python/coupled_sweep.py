@@ -1,4 +1,4 @@
-"""Sweeps of the coupled drilling system (issue 11): DrillString.fmu -> ASST.fmu -> BitRock.fmu
+"""Sweeps of the coupled drilling system: DrillString.fmu -> ASST.fmu -> BitRock.fmu
 under the master of python/drilling_system.py (FMPy, Gauss-Seidel with input derivatives), one
 case of its CASES varied point by point, with the stick-slip measures of `drilling_system.metrics`.
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# How the cost of the model grows with the work (issue 10, docs/benchmarks.md): instructions per
+# How the cost of the model grows with the work (docs/benchmarks.md): instructions per
 # step and per simulated second of the model loop (benches/model.rs `profile ... pre=1`: set_inputs
 # + advance_to + outputs, the loading evaluated before the loop), counted by callgrind as
 # (2 runs - 1 run) / steps, against the communication step, the spring stiffness K_b (the natural

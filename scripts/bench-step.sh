@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The cost of one 1 ms step of the Figure 7 loading (issue 10), in one run:
+# The cost of one 1 ms step of the Figure 7 loading, in one run:
 # - instructions counted by callgrind (stable on a noisy machine) as (3 runs - 1 run) / 10000, so
 #   that start-up cancels, for the C exact-step prototype (../shared/anchors/exact_step.c), the
 #   model loop (benches/model.rs `profile`: set_inputs + advance_to + outputs and the loop's own

@@ -2,13 +2,13 @@
 # Checks that a restructure changed no result: the CSV and events JSON that `asst run` writes for
 # the five scenarios of Section 4, and the Figure 7 CSV through the packaged FMU (the README's
 # first command), against the SHA-256 of the files main wrote before the workspace restructure
-# (issue 8, at 1af10ca). A change that is meant to alter results (rounding, physics) updates the
+# (at 1af10ca). A change that is meant to alter results (rounding, physics) updates the
 # list below in the same commit and says why.
-# Updated (issue 12): the Taylor series of a segment now serves to omega_max s = 1e-2 (was 1e-4),
+# Updated: the Taylor series of a segment now serves to omega_max s = 1e-2 (was 1e-4),
 # where it is more exact than the closed form; results move by rounding: events by at most
 # 1.2e-14 s, dPhi by 9.5e-14 rad, and the agreement with the Taylor reference
 # (crates/asst-model/tests/model/reference.rs) is the same or better in every scenario.
-# Updated (issue 10): the Taylor series is evaluated with its derivatives in one Horner pass (no
+# Updated: the Taylor series is evaluated with its derivatives in one Horner pass (no
 # table of scaled rows); x is bit for bit the same, its derivatives move by rounding: every CSV
 # column by at most 2.6e-15 of its range (1.9e-15 through the FMU), events by at most 4.4e-16 s
 # (compared at 83236df, whose FMU CSV was still the one before).

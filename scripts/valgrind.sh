@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Valgrind memcheck of a full Figure 7 simulation (0..5 s at 1 ms) driven through the FMI 2.0 C API
-# by the native host tests/host/host.c (issue 4, item 4), plus an RSS check of 10 000
+# by the native host tests/host/host.c, plus an RSS check of 10 000
 # instantiate/step/free cycles without valgrind.
 #
 #   scripts/valgrind.sh            # debug build of the cdylib (the test build)

@@ -26,7 +26,7 @@ impl Interp {
             229..=235 => 1e-9,
             236..=240 => 5.0,
             _ => {
-                // bounded: an arbitrary step length is item 6 of issue 4 (tests/hostile/robust.rs)
+                // bounded: an arbitrary step length is refused (tests/hostile/robust.rs)
                 let x = inp.f64();
                 if x.is_finite() { x % 100.0 } else { x }
             }

@@ -153,7 +153,7 @@ impl ToolFmu {
     /// A tool at rest at the start under the inputs as set.
     fn make(&self) -> Result<Box<Tool>, String> {
         // A restored FMU state may hold any finite parameters (it skips
-        // fmi2ExitInitializationMode): check them before the first tool is made (issue 4).
+        // fmi2ExitInitializationMode): check them before the first tool is made.
         checked_derived(&self.params)?;
         let tool = Tool::new(self.params, self.t0, self.signals(self.t0, None)).map_err(param_error)?;
         Ok(Box::new(tool))
@@ -463,7 +463,7 @@ impl FmuModel for ToolFmu {
             ])
         };
         // Should inputs or parameters ever overflow an output product (MAX_MAGNITUDE keeps them
-        // far from it), refuse the step here rather than fail on a later fmi2GetReal (issue 4):
+        // far from it), refuse the step here rather than fail on a later fmi2GetReal:
         // every Real output of the table, and the model's own rates of T_top and F_top (the other
         // derivatives are sums of these values and of the input derivatives, which the layer
         // checks when they are asked for).

@@ -322,7 +322,7 @@ fn setting_loads_updates_the_outputs_that_depend_on_them_directly() {
     assert_eq!(i.get("dPhi").1, phi0, "dPhi has no direct feedthrough");
 }
 
-/// The order-1 derivatives of T_top and F_top (issue 7) against a central difference across the
+/// The order-1 derivatives of T_top and F_top against a central difference across the
 /// communication point. Under held loads with D_b = 0 the activated tool is the undamped
 /// oscillator of Eq (9) with constant forcing, so T_top and F_top are c + A cos(omega_n t + phi)
 /// (Eqs 6, 7, 14) and f''' = -omega_n^2 f': the central difference over +-eps errs by

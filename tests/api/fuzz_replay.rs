@@ -60,7 +60,7 @@ fn seeds(target: &str) -> Vec<(PathBuf, Vec<u8>)> {
     v
 }
 
-/// The longest a seed's run may take (issue 13: the work of every call is bounded).
+/// The longest a seed's run may take (the work of every call is bounded).
 const TIME_LIMIT: std::time::Duration = std::time::Duration::from_secs(1);
 
 fn replay(target: &str, run: impl Fn(&[u8])) -> usize {
@@ -70,7 +70,7 @@ fn replay(target: &str, run: impl Fn(&[u8])) -> usize {
         let start = std::time::Instant::now();
         let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(b)));
         assert!(r.is_ok(), "seed {} of {target} fails the oracles", p.display());
-        // Bounded work per call (issue 13): a whole seed, all its calls, within a second even
+        // Bounded work per call: a whole seed, all its calls, within a second even
         // in this debug build.
         let took = start.elapsed();
         assert!(took < TIME_LIMIT, "seed {} of {target} took {took:?}", p.display());

@@ -1,4 +1,4 @@
-/* A minimal native FMI 2.0 Co-Simulation host for the ASST FMU (issue 4, item 4).
+/* A minimal native FMI 2.0 Co-Simulation host for the ASST FMU.
  *
  *   host SO_PATH MODEL_DESCRIPTION_XML [simulate | cycles N]
  *

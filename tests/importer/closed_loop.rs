@@ -1,4 +1,4 @@
-//! A small closed-loop master for the tests (issue 7): a lumped BHA element above the tool, on a
+//! A small closed-loop master for the tests: a lumped BHA element above the tool, on a
 //! torsional spring from an imposed top-drive speed and an axial spring from a hook moving down at
 //! the rate of penetration, and a bit-rock law below (a rock spring under the bit, Stribeck
 //! friction regularised at zero speed). It drives the packaged FMU through the `fmi` crate

@@ -1,4 +1,4 @@
-//! The FMU in closed loop (issue 7), through a real importer (the `fmi` crate on the packaged
+//! The FMU in closed loop, through a real importer (the `fmi` crate on the packaged
 //! FMU): no impact the master did not mean, outputs continuous in a velocity mismatch,
 //! convergence of a C1 top motion to the exact solution, a values-only fallback that recovers the
 //! top's acceleration, momentum-exact coupling outputs, and an interface inertia that keeps

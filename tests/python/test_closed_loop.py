@@ -1,4 +1,4 @@
-"""The reference closed-loop master of python/closed_loop.py through FMPy (issue 7, docs/coupling.md).
+"""The reference closed-loop master of python/closed_loop.py through FMPy (docs/coupling.md).
 
 The same master as tests/importer/closed_loop.rs (Rust), written independently for FMPy users: it must show
 what docs/coupling.md says with a real importer.

@@ -1,4 +1,4 @@
-"""Beyond the paper through the packaged FMU, in closed loop (issue 12, docs/physics.md): the
+"""Beyond the paper through the packaged FMU, in closed loop (docs/physics.md): the
 coupled system top drive -> DrillString -> ASST -> BitRock with the screw friction model and the
 energy accounting set as an FMI master sets them (Integer parameters by fmi2SetInteger), and the
 balance read back from the ASST's outputs at every communication point.

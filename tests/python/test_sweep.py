@@ -1,4 +1,4 @@
-"""The distributed sweep (issue 11, python/asst_sweep.py) on a dask.distributed LocalCluster of
+"""The distributed sweep (python/asst_sweep.py) on a dask.distributed LocalCluster of
 two workers: the merged files are byte for byte the local `asst sweep`'s, also when a worker is
 killed mid-run, and a bad design is refused before any chunk is sent."""
 

@@ -399,7 +399,7 @@ mod tests {
 
     /// The runner re-anchors the inputs at every output step; for the paper's loading that must
     /// change nothing but rounding, so a coarse and a fine output step agree at shared times
-    /// (issue 2, point 3: within 1e-9 of each signal's range).
+    /// (within 1e-9 of each signal's range).
     #[test]
     fn output_step_does_not_change_the_trajectory() {
         for name in ["figure7", "figure9"] {

@@ -1,5 +1,5 @@
-//! `asst study`: the loading of Section 4 under the screw friction model (issue 12,
-//! docs/physics.md "The study"). Over a grid of pre-loads P and friction coefficients mu it runs
+//! `asst study`: the loading of Section 4 under the screw friction model
+//! (docs/physics.md "The study"). Over a grid of pre-loads P and friction coefficients mu it runs
 //! the tool for 20 s (twenty periods of the loading) and names the regime of the last ten: never
 //! activates, locks (held for good), ratchets (sticks and slips without coming back to rest),
 //! oscillates (activated throughout, no stick), cycles (back to rest every period). For chosen

@@ -1,6 +1,6 @@
 //! `asst sweep`: a parameter study of any scenario over a grid or a seeded random design
 //! ([`design`]), each point run and measured ([`metrics`]) on all cores, into DIR/sweep.csv
-//! (issue 11, docs/sweeps.md).
+//! (docs/sweeps.md).
 //!
 //! * The design and every point are checked before any run starts; a bad one is an error naming
 //!   the option, the parameter and the value.

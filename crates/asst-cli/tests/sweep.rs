@@ -1,4 +1,4 @@
-//! `asst sweep` and `asst map` as a user runs them (issue 11): the built binary, temporary
+//! `asst sweep` and `asst map` as a user runs them: the built binary, temporary
 //! directories. The file a sweep writes is the same whatever the threads, the chunks and the
 //! interruptions; every bad option is refused by name before anything is written.
 

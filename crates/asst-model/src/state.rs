@@ -144,7 +144,7 @@ impl EventCounts {
 mod tests {
     use super::*;
 
-    /// A restored FMU state may carry any count (fuzz finding of issue 12, deserialize_state):
+    /// A restored FMU state may carry any count (a finding of the fuzz target deserialize_state):
     /// counting on saturates instead of overflowing.
     #[test]
     fn counts_saturate() {

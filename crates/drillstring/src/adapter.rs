@@ -12,7 +12,7 @@
 //! The tool took what it reports as h T_top_mean, its stops' impulses included. When the master
 //! sets T_top_mean or F_top_mean after a step, the difference is given back to the string's lower
 //! end as an impulse at the start of the next step ([`DrillString::apply_impulse`]), shared with
-//! the tool through M + J, so that no momentum is lost between the two (issue 9; the split form
+//! the tool through M + J, so that no momentum is lost between the two (the split form
 //! alone misses the stops'). The tool's share J [jump] counts as given to it over that next step,
 //! in which the tool follows the jump: a correction is not corrected again.
 

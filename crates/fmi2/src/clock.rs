@@ -77,7 +77,7 @@ impl Clock {
     /// Why a clock read from a serialized FMU state could not have been written by this layer,
     /// if it could not: the time must lie between start and stop, and with a repeated step it
     /// must be its anchor plus n steps (so that the next step of h ends at now + h, not at some
-    /// far-off time an absurd anchor would give: issue 13).
+    /// far-off time an absurd anchor would give).
     pub(crate) fn check(&self) -> Result<(), String> {
         let Self {
             start,

@@ -1,4 +1,4 @@
-//! The design of a sweep (issue 11): axes over the parameters and loading terms that `asst run
+//! The design of a sweep: axes over the parameters and loading terms that `asst run
 //! --set` accepts, as a grid (`--grid NAME=LO:HI:N[:log]`), a seeded random draw
 //! (`--random NAME=LO:HI[:log] --samples N --seed S`) or both (every grid point gets N draws).
 //!

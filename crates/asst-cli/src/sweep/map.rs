@@ -1,4 +1,4 @@
-//! A metric of a sweep over one or two swept parameters as a PNG (issue 11): a heat map of cells
+//! A metric of a sweep over one or two swept parameters as a PNG: a heat map of cells
 //! for a grid, coloured points for a random design, a line for one parameter. Where several runs
 //! share a cell (draws per grid point, or parameters not on the map) the cell shows their mean.
 //! A log axis is drawn in log10 with its labels in the parameter's own values.

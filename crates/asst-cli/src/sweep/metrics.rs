@@ -1,4 +1,4 @@
-//! What one run of a sweep records (issue 11): the events by kind, the time in each state of
+//! What one run of a sweep records: the events by kind, the time in each state of
 //! Table 1, the largest contraction, the peak internal torque and the energy dissipated.
 //!
 //! The counts, the times and the largest contraction are exact: times are summed between the

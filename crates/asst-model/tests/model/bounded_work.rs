@@ -1,4 +1,4 @@
-//! Bounded work per advance (issue 13): an interval that spans more root-search cells than
+//! Bounded work per advance: an interval that spans more root-search cells than
 //! `MAX_CELLS_PER_ADVANCE` is refused before any work, with the longest step that would do, and
 //! leaves the tool as it was; one just inside the bound runs; the paper's 5 s in one call is far
 //! inside it.

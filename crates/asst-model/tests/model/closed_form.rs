@@ -1,6 +1,6 @@
 //! Constant forcing above T_a: the activated tool is the linear oscillator of Eq (9),
 //! M_eq x'' + c x' + k x = F with F = T_e - T_a constant, whose motion from rest is known in
-//! closed form (issue 2, "Tests": closed form).
+//! closed form.
 //!
 //! * D_b = 0: x(t) = (F/k)(1 - cos omega_n t): turns (maxima 2F/k) at (2n+1) pi/omega_n, and x
 //!   comes back to 0 with zero velocity at 2 n pi/omega_n: a tangency with the return surface.

@@ -6,7 +6,7 @@
 //!
 //! so between two events the work of (T_e - T_a) on dPhi equals the change of the oscillator's
 //! energy plus what the damper dissipates (nothing for D_b = 0), and a return, a plastic stop at
-//! dPhi = 0, removes exactly the kinetic energy M_eq dPhi_dot^2 / 2 (issue 2, "Tests").
+//! dPhi = 0, removes exactly the kinetic energy M_eq dPhi_dot^2 / 2.
 //!
 //! The work is integrated here by Gauss-Legendre quadrature (10 points on pieces of at most
 //! 0.02 s) of the tool's own outputs T_e and dPhi_dot, sampled by advancing one tool through the

@@ -1,4 +1,4 @@
-//! The energy accounting (`energy` = 1, issue 12): the tallies the tool integrates close the
+//! The energy accounting (`energy` = 1): the tallies the tool integrates close the
 //! work-energy balance W_top + W_bit + W_g = dE_stored + D_friction + D_damper + D_impact to
 //! rounding at every step, the work of gravity agrees with its exact value M_b g (U_b - U_b(0)),
 //! and the spline dissipates at every instant with the screw model but does work in compression

@@ -1,4 +1,4 @@
-//! Every event is located within 1e-12 s (issue 2, point 3): on fresh tools advanced in one call
+//! Every event is located within 1e-12 s: on fresh tools advanced in one call
 //! to t_event - delta and t_event + delta (delta = 1e-12 s), the event has not happened yet and
 //! has happened, and the event function has the right sign on each side:
 //! - activation: T_e - T_a <= 0 before (at rest), the tool compressing after;

@@ -1,5 +1,4 @@
-//! The statements of Section 4 of the paper about Figures 7, 8 and 9 (issue 2, "The paper's
-//! statements hold").
+//! The statements of Section 4 of the paper about Figures 7, 8 and 9.
 
 use crate::common::{PAPER_SCENARIOS, Run, hand, paper_params, run_stepped};
 use asst_model::*;

@@ -1,5 +1,5 @@
 //! Table 2, the derived constants of Sections 2-3 against a hand computation, and the validation
-//! of meaningless parameter sets (issue 2, "Parameters").
+//! of meaningless parameter sets.
 
 use crate::common::{hand, table2_by_hand};
 use asst_model::*;

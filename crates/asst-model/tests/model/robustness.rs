@@ -1,4 +1,4 @@
-//! Never a panic, never a NaN (issue 2): meaningful but extreme parameter sets run to the end
+//! Never a panic, never a NaN: meaningful but extreme parameter sets run to the end
 //! with finite outputs, and meaningless calls are refused with an error.
 
 use crate::common::{paper_params, run_stepped};

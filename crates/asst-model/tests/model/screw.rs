@@ -1,4 +1,4 @@
-//! The screw friction model, the stick band, the stops and the energy accounting (issue 12),
+//! The screw friction model, the stick band, the stops and the energy accounting,
 //! against truths computed here by hand: the power-screw radii r_c = r_s tan(theta + phi_mu) and
 //! r_e = r_s tan(theta - phi_mu), the stick band r_e L0 <= T0 <= r_c L0 with the loads written out
 //! from Eqs (6)-(7), the closed-form harmonic flights of the undamped tool under constant loads and

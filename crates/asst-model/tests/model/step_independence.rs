@@ -1,4 +1,4 @@
-//! Results do not depend on how time is cut (issue 2, point 3): 5 s advanced in one call, or in
+//! Results do not depend on how time is cut: 5 s advanced in one call, or in
 //! steps of 1e-4, 1e-3 or 0.1 s (time i dt, `advance_to`, inputs re-anchored each step), give
 //! the same Phi_b, U_b, T_e, T_i and state at shared times within 1e-9 of each signal's range,
 //! and the same events (kinds identical, times within 1e-12 s), for all five scenarios.
