@@ -1,4 +1,4 @@
-//! What one run of a sweep records (issue 11): the events by kind, the time in each state of
+//! What one run of a sweep records: the events by kind, the time in each state of
 //! Table 1, the largest contraction, the peak internal torque and the energy dissipated.
 //!
 //! The counts, the times and the largest contraction are exact: times are summed between the
@@ -44,6 +44,32 @@ pub fn unit(name: &str) -> Option<&'static str> {
         "peak_T_i" => "N.m",
         n if n.starts_with("D_") => "J",
         _ => "",
+    })
+}
+
+/// What a metric column measures, in words for a plot's title.
+pub fn words(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "activations" => "activations",
+        "turns" => "turns",
+        "returns" => "returns",
+        "reactivations" => "re-activations",
+        "sticks" => "sticks",
+        "slips" => "slips",
+        "flanks" => "changes of flank",
+        "stroke_ends" => "impacts on the end stop",
+        "bounces" => "bounces",
+        "t_rest" => "time at rest",
+        "t_compression" => "time in compression",
+        "t_held" => "time held (transient equilibrium)",
+        "t_expansion" => "time in expansion",
+        "t_activated" => "time activated",
+        "max_dPhi" => "largest relative rotation",
+        "max_stroke" => "largest stroke",
+        "peak_T_i" => "peak internal torque",
+        "D_friction" => "energy dissipated by friction",
+        "D_total" => "energy dissipated",
+        _ => return None,
     })
 }
 
