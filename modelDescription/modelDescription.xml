@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ASST" guid="{ac4348f6-5e34-181a-b630-db6584e5a2e3}" description="Anti Stick-Slip Tool after &apos;Internal Mechanics of Anti Stick-Slip Tool&apos;: a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16). Give the top&apos;s motion and the rock&apos;s loads: the default experiment holds the top at rest under the mean loads of Section 4.1, where T_e &gt; T_a, so the tool activates at t = 0 and the bit turns backwards (documentation/index.html)" author="ASST FMU project" version="0.1.0" generationTool="asst 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ASST" guid="{f8455930-608c-1f85-6a2f-280df995f384}" description="Anti Stick-Slip Tool after &apos;Internal Mechanics of Anti Stick-Slip Tool&apos;: a helical spline with a pre-loaded spring between the top section and the BHA below, exact event-located solution of Eqs (1)-(16). Give the top&apos;s motion and the rock&apos;s loads: the default experiment holds the top at rest under the mean loads of Section 4.1, where T_e &gt; T_a, so the tool activates at t = 0 and the bit turns backwards (documentation/index.html)" author="ASST FMU project" version="0.1.0" generationTool="asst 0.1.0 build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ASST" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -535,9 +535,9 @@
       <Unknown index="40" dependencies=""/>
       <Unknown index="41" dependencies=""/>
       <Unknown index="42" dependencies="1"/>
-      <Unknown index="43" dependencies=""/>
+      <Unknown index="43" dependencies="1"/>
       <Unknown index="44" dependencies="2"/>
-      <Unknown index="45" dependencies=""/>
+      <Unknown index="45" dependencies="2"/>
       <Unknown index="70" dependencies="1 2 3 4"/>
       <Unknown index="71" dependencies="1 2 3 4"/>
       <Unknown index="72" dependencies=""/>

@@ -648,7 +648,13 @@ fn output_dependencies_are_the_true_direct_feedthrough() {
     for (o, &(name, _)) in outs.iter().enumerate() {
         let v = VARIABLES.iter().find(|x| x.name == name).unwrap();
         for (j, n) in inputs.iter().enumerate() {
-            if v.output_deps.contains(n) {
+            // omega_top and v_top list Phi_t and U_t without depending on their values (the
+            // top's own velocity; over the first step the stated derivative): declared so that a
+            // master ordering by ModelStructure passes them with the split loads they are of,
+            // after it read DrillString's end, whose outputs follow them (docs/coupling.md, "The
+            // order of a Gauss-Seidel pass"). Every other listed dependency is real.
+            let ordering_only = matches!((name, *n), ("omega_top", "Phi_t") | ("v_top", "U_t"));
+            if v.output_deps.contains(n) && !ordering_only {
                 assert!(seen[o][j], "{name} lists {n} but never changed with it");
             }
         }

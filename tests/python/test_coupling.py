@@ -253,6 +253,46 @@ def test_the_activated_tool_converges_with_the_step_when_the_stops_momentum_reac
     assert a["TOB_swing"] == pytest.approx(b["TOB_swing"], rel=0.03)
 
 
+def coupled_measures(h, master, t_end, *sets):
+    """asst couple's stick-slip measures (metrics.csv) and the tool's activations of one run of
+    fmu/DrillingSystem.ssp."""
+    import subprocess
+    import tempfile
+
+    from conftest import ROOT, asst_cli
+
+    with tempfile.TemporaryDirectory() as d:
+        args = ["couple", str(ROOT / "fmu" / "DrillingSystem.ssp"), "--out", d, "--t-end", repr(t_end),
+                "--h", repr(h), "--master", master, "--no-plots"]
+        for s in sets:
+            args += ["--set", s]
+        subprocess.run(asst_cli() + args, check=True, capture_output=True, timeout=900)
+        with open(f"{d}/metrics.csv") as f:
+            names, values = (line.strip().split(",") for line in f)
+        m = dict(zip(names, map(float, values)))
+        with open(f"{d}/coupled.csv") as f:
+            column = next(f).strip().split(",").index("tool.n_activations")
+            for line in f:
+                last = line
+        m["activations"] = float(last.split(",")[column])
+        return m
+
+
+@pytest.mark.parametrize("master", ["gauss-seidel", "jacobi"])
+@pytest.mark.parametrize("eps", [0.05, 0.01])
+def test_with_the_rocks_slopes_a_sharp_bit_law_converges_at_1_ms(master, eps):
+    # The rock's slopes bound (docs/coupling.md, "The rock's slopes"): the bit law is taken as its
+    # linear law about the bit's motion over each step, implicitly in the tool and, while the tool
+    # is one body, in the string. The stick fraction and the peak bit speed at 1 ms are those of
+    # 0.1 ms to 1 %, under both masters, for the case's omega_eps and a five times sharper one
+    # (without the slopes Jacobi at 0.01 rad/s is 2.8 % off the stick fraction over 60 s). The
+    # activations do not converge yet with a sharp law (docs/coupling.md): not checked here.
+    a, b = (coupled_measures(h, master, 20.0, f"rock.omega_eps={eps}") for h in (1e-3, 1e-4))
+    assert b["activations"] > 5 and b["time_activated"] > 0.05, b
+    for key in ("stick_fraction", "peak_bit_over_top"):
+        assert abs(a[key] - b[key]) <= 0.01 * abs(b[key]), (key, a[key], b[key])
+
+
 def test_omsimulators_master_with_input_extrapolation_runs_the_activated_tool():
     """OMSimulator's fixed-step master with `--inputExtrapolation=true` (the replica of
     python/drilling_system.py, which docs/importers.md shows equal to OMSimulator's own run bit for
