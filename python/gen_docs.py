@@ -176,10 +176,13 @@ and the rock's loads on the bit (<code>W_b</code>, <code>T_b</code>); read the b
 loads the tool passes up. The paper's Figure 7 through FMPy (the loading of Section 4.1 every 1 ms,
 from one row before t = 0, as FMPy gives the first row of a table a zero derivative):</p>
 <pre><code>import numpy as np
-from fmpy import simulate_fmu
+from fmpy import read_model_description, simulate_fmu
 
 t = np.arange(-1, 5001) * 1e-3
-table = np.zeros(len(t), dtype=[(name, float) for name in ("time", "Phi_t", "U_t", "W_b", "T_b")])
+# Every input a column (FMPy warns of a missing one): the rock's slopes and the motion they are
+# of stay 0, the loads as given.
+inputs = [v.name for v in read_model_description("ASST.fmu").modelVariables if v.causality == "input"]
+table = np.zeros(len(t), dtype=[(name, float) for name in ["time", *inputs]])
 table["time"] = t
 table["Phi_t"] = np.pi * t  # the top turns at pi rad/s; U_t stays 0
 table["W_b"] = 1e4 * (8 + np.sin(2 * np.pi * t))

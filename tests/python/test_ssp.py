@@ -43,11 +43,11 @@ def test_every_connector_carries_its_fmus_unit_and_every_connection_one_unit(ssd
         for con in comp.iterfind("ssd:Connectors/ssd:Connector", NS):
             real = con.find("ssc:Real", NS)
             unit[comp.get("name"), con.get("name")] = real.get("unit", "")
-    assert len(unit) == 2 * len(ds.CONNECTIONS) == 36
+    assert len(unit) == 2 * len(ds.CONNECTIONS) == 88
     for (comp, name), u in unit.items():
         assert u == fmu_unit(fmus[comp], name) != "", (comp, name)
     connections = list(ssd.iterfind("ssd:System/ssd:Connections/ssd:Connection", NS))
-    assert len(connections) == len(ds.CONNECTIONS) == 18
+    assert len(connections) == len(ds.CONNECTIONS) == 44
     for c in connections:
         a, b = (c.get("startElement"), c.get("startConnector")), (c.get("endElement"), c.get("endConnector"))
         assert unit[a] == unit[b], (a, b)
