@@ -205,10 +205,12 @@ def test_chain_through_a_rigid_tool_is_the_pendulum_with_the_bit_law_inlined():
         ref = np.interp(r["time"], t_ref, w_ref)
         errors.append(float(np.max(np.abs(w - ref))))
         assert r["state"].max() == 0, "the rigid tool never activates"
-    # The explicit coupling is first order in the communication step, and small (measured 0.008
-    # and 0.004 rad/s at 1 and 0.5 ms: 0.4 % of the top speed at 1 ms).
-    assert errors[0] < 0.005 * 2.0, errors
-    assert errors[0] / errors[1] == pytest.approx(2.0, rel=0.1), errors
+    # With the rock's slopes bound (docs/coupling.md, "The rock's slopes") the bit law is its
+    # tangent over each step, taken implicitly: the coupling is second order in the communication
+    # step (measured 8.7e-5 and 2.3e-5 rad/s at 1 and 0.5 ms, 0.004 % of the top speed at 1 ms;
+    # the law held over the step was first order, 0.008 and 0.004 rad/s).
+    assert errors[0] < 0.0005 * 2.0, errors
+    assert errors[0] / errors[1] == pytest.approx(4.0, rel=0.15), errors
 
 
 def test_libcosim_and_the_python_master_agree():
@@ -224,9 +226,10 @@ def test_libcosim_and_the_python_master_agree():
 def test_the_activated_tool_converges_with_the_step_when_the_stops_momentum_reaches_the_string():
     # The tool activates at every breakaway and returns with plastic stops, resolved against the
     # string's lowest element (I_t, M_t); the string takes the stops' momentum at once
-    # (T_stops_mean) and the rest of T_top_mean through DrillString's correction. The trajectory
-    # then converges with h at first order: the stick-slip measures at 1 ms and 0.5 ms agree, and
-    # the time activated moves by about half as much from 0.5 to 0.25 ms as from 1 to 0.5 ms.
+    # (T_stops_mean) and the rest of T_top_mean through DrillString's correction, and the rock's
+    # slopes take the bit law implicitly over each step. The stick-slip measures at 1 ms and 0.5
+    # ms agree, and the time activated at 1, 0.5 and 0.25 ms agrees to 0.1 % (with the law held
+    # over the step it converged at first order from 2 % away).
     # (Run by the Rust master, which makes the Python master's calls bit for bit: test_couple.py.)
     import subprocess
     import tempfile
@@ -244,12 +247,12 @@ def test_the_activated_tool_converges_with_the_step_when_the_stops_momentum_reac
 
     a, b, c = (measures(h) for h in (1e-3, 5e-4, 2.5e-4))
     assert a["time_activated"] > 0.1, a
-    # Measured: stick fraction 0.2948 / 0.2949 / 0.2948, peak 2.4060 / 2.4051 / 2.4045, time
-    # activated 0.2420 / 0.2321 / 0.2267 (0.2259 at 0.1 ms).
+    # Measured: time activated 0.225185 / 0.225192 / 0.225246 (without the slopes 0.2420 /
+    # 0.2321 / 0.2267, and 0.2259 at 0.1 ms).
     for key, tol in (("stick_fraction", 0.002), ("peak_bit_over_top", 0.005)):
         assert abs(a[key] - b[key]) <= tol, (key, a[key], b[key])
-    d1, d2 = abs(a["time_activated"] - b["time_activated"]), abs(b["time_activated"] - c["time_activated"])
-    assert d1 < 0.02 and d2 < 0.7 * d1, (a["time_activated"], b["time_activated"], c["time_activated"])
+    times = [m["time_activated"] for m in (a, b, c)]
+    assert max(times) - min(times) <= 1e-3 * c["time_activated"], times
     assert a["TOB_swing"] == pytest.approx(b["TOB_swing"], rel=0.03)
 
 
