@@ -3,7 +3,7 @@ indices, each chunk run on a Dask distributed worker by the same `asst sweep` co
 (`asst sweep ... --indices A:B --threads 1`), and merged into DIR/sweep.csv and DIR/sweep.json,
 byte for byte the files a local `asst sweep` writes.
 
-    PYTHONPATH=python python -m asst_sweep [figure7] --out DIR --scheduler tcp://HOST:8786 \\
+    python -m asst_sweep [figure7] --out DIR --scheduler tcp://HOST:8786 \\
         --grid P=2e4:1.5e5:64 --grid K_b=9.5e5:9.5e6:64:log [--chunk 512] [--asst PATH]
 
 and the same as a function: `sweep(["--grid", "P=2e4:1.5e5:64", ...], out, client)`.

@@ -18,19 +18,16 @@ import os
 import pathlib
 import platform
 import statistics
-import sys
 import time
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import fmpy.simulation as sim
+import numpy as np
+from fmpy import read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Slave
 
-import numpy as np  # noqa: E402
-from fmpy import read_model_description, simulate_fmu  # noqa: E402
-import fmpy.simulation as sim  # noqa: E402
-from fmpy.fmi2 import FMU2Slave  # noqa: E402
-
-from asst_fmu import SCENARIOS, paper_start_values  # noqa: E402
-from docs_section import write_section  # noqa: E402
-from unpacked import Unpacked  # noqa: E402
+from asst_fmu import SCENARIOS, paper_start_values
+from docs_section import write_section
+from unpacked import Unpacked
 
 H = 1e-3
 OUTPUTS = ["Phi_b", "U_b", "omega_b", "v_b", "dPhi", "dU", "T_e", "T_i", "state"]

@@ -20,9 +20,8 @@ import sys
 import tempfile
 import time
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-import asst_sweep  # noqa: E402
-from docs_section import write_section  # noqa: E402
+import asst_sweep
+from docs_section import write_section
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 

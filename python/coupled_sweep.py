@@ -7,7 +7,7 @@ from i alone). A NAME is `string.X`, `tool.X` or `rock.X` for a parameter X of t
 of the case: `omega_td`, `omega0`, `t_end`, `h`. The chunks run on Dask as those of
 `asst_sweep.sweep` do, and merge into OUT/coupled.csv (with OUT/coupled.json, the plan).
 
-    PYTHONPATH=python python -m asst_sweep --coupled pendulum --out DIR --local 2 \\
+    python -m asst_sweep --coupled pendulum --out DIR --local 2 \\
         --grid tool.P=2e4:8e4:7 --grid omega_td=1:3:5 [--set t_end=30]
 
 Each run goes through the real FMUs and a real importer, so a point's row is what an FMI user

@@ -17,12 +17,10 @@ import math
 import pathlib
 import re
 import subprocess
-import sys
 import tempfile
 import xml.etree.ElementTree as ET
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "python"))
 
 CAUSALITY_ORDER = ["input", "output", "parameter", "calculatedParameter", "local", "independent"]
 SECTION_TITLES = {

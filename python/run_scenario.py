@@ -10,15 +10,12 @@ import argparse
 import os
 import pathlib
 import subprocess
-import sys
 import tempfile
 import time
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-
-from asst_fmu import INT_OUTPUTS, REAL_OUTPUTS, SCENARIOS, Derived, Model, drive, read_csv, write_csv  # noqa: E402
-from asst_plot import differences, plot_run  # noqa: E402
-from console import say, tell  # noqa: E402
+from asst_fmu import INT_OUTPUTS, REAL_OUTPUTS, SCENARIOS, Derived, Model, drive, read_csv, write_csv
+from asst_plot import differences, plot_run
+from console import say, tell
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 

@@ -21,7 +21,7 @@ target/debug/package-fmu --binary target/release/libasst.so --out "$out/fmu/ASST
 target/debug/package-fmu-drillstring --binary target/release/libdrillstring.so --out "$out/fmu/DrillString.fmu" >/dev/null
 target/debug/package-fmu-bitrock --binary target/release/libbitrock.so --out "$out/fmu/BitRock.fmu" >/dev/null
 ssp=$PWD/$out/DrillingSystem.ssp
-PYTHONPATH=python .venv/bin/python python/ssp.py --fmu-dir "$out/fmu" --out "$ssp" >/dev/null
+.venv/bin/python python/ssp.py --fmu-dir "$out/fmu" --out "$ssp" >/dev/null
 cargo bench --locked --quiet -p cosim --bench master --no-run 2>/dev/null
 bench=$(ls -t target/release/deps/master-* | grep -v '\.d$' | head -1)
-PYTHONPATH=python .venv/bin/python python/bench_couple.py --bench "$bench" --ssp "$ssp" --rounds "$rounds"
+.venv/bin/python python/bench_couple.py --bench "$bench" --ssp "$ssp" --rounds "$rounds"

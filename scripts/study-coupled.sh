@@ -30,7 +30,7 @@ asst=target/release/asst
 scripts/setup-venv.sh
 
 # The distributed string's lowest element, which the tool's stops resolve their impacts against.
-read -r i_low m_low < <(PYTHONPATH=python .venv/bin/python -c '
+read -r i_low m_low < <(.venv/bin/python -c '
 import drilling_system as ds
 from dataclasses import replace
 start = ds.initial_values(ds.CASES["distributed"])
@@ -71,4 +71,4 @@ at=(--set rock.W_ob=5e4 --set string.omega_td=2)
 "$asst" couple "$ssp" --out "$out/distributed-baseline" "${at[@]}" "${rigid[@]}" "${distributed[@]}" --t-end "$t_dist"
 elapsed=$(($(date +%s) - started))
 echo "sweeps done in ${elapsed} s"
-PYTHONPATH=python .venv/bin/python python/study_coupled.py "$out" --seconds "$elapsed" $([[ $quick == 1 ]] || echo --docs docs)
+.venv/bin/python python/study_coupled.py "$out" --seconds "$elapsed" $([[ $quick == 1 ]] || echo --docs docs)

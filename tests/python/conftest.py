@@ -4,16 +4,13 @@ import os
 import pathlib
 import shutil
 import subprocess
-import sys
 
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "python"))
+from asst_accuracy import load_events
+from asst_fmu import Model, read_csv
 
-from asst_fmu import Model  # noqa: E402
-from asst_accuracy import load_events  # noqa: E402
-from asst_fmu import read_csv  # noqa: E402
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 FMU = pathlib.Path(os.environ.get("ASST_FMU", ROOT / "fmu" / "ASST.fmu"))
 

@@ -74,7 +74,7 @@ def test_a_failing_run_leaves_no_folder(tmp, seen):
 def test_an_interrupted_run_leaves_no_folder(tmp):
     """A run of 60 s in another process, interrupted by SIGINT (Ctrl-C) once it has unpacked."""
     code = "import drilling_system as ds; ds.run_fmpy(ds.CASES['pendulum'])"
-    env = dict(os.environ, TMPDIR=str(tmp), PYTHONPATH=str(ROOT / "python"))
+    env = dict(os.environ, TMPDIR=str(tmp))
     p = subprocess.Popen([sys.executable, "-c", code], env=env, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + 60

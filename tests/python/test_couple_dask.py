@@ -17,7 +17,7 @@ def test_a_coupled_sweep_on_dask_is_the_local_one(tmp_path):
     local = subprocess.run([asst, "sweep", *DESIGN, "--out", str(tmp_path / "local")],
                            capture_output=True, text=True, timeout=900)
     assert local.returncode == 0, local.stderr
-    env = dict(os.environ, PYTHONPATH=str(ROOT / "python"), ASST_BIN=asst)
+    env = dict(os.environ, ASST_BIN=asst)
     dask = subprocess.run([sys.executable, "-m", "asst_sweep", *DESIGN, "--out", str(tmp_path / "dask"),
                            "--local", "2", "--chunk", "2"], capture_output=True, text=True, timeout=900, env=env)
     assert dask.returncode == 0, dask.stderr

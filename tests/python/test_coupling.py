@@ -13,14 +13,12 @@ literature and a second method (docs/coupling.md, "Checks"):
 The runs use the packaged FMUs of fmu/ (scripts/build-fmu.sh)."""
 
 import math
-import sys
 from dataclasses import replace
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parents[2] / "python"))
-import drilling_system as ds  # noqa: E402
+import drilling_system as ds
 
 # The bit law of Navarro-Lopez & Cortes (the BitRock defaults, law 0).
 W_OB, R_B, MU_C, MU_S, GAMMA, V_F, C_B = 5e4, 0.155575, 0.5, 0.8, 0.9, 1.0, 50.0

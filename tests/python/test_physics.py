@@ -8,14 +8,12 @@ friction does work (D_friction falls while the tool compresses); with the screw 
 does, and in both the balance W_top + W_bit + W_g = dE_stored + D_friction + D_damper + D_impact
 closes to rounding whatever the master passes."""
 
-import sys
 from dataclasses import replace
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parents[2] / "python"))
-import drilling_system as ds  # noqa: E402
+import drilling_system as ds
 
 ENERGY = ["W_top", "W_bit", "W_g", "dE_stored", "D_friction", "D_damper", "D_impact"]
 

@@ -76,8 +76,7 @@ def test_serialized_state_continues_identically_in_another_process(model, tmp_pa
         a.free()
     script = textwrap.dedent(
         f"""
-        import json, sys
-        sys.path.insert(0, {str(__import__('pathlib').Path(__file__).resolve().parents[2] / 'python')!r})
+        import json
         from asst_fmu import Model, SCENARIOS, paper_start_values
         sc = SCENARIOS["figure7"]
         m = Model({model.path!r}, {model.unzipdir!r})

@@ -13,7 +13,7 @@ import distributed
 import pytest
 
 import asst_sweep
-from conftest import ROOT, asst_cli
+from conftest import asst_cli
 
 DESIGN = ["--t-end", "0.5", "--grid", "P=2e4:1.5e5:6", "--random", "mu=0.1:0.3", "--samples", "20", "--seed", "5"]
 
@@ -110,7 +110,7 @@ def test_bad_designs_are_refused_before_any_chunk(client, tmp_path):
 
 def test_the_command_line_runs_on_a_local_cluster(local, tmp_path):
     out = tmp_path / "cli"
-    env = dict(os.environ, PYTHONPATH=str(ROOT / "python"), ASST_BIN=asst_cli()[0])
+    env = dict(os.environ, ASST_BIN=asst_cli()[0])
     done = subprocess.run(
         [sys.executable, "-m", "asst_sweep", *DESIGN, "--out", str(out), "--local", "2", "--chunk", "40"],
         capture_output=True,
@@ -172,7 +172,7 @@ def test_a_coupled_sweep_refuses_unknown_names_and_fractional_integers(client, t
 
 
 def _driver(args, env=None, timeout=120):
-    env = dict(os.environ, PYTHONPATH=str(ROOT / "python"), ASST_BIN=asst_cli()[0], **(env or {}))
+    env = dict(os.environ, ASST_BIN=asst_cli()[0], **(env or {}))
     return subprocess.run([sys.executable, "-m", "asst_sweep", *args], capture_output=True, text=True, env=env,
                           timeout=timeout)
 
@@ -207,7 +207,7 @@ def test_ctrl_c_keeps_the_chunks_says_so_and_the_same_command_resumes(local, tmp
     asst runs): the driver exits 130 with one true line, and the rerun reuses what it kept."""
     out = tmp_path / "cut"
     args = [*DESIGN, "--out", str(out), "--local", "2", "--chunk", "1"]
-    env = dict(os.environ, PYTHONPATH=str(ROOT / "python"), ASST_BIN=asst_cli()[0])
+    env = dict(os.environ, ASST_BIN=asst_cli()[0])
     child = subprocess.Popen([sys.executable, "-m", "asst_sweep", *args], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True, env=env, start_new_session=True)
     deadline = time.monotonic() + 120
