@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from asst_fmu import Derived, Loading, Scenario
+from asst_oracle import Derived, Loading, Scenario
 
 
 def input_error(loading: Loading, h: float, mode: str) -> tuple[float, float]:

@@ -1,21 +1,21 @@
-"""A small FMI 2.0 co-simulation host for ASST.fmu, on top of FMPy's FMU2Slave.
+"""The FMPy host of ASST.fmu: a small FMI 2.0 co-simulation host on top of FMPy's FMU2Slave.
 
-Everything here is written from the paper and the agreed FMI interface, not from the Rust
-code: the Table 2 parameters, the loading of Section 4 with its exact derivatives, and the
-derived constants of Eqs (1), (4), (8), (9) and (13) are recomputed in Python, so that the
-tests that use them check the FMU against an independent reading of the paper.
+`Model` unpacks the FMU once, `Instance` gives name-based access to the agreed variables, `drive`
+runs a scenario of the paper (python/asst_oracle.py, the independent oracle) through an instance
+at a fixed communication step with the inputs' exact derivatives. The tests and the tools that run
+the ASST through FMPy (run_scenario, closed_loop, bench_worst_step) use this host.
 """
 
 from __future__ import annotations
 
 import csv
-import math
 import pathlib
-from dataclasses import dataclass, field, replace
 
 import numpy as np
 from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
+
+from asst_oracle import Scenario, paper_start_values
 from unpacked import Unpacked
 
 INPUTS = ("Phi_t", "U_t", "W_b", "T_b")
@@ -26,96 +26,6 @@ CALCULATED = ("alpha", "r_i", "M_eq", "T_a")
 
 # State codes of the `state` output (Table 1 of the paper).
 NON_ACTIVATED, COMPRESSION, TRANSIENT_EQUILIBRIUM, EXPANSION = 0, 1, 2, 3
-
-TABLE2 = dict(M_b=1.11e4, I_b=60.8, K_b=9.5e5, D_b=0.0, theta=math.pi / 4, P=1e5, r_s=0.081, mu=0.19, g=9.81)
-
-
-@dataclass(frozen=True)
-class Derived:
-    """Eqs (1), (4), (8), (9), (13) of the paper, recomputed from the parameters."""
-
-    alpha: float
-    r_i: float
-    M_eq: float
-    c: float
-    k: float
-    T_a: float
-    omega_n: float
-    omega_d: float
-    sigma: float
-
-    @staticmethod
-    def of(p: dict) -> "Derived":
-        alpha = p["r_s"] * math.tan(p["theta"])
-        r_i = p["r_s"] * math.tan(p["theta"] - math.atan(p["mu"]))
-        m_eq = p["M_b"] * alpha * r_i + p["I_b"]
-        c = p["D_b"] * alpha * r_i
-        k = p["K_b"] * alpha * r_i
-        t_a = r_i * (p["P"] + p["M_b"] * p["g"])
-        omega_n = math.sqrt(k / m_eq)
-        sigma = c / (2 * m_eq)
-        omega_d = math.sqrt(omega_n**2 - sigma**2)
-        return Derived(alpha, r_i, m_eq, c, k, t_a, omega_n, omega_d, sigma)
-
-
-@dataclass(frozen=True)
-class Loading:
-    """Section 4.1: Phi_t = Omega_t t, U_t = V_t t, W_b = W_0 + W_1 sin(w t), T_b = T_0 + T_1 sin(w t)."""
-
-    Omega_t: float = math.pi
-    V_t: float = 0.0
-    W_0: float = 8e4
-    W_1: float = 1e4
-    T_0: float = 8e3
-    T_1: float = 1e3
-    w: float = 2 * math.pi
-
-    def derivatives(self, t: float) -> dict[str, tuple[float, float, float]]:
-        """Value, first and second derivative of each input at t."""
-        s, c = math.sin(self.w * t), math.cos(self.w * t)
-        w = self.w
-        return {
-            "Phi_t": (self.Omega_t * t, self.Omega_t, 0.0),
-            "U_t": (self.V_t * t, self.V_t, 0.0),
-            "W_b": (self.W_0 + self.W_1 * s, self.W_1 * w * c, -self.W_1 * w * w * s),
-            "T_b": (self.T_0 + self.T_1 * s, self.T_1 * w * c, -self.T_1 * w * w * s),
-        }
-
-    def values(self, t):
-        """The four inputs at t (t may be an array)."""
-        s = np.sin(self.w * np.asarray(t))
-        return {
-            "Phi_t": self.Omega_t * np.asarray(t),
-            "U_t": self.V_t * np.asarray(t),
-            "W_b": self.W_0 + self.W_1 * s,
-            "T_b": self.T_0 + self.T_1 * s,
-        }
-
-    def forcing(self, t, d: Derived, p: dict):
-        """F = T_e - T_a of Eq (11) and (13): r_i M_b U_t'' + I_b Phi_t'' + r_i W_b + T_b - T_a."""
-        v = self.values(t)
-        return d.r_i * v["W_b"] + v["T_b"] - d.T_a
-
-    def forcing_rate(self, t, d: Derived):
-        return (d.r_i * self.W_1 + self.T_1) * self.w * np.cos(self.w * np.asarray(t))
-
-
-@dataclass(frozen=True)
-class Scenario:
-    name: str
-    params: dict
-    loading: Loading = field(default_factory=Loading)
-    t_end: float = 5.0
-
-
-# Section 4 of the paper: Figure 7 is Table 2, Figure 8 varies P, Figure 9 sets K_b = 9.5e6 N/m.
-SCENARIOS = {
-    "figure7": Scenario("figure7", dict(TABLE2)),
-    "figure8a": Scenario("figure8a", dict(TABLE2, P=0.5e5)),
-    "figure8b": Scenario("figure8b", dict(TABLE2, P=1e5)),
-    "figure8c": Scenario("figure8c", dict(TABLE2, P=1.25e5)),
-    "figure9": Scenario("figure9", dict(TABLE2, K_b=9.5e6)),
-}
 
 
 class Model:
@@ -199,11 +109,6 @@ class Instance:
             self.fmu.freeInstance()
 
 
-def paper_start_values(sc: Scenario) -> dict:
-    """Table 2 parameters of the scenario, and the top velocities the loading starts with."""
-    return dict(sc.params, omega_t_start=sc.loading.Omega_t, v_t_start=sc.loading.V_t)
-
-
 def drive(inst: Instance, sc: Scenario, dt: float, t_end: float | None = None, orders: int = 2, start=True):
     """Runs a scenario through an instance at a fixed communication step.
 
@@ -244,7 +149,3 @@ def write_csv(path, result: dict, columns):
         w.writerow(columns)
         for j in range(len(result["time"])):
             w.writerow([repr(float(result[c][j])) if c not in INT_OUTPUTS else int(result[c][j]) for c in columns])
-
-
-def scenario_with(sc: Scenario, **params) -> Scenario:
-    return replace(sc, params=dict(sc.params, **params))

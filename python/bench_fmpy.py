@@ -25,7 +25,7 @@ import numpy as np
 from fmpy import read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 
-from asst_fmu import SCENARIOS, paper_start_values
+from asst_oracle import SCENARIOS, paper_start_values
 from docs_section import write_section
 from unpacked import Unpacked
 

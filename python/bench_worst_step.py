@@ -9,7 +9,8 @@ nothing. Run: .venv/bin/python python/bench_worst_step.py [fmu/ASST.fmu]
 import sys
 import time
 
-from asst_fmu import TABLE2, Model
+from asst_fmu import Model
+from asst_oracle import TABLE2
 
 FASTEST = dict(M_b=1.0, I_b=0.1, K_b=2.11e11)  # omega_n = 0.95e5 rad/s, just below MAX_OMEGA_N
 CASES = [

@@ -32,7 +32,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from asst_fmu import TABLE2, Model
+from asst_fmu import Model
+from asst_oracle import TABLE2
 
 M_B = TABLE2["M_b"]
 I_B = TABLE2["I_b"]

@@ -13,7 +13,8 @@ import subprocess
 import tempfile
 import time
 
-from asst_fmu import INT_OUTPUTS, REAL_OUTPUTS, SCENARIOS, Derived, Model, drive, read_csv, write_csv
+from asst_fmu import INT_OUTPUTS, REAL_OUTPUTS, Model, drive, read_csv, write_csv
+from asst_oracle import SCENARIOS, Derived
 from asst_plot import differences, plot_run
 from console import say, tell
 

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from asst_accuracy import BoundInapplicable, bounds
-from asst_fmu import SCENARIOS, Derived, drive, paper_start_values
+from asst_fmu import drive
+from asst_oracle import SCENARIOS, Derived, paper_start_values
 
 H = 1e-3
 NAMES = ["figure7", "figure8a", "figure8c", "figure9"]

@@ -6,7 +6,8 @@ import sys
 
 import pytest
 
-from asst_fmu import INPUTS, INT_OUTPUTS, TABLE2
+from asst_fmu import INPUTS, INT_OUTPUTS
+from asst_oracle import TABLE2
 
 BIN = pathlib.Path(sys.executable).parent
 

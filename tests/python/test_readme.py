@@ -13,7 +13,8 @@ import subprocess
 
 import pytest
 
-from asst_fmu import TABLE2, Derived, read_csv
+from asst_fmu import read_csv
+from asst_oracle import TABLE2, Derived
 from conftest import ROOT, asst_cli
 
 

@@ -4,7 +4,8 @@ import subprocess
 import sys
 import textwrap
 
-from asst_fmu import SCENARIOS, drive, paper_start_values
+from asst_fmu import drive
+from asst_oracle import SCENARIOS, paper_start_values
 
 H = 1e-3
 SC = SCENARIOS["figure7"]
@@ -77,7 +78,8 @@ def test_serialized_state_continues_identically_in_another_process(model, tmp_pa
     script = textwrap.dedent(
         f"""
         import json
-        from asst_fmu import Model, SCENARIOS, paper_start_values
+        from asst_fmu import Model
+        from asst_oracle import SCENARIOS, paper_start_values
         sc = SCENARIOS["figure7"]
         m = Model({model.path!r}, {model.unzipdir!r})
         inst = m.instance("other")

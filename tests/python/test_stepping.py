@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from asst_fmu import INT_OUTPUTS, REAL_OUTPUTS, SCENARIOS, paper_start_values
+from asst_fmu import INT_OUTPUTS, REAL_OUTPUTS
+from asst_oracle import SCENARIOS, paper_start_values
 
 PI = math.pi
 COARSE = 1e-2
