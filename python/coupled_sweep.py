@@ -17,7 +17,6 @@ coupling these FMUs sees; it costs seconds (FMPy's calls dominate), not the mill
 
 from __future__ import annotations
 
-import argparse
 import difflib
 import json
 import math
@@ -26,9 +25,9 @@ import subprocess
 import sys
 from dataclasses import replace
 
-import asst_sweep
+import dask_chunks
 import drilling_system as ds
-from asst_sweep import SweepError
+from dask_chunks import SweepError
 
 CASE_FIELDS = ("omega_td", "omega0", "t_end", "h")
 METRICS = ("stick_fraction", "peak_bit_over_top", "TOB_swing", "T_drive_swing", "time_activated", "max_stroke")
@@ -162,7 +161,7 @@ def sweep(
 
     if case_name not in ds.CASES:
         raise SweepError(f"unknown case '{case_name}' (known: {', '.join(sorted(ds.CASES))})")
-    asst = asst or asst_sweep.default_asst()
+    asst = asst or dask_chunks.default_asst()
     fmu_dir = pathlib.Path(fmu_dir).resolve()
     fixed = dict(fixed or {})
     names, rows = design(asst, design_args)
@@ -174,7 +173,7 @@ def sweep(
     # The workers get the master by value too: they need FMPy and numpy, not these files.
     cloudpickle.register_pickle_by_value(ds)
     cloudpickle.register_pickle_by_value(sys.modules[__name__])
-    return asst_sweep.run_chunks(
+    return dask_chunks.run_chunks(
         pathlib.Path(out),
         "coupled",
         manifest + "\n",
@@ -188,7 +187,7 @@ def sweep(
 
 def parse(argv):
     """The coupled options of `python -m asst_sweep --coupled CASE`: the design's and `--set`."""
-    ap = asst_sweep.OneLineParser(prog="python -m asst_sweep --coupled CASE", allow_abbrev=False)
+    ap = dask_chunks.OneLineParser(prog="python -m asst_sweep --coupled CASE", allow_abbrev=False)
     ap.add_argument("--grid", action="append", default=[])
     ap.add_argument("--random", action="append", default=[])
     ap.add_argument("--samples")
