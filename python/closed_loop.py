@@ -3,9 +3,9 @@
 The BHA element right above the tool is a lumped torsional and axial body: a torsional spring and
 damper from a top drive turning at an imposed speed, an axial spring and damper from a hook that
 moves down at the rate of penetration, and its own weight. Below the tool a bit-rock law gives the
-weight and torque on bit from the bit's motion: a rock spring and damper under the bit, and a
-Stribeck friction (Navarro-Lopez & Suarez) regularised over `eps` at zero speed. The master steps
-with a fixed communication step, explicitly:
+weight and torque on bit from the bit's motion: a rock spring and damper under the bit, and the
+Stribeck friction of python/stribeck.py (Python's one copy of the bit law) regularised over `eps`
+at zero speed. The master steps with a fixed communication step, explicitly:
 
 1. read the bit's motion from the FMU (outputs after the last step) and evaluate the bit-rock law;
 2. set Phi_t, U_t (the element's position) and W_b, T_b;
@@ -18,6 +18,11 @@ with a fixed communication step, explicitly:
 `coupling="textbook"` instead takes the accelerations from T_top and F_top as read after the last
 step and advances the element with them by the trapezoidal rule (Heun): the coupling that diverges
 above a light element.
+
+It is the master of tests/importer/closed_loop.rs on purpose, written apart for FMPy users (it
+shares no code with the Rust one): the reference an FMPy user copies, the convergence table of
+docs/coupling.md, and, through tests/python/test_closed_loop.py, what that page says checked with a
+real Python importer.
 
 Run `python python/closed_loop.py --help`; `python python/closed_loop.py table` prints the
 convergence table of docs/coupling.md.
@@ -32,6 +37,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+import stribeck
 from asst_fmu import Model
 from asst_oracle import TABLE2
 
@@ -74,10 +80,7 @@ class Drill:
     def bit_rock(self, t, u_b, v_b, omega_b):
         """W_b and T_b for the bit at (U_b, v_b, omega_b)."""
         w_b = max(0.0, self.k_r * (u_b - self.rop * t) + self.c_r * (v_b - self.rop))
-        mu = (self.mu_c + (self.mu_s - self.mu_c) * math.exp(-self.gamma * abs(omega_b) / self.v_f)) * math.tanh(
-            omega_b / self.eps
-        )
-        return w_b, w_b * self.r_b * mu
+        return w_b, stribeck.torque(omega_b, w_b, self.r_b, self.mu_c, self.mu_s, self.gamma, self.v_f, self.eps)
 
     def string_loads(self, t, x):
         """Torque and force of the string on the element at x = (phi, w, u, v), its weight included."""

@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 import drilling_system as ds
+import stribeck
 
 # The bit law of Navarro-Lopez & Cortes (the BitRock defaults, law 0).
 W_OB, R_B, MU_C, MU_S, GAMMA, V_F, C_B = 5e4, 0.155575, 0.5, 0.8, 0.9, 1.0, 50.0
@@ -36,9 +37,9 @@ def rigid(**kw) -> ds.Case:
 
 
 def bit_torque(w, W=W_OB):
-    """T_b of the Karnopp/Stribeck law with the tanh regularization, c_b included."""
-    mu = MU_C + (MU_S - MU_C) * np.exp(-GAMMA * np.abs(w) / V_F)
-    return C_B * w + W * R_B * mu * np.tanh(w / EPS)
+    """T_b of the Karnopp/Stribeck law with the tanh regularization, c_b included (python/stribeck.py,
+    written apart from BitRock.fmu's Rust law)."""
+    return stribeck.torque(w, W, R_B, MU_C, MU_S, GAMMA, V_F, EPS, C_B)
 
 
 def omega_h(W=W_OB):
@@ -110,11 +111,6 @@ def rk4(f, y, h: float, n: int, record):
     return y
 
 
-def bit_torque_scalar(w: float, W: float) -> float:
-    mu = MU_C + (MU_S - MU_C) * math.exp(-GAMMA * abs(w) / V_F)
-    return C_B * w + W * R_B * mu * math.tanh(w / EPS)
-
-
 def inlined_four_dof(t_m: float, W: float, t_end: float, h: float = 2.5e-4):
     """The 4-DOF string torque-driven at t_m with the bit law inlined on J4, from rest, by RK4:
     y = (phi1..phi4, w1..w4)."""
@@ -126,7 +122,7 @@ def inlined_four_dof(t_m: float, W: float, t_end: float, h: float = 2.5e-4):
             (t_m - s[0] - C_R * w[0]) / J4[0],
             (s[0] - s[1]) / J4[1],
             (s[1] - s[2]) / J4[2],
-            (s[2] - bit_torque_scalar(w[3], W)) / J4[3],
+            (s[2] - bit_torque(w[3], W)) / J4[3],
         ]
         return w + acc
 
@@ -180,7 +176,7 @@ def inlined_pendulum(omega: float, t_end: float, h: float = 1e-4):
 
     def f(t, y):
         phi, w = y
-        return [w, (K_T * (omega * t - phi) + C_T * (omega - w) - bit_torque_scalar(w, W_OB)) / J_B]
+        return [w, (K_T * (omega * t - phi) + C_T * (omega - w) - bit_torque(w, W_OB)) / J_B]
 
     n = int(round(t_end / h))
     out = np.empty(n + 1)
