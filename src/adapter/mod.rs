@@ -16,7 +16,7 @@ mod layout;
 use crate::table::{CALCULATED, INPUTS, INT_OUTPUTS, MODEL_INFO, REAL_OUTPUTS, VARIABLES, vr};
 use asst_model::{Outputs, Params, Signal, Tool};
 use fmi2::variables::{Causality, ModelInfo, Variable};
-use fmi2::{FmuModel, StateReader, StateWriter, Taken};
+use fmi2::{FmuModel, Reached, StateReader, StateWriter, Taken};
 use input::{PHI_T, Sample, T_B, U_T, W_B};
 use std::fmt;
 
@@ -439,15 +439,56 @@ impl FmuModel for ToolFmu {
     }
 
     fn do_step(&mut self, t: f64, t_end: f64) -> Result<(), String> {
+        self.step(t, t_end, false).map(|_| ())
+    }
+
+    fn step_to_event(&mut self, t: f64, t_end: f64) -> Result<Reached, String> {
+        self.step(t, t_end, true)
+    }
+
+    fn drain_events(&mut self, sink: &mut dyn FnMut(&dyn fmt::Display)) {
+        if let Held::Made { tool } | Held::Stepped { tool } | Held::Set { end: tool } | Held::Applied { tool, .. } =
+            &mut self.held
+        {
+            // One line per event, category logEvents (the model's own format).
+            for e in tool.drain_events() {
+                sink(&e);
+            }
+        }
+    }
+
+    fn write_state(&self, w: &mut StateWriter) {
+        layout::write(self, w);
+    }
+
+    fn read_state(r: &mut StateReader<'_>) -> Result<Self, String> {
+        layout::read(r)
+    }
+}
+
+impl ToolFmu {
+    /// The step from t to t_end, or (`early`) to the tool's first event inside it
+    /// ([`Tool::advance_to_event`]): the means over the step, the sample history and the view
+    /// are those of the step the tool took.
+    fn step(&mut self, t: f64, t_end: f64, early: bool) -> Result<Reached, String> {
         let started = self.started();
         let mut tool = self.stepping()?;
         let start = tool.bit_velocity();
         let (t_b, w_b) = (tool.input_now(|u| &u.T_b), tool.input_now(|u| &u.W_b));
-        if let Err(e) = tool.advance_to(t_end) {
-            tool.take_stops();
-            self.failed(tool, started);
-            return Err(e.to_string());
-        }
+        let advanced = if early {
+            tool.advance_to_event(t_end)
+        } else {
+            tool.advance_to(t_end).map(|()| None)
+        };
+        let reached = match advanced {
+            Ok(reached) => reached,
+            Err(e) => {
+                tool.take_stops();
+                self.failed(tool, started);
+                return Err(e.to_string());
+            }
+        };
+        let t_end = reached.unwrap_or(t_end);
         let stops = tool.take_stops();
         // The momentum the tool passed up over the step, stops included (Eqs 6 and 7 integrated):
         // int T_top = I_b [omega_b] + int T_b, int F_top = M_b [v_b] - M_b g h + int W_b.
@@ -484,26 +525,7 @@ impl FmuModel for ToolFmu {
         // The outputs just checked are those a following fmi2GetReal reads.
         self.held = Held::Stepped { tool };
         self.viewed = true;
-        Ok(())
-    }
-
-    fn drain_events(&mut self, sink: &mut dyn FnMut(&dyn fmt::Display)) {
-        if let Held::Made { tool } | Held::Stepped { tool } | Held::Set { end: tool } | Held::Applied { tool, .. } =
-            &mut self.held
-        {
-            // One line per event, category logEvents (the model's own format).
-            for e in tool.drain_events() {
-                sink(&e);
-            }
-        }
-    }
-
-    fn write_state(&self, w: &mut StateWriter) {
-        layout::write(self, w);
-    }
-
-    fn read_state(r: &mut StateReader<'_>) -> Result<Self, String> {
-        layout::read(r)
+        Ok(reached.map_or(Reached::End, Reached::Event))
     }
 }
 

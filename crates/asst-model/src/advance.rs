@@ -31,6 +31,20 @@ impl Tool {
     /// locating and carrying out every event inside the interval. The time afterwards is exactly
     /// `t_end`: a caller that keeps time as t0 + n h accumulates no rounding here.
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), SolveError> {
+        self.advance_until(t_end, false).map(|_| ())
+    }
+
+    /// As [`Tool::advance_to`], but stops at the first event after the current time if one comes
+    /// before `t_end`, and returns its time: the tool is there, with the event (and any other at
+    /// the same instant) carried out. `None`: no event came, the tool is at `t_end`. An event at
+    /// the current time itself (an activation the inputs just set cause at once) does not stop it.
+    pub fn advance_to_event(&mut self, t_end: f64) -> Result<Option<f64>, SolveError> {
+        self.advance_until(t_end, true)
+    }
+
+    /// The driver of both: with `stop`, the first pass that carries out an event after the start
+    /// ends the advance there.
+    fn advance_until(&mut self, t_end: f64, stop: bool) -> Result<Option<f64>, SolveError> {
         let h = t_end - self.t;
         if !(h.is_finite() && h > 0.0) {
             return Err(SolveError::BadStep(h));
@@ -41,6 +55,7 @@ impl Tool {
         }
         let tau_end = t_end - self.t_in;
         let mut tau = self.t - self.t_in;
+        let start = self.t;
         let mut n_events = 0usize;
         // Evaluations so far (the bound on the work of this call).
         let work = Cell::new(0u64);
@@ -55,6 +70,7 @@ impl Tool {
                     events: n_events - 1,
                 });
             }
+            let seen = self.events.len();
             let next = if !self.active || self.held {
                 if self.quiet(|tool| tool.quiet_rest(tau, tau_end)) {
                     Some(tau_end)
@@ -70,12 +86,18 @@ impl Tool {
                 Some(t) => tau = t,
                 None => break,
             }
+            if stop && start < self.t && self.t < t_end && self.events[seen..].iter().any(|e| e.t > start) {
+                if self.active && !(self.x.is_finite() && self.v.is_finite()) {
+                    return Err(SolveError::NonFiniteState { t: self.t });
+                }
+                return Ok(Some(self.t));
+            }
         }
         self.t = t_end;
         if self.active && !(self.x.is_finite() && self.v.is_finite()) {
             return Err(SolveError::NonFiniteState { t: t_end });
         }
-        Ok(())
+        Ok(None)
     }
 
     /// At rest (Eq 15) or held at dPhi = x with dPhi' = 0: waits for the drives of the two laws

@@ -1,8 +1,10 @@
 //! FMU states: the snapshots an instance holds by handle (fmi2GetFMUstate, fmi2SetFMUstate,
-//! fmi2FreeFMUstate) and their byte format (fmi2SerializeFMUstate, fmi2DeSerializeFMUstate):
-//! magic, format version, the GUID's hash, the total length, the lifecycle state and the clock,
-//! the model's own versioned section, and a checksum. Every read checks lengths; a state this
-//! layer could not have written is refused with the field and its value.
+//! fmi2FreeFMUstate and FMI 3.0's fmi3GetFMUState, ...) and their byte format
+//! (fmi2SerializeFMUstate, fmi2DeSerializeFMUstate, fmi3SerializeFMUState, ...): the standard's
+//! magic and format version ([`Frame`]), the hash of the GUID or instantiation token, the total
+//! length, the lifecycle state and the clock, the model's own versioned section, and a checksum.
+//! Every read checks lengths; a state this layer could not have written is refused with the field
+//! and its value.
 
 use crate::bytes::{StateReader, StateWriter};
 use crate::clock::Clock;
@@ -10,6 +12,17 @@ use crate::lifecycle::LifeState;
 use crate::model::FmuModel;
 use crate::xml::fnv1a64;
 use std::collections::HashMap;
+
+/// What sets the serialized FMU states of one standard apart: the magic bytes, the version of the
+/// layout, and the lifecycle states (bit masks of [`LifeState::bit`]) that are the standard's
+/// (`known`) and that a state may hold (`held`).
+#[derive(Clone, Copy, Debug)]
+pub struct Frame {
+    pub magic: &'static [u8; 8],
+    pub version: u32,
+    pub known: u16,
+    pub held: u16,
+}
 
 /// An FMU state (fmi2GetFMUstate): everything needed to continue identically.
 #[derive(Clone)]
@@ -53,12 +66,13 @@ impl<M> States<M> {
     }
 }
 
-/// The bytes of an FMU state (fmi2SerializeFMUstate).
-pub(crate) fn serialize<M: FmuModel>(snap: &Snapshot<M>) -> Vec<u8> {
+/// The bytes of an FMU state in `frame` (fmi2SerializeFMUstate), for the FMU of GUID or
+/// instantiation token `id`.
+pub(crate) fn serialize<M: FmuModel>(frame: &Frame, id: &str, snap: &Snapshot<M>) -> Vec<u8> {
     let mut w = StateWriter::default();
-    w.bytes(MAGIC);
-    w.u32(FORMAT_VERSION);
-    w.u64(fnv1a64(M::GUID.as_bytes(), 0));
+    w.bytes(frame.magic);
+    w.u32(frame.version);
+    w.u64(fnv1a64(id.as_bytes(), 0));
     w.u64(0); // total length, patched below
     w.u8(snap.life as u8);
     let c = &snap.clock;
@@ -81,23 +95,30 @@ pub(crate) fn serialize<M: FmuModel>(snap: &Snapshot<M>) -> Vec<u8> {
     w.buf
 }
 
-/// The FMU state of bytes that [`serialize`] could have written; anything else is an error
-/// naming the field and its value.
-pub(crate) fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
+/// The FMU state of bytes that [`serialize`] could have written in `frame`; anything else is an
+/// error naming the field and its value. `name` names the lifecycle states; `id` as for
+/// [`serialize`].
+pub(crate) fn deserialize<M: FmuModel>(
+    frame: &Frame,
+    id: &str,
+    name: fn(LifeState) -> &'static str,
+    bytes: &[u8],
+) -> Result<Snapshot<M>, String> {
     if bytes.len() < 36 {
         return Err(format!("{} bytes are too few for an FMU state", bytes.len()));
     }
     let mut r = StateReader::new(bytes);
-    if r.take(8)? != MAGIC {
+    if r.take(8)? != frame.magic {
         return Err("not an FMU state of this layer (wrong magic bytes)".into());
     }
     let version = r.u32()?;
-    if version != FORMAT_VERSION {
+    if version != frame.version {
         return Err(format!(
-            "FMU state format version {version}, this binary reads {FORMAT_VERSION}"
+            "FMU state format version {version}, this binary reads {}",
+            frame.version
         ));
     }
-    if r.u64()? != fnv1a64(M::GUID.as_bytes(), 0) {
+    if r.u64()? != fnv1a64(id.as_bytes(), 0) {
         return Err("FMU state of another FMU or version (GUID hash differs)".into());
     }
     let total = r.u64()?;
@@ -108,9 +129,11 @@ pub(crate) fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, Stri
     if fnv1a64(body, 0).to_le_bytes() != sum {
         return Err("FMU state checksum mismatch (corrupted bytes)".into());
     }
-    let life = LifeState::from_u8(r.u8()?).ok_or("invalid lifecycle state")?;
-    if matches!(life, LifeState::Fatal | LifeState::StepInProgress) {
-        return Err(format!("an FMU state cannot hold lifecycle state {}", life.name()));
+    let life = LifeState::from_u8(r.u8()?)
+        .filter(|l| frame.known & l.bit() != 0)
+        .ok_or("invalid lifecycle state")?;
+    if frame.held & life.bit() == 0 {
+        return Err(format!("an FMU state cannot hold lifecycle state {}", name(life)));
     }
     let stop_defined = r.bool()?;
     let start = r.f64()?;
@@ -136,7 +159,7 @@ pub(crate) fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, Stri
     }
     clock.check()?;
     if matches!(life, LifeState::Instantiated | LifeState::InitializationMode) && clock.n != 0 {
-        return Err(format!("FMU state: {} steps taken in state {}", clock.n, life.name()));
+        return Err(format!("FMU state: {} steps taken in state {}", clock.n, name(life)));
     }
     let mut mr = StateReader::new(&bytes[r.pos..model_end]);
     let model = M::read_state(&mut mr)?;
@@ -151,7 +174,3 @@ pub(crate) fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, Stri
     }
     Ok(Snapshot { life, clock, model })
 }
-
-const MAGIC: &[u8; 8] = b"FMI2STAT";
-/// Version of the byte layout of a serialized FMU state.
-pub const FORMAT_VERSION: u32 = 1;

@@ -1,30 +1,38 @@
-//! One FMU instance: the calls of the FMI 2.0 Co-Simulation API on it, on top of its rooms: the
-//! state machine (`lifecycle`), the time (`clock`), the log (`logging`) and the FMU states
-//! (`fmu_state`).
+//! One FMU instance: its core, which both standards' calls run on, on top of its rooms: the state
+//! machine (`lifecycle`), the time (`clock`), the log (`logging`) and the FMU states
+//! (`fmu_state`). What sets the standards apart (where each call is legal, where a failed call
+//! leaves the instance, the names of its states, the frame of its FMU states) is the
+//! [`Standard`] it was made with; the calls of FMI 2.0 are in `instance/fmi2.rs`, those on FMU
+//! states in `instance/states.rs`, FMI 3.0's in the crate `fmi3`.
 //!
-//! Everything here is safe Rust: `exports` turns the C arguments into references and slices
-//! first. Each method that an fmi2 function maps to checks the lifecycle state, its arguments
-//! and the variables, and on failure logs one line that names the function (and the variable
-//! and value where there is one), moves the instance to the state the standard prescribes and
-//! returns the status to hand back.
+//! Everything here is safe Rust: the exports turn the C arguments into references and slices
+//! first. Each call checks the lifecycle state, its arguments and the variables, and on failure
+//! logs one line that names the function `f` (and the variable and value where there is one),
+//! moves the instance to the state the standard prescribes and returns the status to hand back.
 
 use crate::clock::Clock;
-use crate::ffi::{Logger, fmi2CallbackFunctions, fmi2Status};
+use crate::ffi::fmi2Status;
 use crate::fmu_state::States;
-use crate::lifecycle::{LifeState, allowed, not_settable, settable};
-use crate::logging::{CATEGORY_NAMES, Category, Log};
-use crate::model::{FmuModel, Taken};
+use crate::lifecycle::{LifeState, not_settable, settable};
+use crate::logging::{Category, Log, Sink};
+use crate::model::{FmuModel, Reached};
+use crate::standard::Standard;
 use crate::variables::{Causality, Lookup, VarType, Variable, find};
 use std::ffi::CString;
 use std::fmt::Display;
 
+mod fmi2;
 mod states;
 
-/// The status a failed call returns; the failure has been logged and the state updated.
+/// The status a failed call returns; the failure has been logged and the state updated. FMI 3.0
+/// numbers its statuses as FMI 2.0 does, OK to Fatal.
 pub type Fail = fmi2Status;
 
 /// One instance of an FMU of model `M`. No globals: instances are independent.
 pub struct Instance<M: FmuModel> {
+    std: &'static Standard,
+    /// The GUID (FMI 2.0) or instantiation token (FMI 3.0) its FMU states are bound to.
+    id: &'static str,
     log: Log,
     life: LifeState,
     clock: Clock,
@@ -36,58 +44,37 @@ pub struct Instance<M: FmuModel> {
 }
 
 impl<M: FmuModel> Instance<M> {
-    /// fmi2Instantiate. `None` (and a log line where there is a logger) when an argument is bad.
-    pub fn instantiate(
-        name: Option<&str>,
-        fmu_type: i32,
-        guid: Option<&str>,
-        functions: Option<&fmi2CallbackFunctions>,
+    /// A new instance of `std` in state instantiated, its model at its start values and the
+    /// default experiment's start time, logging to `sink` under `name`; `id` as for the field.
+    /// The standard's instantiate has checked its arguments.
+    pub fn new(
+        std: &'static Standard,
+        id: &'static str,
+        name: &str,
+        sink: Box<dyn Sink>,
         logging_on: bool,
-    ) -> Option<Box<Self>> {
-        const F: &str = "fmi2Instantiate";
-        let logger = functions.and_then(Logger::new)?;
-        let shown = CString::new(name.unwrap_or("").replace('\0', "?")).unwrap_or_default();
-        let refuse = |msg: String| {
-            logger.log(
-                &shown,
-                fmi2Status::fmi2Error,
-                CATEGORY_NAMES[Category::Error as usize],
-                &format!("{F}: {msg}"),
-            );
-            None
-        };
-        let name = match name {
-            None => return refuse("instanceName is NULL or not UTF-8".into()),
-            Some("") => return refuse("instanceName is empty".into()),
-            Some(n) => n,
-        };
-        if fmu_type != crate::ffi::fmi2CoSimulation {
-            return refuse(format!(
-                "fmuType = {fmu_type}: this FMU supports only Co-Simulation (fmi2CoSimulation = 1)"
-            ));
-        }
-        match guid {
-            Some(g) if g == M::GUID => {}
-            Some(g) => return refuse(format!("GUID {g:?} does not match this binary's GUID {:?}", M::GUID)),
-            None => return refuse("fmuGUID is NULL".into()),
-        }
+    ) -> Box<Self> {
         let mut model = M::new();
         model.setup(M::INFO.default_start);
-        let inst = Box::new(Self {
-            log: Log::new(CString::new(name).unwrap_or_default(), logger, logging_on),
+        Box::new(Self {
+            std,
+            id,
+            log: Log::new(CString::new(name).unwrap_or_default(), sink, logging_on),
             life: LifeState::Instantiated,
             clock: Clock::new(M::INFO.default_start),
             model,
             states: States::new(),
             lookup: Lookup::new(M::INFO.variables),
-        });
-        inst.log
-            .trace(|| format!("{F}: instance {name:?} of {} created", M::INFO.model_name));
-        Some(inst)
+        })
     }
 
     pub fn life(&self) -> LifeState {
         self.life
+    }
+
+    /// Moves the instance to `life`: the standard's transition of a call that succeeded.
+    pub fn enter(&mut self, life: LifeState) {
+        self.life = life;
     }
 
     pub fn time(&self) -> f64 {
@@ -98,12 +85,17 @@ impl<M: FmuModel> Instance<M> {
         &self.model
     }
 
-    /// Logs an error of function `f` and moves to the error state (fatal stays fatal).
-    fn fail(&mut self, f: &str, msg: impl Display) -> Fail {
+    /// A line of the call trace (category logAll), built only when it is logged.
+    pub fn trace(&self, msg: impl FnOnce() -> String) {
+        self.log.trace(msg);
+    }
+
+    /// Logs an error of function `f` and moves to the standard's error state (fatal stays fatal).
+    pub fn fail(&mut self, f: &str, msg: impl Display) -> Fail {
         self.log
             .line(fmi2Status::fmi2Error, Category::Error, &format!("{f}: {msg}"));
         if self.life != LifeState::Fatal {
-            self.life = LifeState::Error;
+            self.life = self.std.error_state;
         }
         fmi2Status::fmi2Error
     }
@@ -151,7 +143,7 @@ impl<M: FmuModel> Instance<M> {
             );
             return fmi2Status::fmi2Error;
         }
-        let life = self.life.name();
+        let life = (self.std.state_name)(self.life);
         self.fail(f, format_args!("illegal call in state {life}"))
     }
 
@@ -178,26 +170,25 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    /// fmi2SetDebugLogging. `categories` is `None` for a NULL array with n > 0; an entry is
-    /// `None` for a NULL or non-UTF-8 name.
-    pub fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<&str>]>) -> Result<(), Fail> {
-        const F: &str = "fmi2SetDebugLogging";
-        self.allow(F, allowed::SET_DEBUG_LOGGING)?;
+    /// The debug logging of `f` (fmi2SetDebugLogging, fmi3SetDebugLogging). `categories` is
+    /// `None` for a NULL array with n > 0; an entry is `None` for a NULL or non-UTF-8 name.
+    pub fn debug_logging(&mut self, f: &str, on: bool, categories: Option<&[Option<&str>]>) -> Result<(), Fail> {
+        self.allow(f, self.std.allowed.set_debug_logging)?;
         let Some(categories) = categories else {
-            return Err(self.fail(F, "categories[] is NULL with nCategories > 0"));
+            return Err(self.fail(f, "categories[] is NULL with nCategories > 0"));
         };
-        self.log.set(on, categories).map_err(|m| self.fail(F, m))
+        self.log.set(on, categories).map_err(|m| self.fail(f, m))
     }
 
-    pub fn setup_experiment(&mut self, start: f64, stop_defined: bool, stop: f64) -> Result<(), Fail> {
-        const F: &str = "fmi2SetupExperiment";
-        self.allow(F, allowed::SETUP_EXPERIMENT)?;
+    /// The experiment's start and stop time, checked (fmi2SetupExperiment; FMI 3.0's
+    /// fmi3EnterInitializationMode passes them). The caller has checked the state.
+    pub fn experiment(&mut self, f: &str, start: f64, stop_defined: bool, stop: f64) -> Result<(), Fail> {
         if !start.is_finite() {
-            return Err(self.fail(F, format_args!("startTime = {start} is not finite")));
+            return Err(self.fail(f, format_args!("startTime = {start} is not finite")));
         }
         if stop_defined && !(stop.is_finite() && stop >= start) {
             return Err(self.fail(
-                F,
+                f,
                 format_args!("stopTime = {stop} is not a finite time >= startTime = {start}"),
             ));
         }
@@ -205,37 +196,26 @@ impl<M: FmuModel> Instance<M> {
         self.clock.stop = stop_defined.then_some(stop);
         self.model.setup(start);
         self.log
-            .trace(|| format!("{F}: startTime = {start}, stopTime = {:?}", self.clock.stop));
+            .trace(|| format!("{f}: startTime = {start}, stopTime = {:?}", self.clock.stop));
         Ok(())
     }
 
-    pub fn enter_initialization_mode(&mut self) -> Result<(), Fail> {
-        self.allow("fmi2EnterInitializationMode", allowed::ENTER_INITIALIZATION_MODE)?;
-        self.life = LifeState::InitializationMode;
-        Ok(())
-    }
-
-    pub fn exit_initialization_mode(&mut self) -> Result<(), Fail> {
-        const F: &str = "fmi2ExitInitializationMode";
-        self.allow(F, allowed::EXIT_INITIALIZATION_MODE)?;
+    /// The end of initialization: the model checks its parameters, the instance moves to `next`
+    /// (FMI 2.0's stepComplete; FMI 3.0's event or step mode).
+    pub fn exit_initialization(&mut self, f: &str, next: LifeState) -> Result<(), Fail> {
+        self.allow(f, self.std.allowed.exit_initialization)?;
         if let Err(m) = self.model.exit_initialization() {
-            return Err(self.fail(F, m));
+            return Err(self.fail(f, m));
         }
-        self.life = LifeState::StepComplete;
+        self.life = next;
         self.log
-            .trace(|| format!("{F}: initialized at t = {:?}", self.clock.now));
+            .trace(|| format!("{f}: initialized at t = {:?}", self.clock.now));
         Ok(())
     }
 
-    pub fn terminate(&mut self) -> Result<(), Fail> {
-        self.allow("fmi2Terminate", allowed::TERMINATE)?;
-        self.life = LifeState::Terminated;
-        Ok(())
-    }
-
-    /// fmi2Reset: back to the state just after fmi2Instantiate (FMU states stay valid).
-    pub fn reset(&mut self) -> Result<(), Fail> {
-        self.allow("fmi2Reset", allowed::RESET)?;
+    /// Back to the state just after instantiation (FMU states stay valid).
+    pub fn restart(&mut self, f: &str) -> Result<(), Fail> {
+        self.allow(f, self.std.allowed.reset)?;
         self.model = M::new();
         self.model.setup(M::INFO.default_start);
         self.clock = Clock::new(M::INFO.default_start);
@@ -243,43 +223,43 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    pub fn get_real(&mut self, vrs: Option<&[u32]>, out: Option<&mut [f64]>) -> Result<(), Fail> {
-        const F: &str = "fmi2GetReal";
-        self.allow(F, allowed::GET)?;
-        let (vrs, out) = self.both(F, vrs, out)?;
+    /// Reads Real variables (fmi2GetReal, fmi3GetFloat64).
+    pub fn read_reals(&mut self, f: &str, vrs: Option<&[u32]>, out: Option<&mut [f64]>) -> Result<(), Fail> {
+        self.allow(f, self.std.allowed.get)?;
+        let (vrs, out) = self.both(f, vrs, out)?;
         if self.model.get_reals(vrs, out) {
             return Ok(());
         }
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            let var = self.var(F, vr, VarType::Real)?;
+            let var = self.var(f, vr, VarType::Real)?;
             match self.model.get_real(var) {
                 Ok(v) if v.is_finite() => *slot = v,
-                Ok(v) => return Err(self.fail(F, format_args!("{} = {v} is not finite", var.name))),
-                Err(m) => return Err(self.fail(F, format_args!("{}: {m}", var.name))),
+                Ok(v) => return Err(self.fail(f, format_args!("{} = {v} is not finite", var.name))),
+                Err(m) => return Err(self.fail(f, format_args!("{}: {m}", var.name))),
             }
         }
         Ok(())
     }
 
-    pub fn get_integer(&mut self, vrs: Option<&[u32]>, out: Option<&mut [i32]>) -> Result<(), Fail> {
-        const F: &str = "fmi2GetInteger";
-        self.allow(F, allowed::GET)?;
-        let (vrs, out) = self.both(F, vrs, out)?;
+    /// Reads Integer variables (fmi2GetInteger, fmi3GetInt32).
+    pub fn read_integers(&mut self, f: &str, vrs: Option<&[u32]>, out: Option<&mut [i32]>) -> Result<(), Fail> {
+        self.allow(f, self.std.allowed.get)?;
+        let (vrs, out) = self.both(f, vrs, out)?;
         if self.model.get_integers(vrs, out) {
             return Ok(());
         }
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            let var = self.var(F, vr, VarType::Integer)?;
+            let var = self.var(f, vr, VarType::Integer)?;
             match self.model.get_integer(var) {
                 Ok(v) => *slot = v,
-                Err(m) => return Err(self.fail(F, format_args!("{}: {m}", var.name))),
+                Err(m) => return Err(self.fail(f, format_args!("{}: {m}", var.name))),
             }
         }
         Ok(())
     }
 
-    /// fmi2GetBoolean / fmi2GetString / fmi2SetBoolean / fmi2SetString: the layer's models have
-    /// no such variables, so any value reference is unknown (or of another type).
+    /// The calls of a type the layer's models have none of (fmi2GetBoolean, fmi3GetUInt8, ...):
+    /// any value reference is unknown (or of another type). `mask`: the states `f` is legal in.
     pub fn no_variables_of_type(
         &mut self,
         f: &str,
@@ -292,19 +272,25 @@ impl<M: FmuModel> Instance<M> {
             return Err(self.fail(f, "vr[] or value[] is NULL with nvr > 0"));
         };
         if let Some(&vr) = vrs.first() {
-            let vars = M::INFO.variables;
-            return Err(match find(vars, vr) {
-                Some(i) => {
-                    let v = &vars[i];
-                    self.fail(
-                        f,
-                        format_args!("value reference {vr} is {} of type {}", v.name, v.ty.xml()),
-                    )
-                }
-                None => self.fail(f, format_args!("unknown value reference {vr}")),
-            });
+            return Err(self.not_of_type(f, vr));
         }
         Ok(())
+    }
+
+    /// The refusal of `vr` by a call of a type the model has no variables of.
+    #[cold]
+    pub fn not_of_type(&mut self, f: &str, vr: u32) -> Fail {
+        let vars = M::INFO.variables;
+        match find(vars, vr) {
+            Some(i) => {
+                let v = &vars[i];
+                self.fail(
+                    f,
+                    format_args!("value reference {vr} is {} of type {}", v.name, v.ty.xml()),
+                )
+            }
+            None => self.fail(f, format_args!("unknown value reference {vr}")),
+        }
     }
 
     /// Whether a variable may be set now (`lifecycle::settable`).
@@ -319,24 +305,24 @@ impl<M: FmuModel> Instance<M> {
     #[cold]
     #[inline(never)]
     fn not_settable(&mut self, f: &str, var: &Variable) -> Fail {
-        let m = not_settable(self.life, var);
+        let m = not_settable((self.std.state_name)(self.life), var);
         self.fail(f, m)
     }
 
-    pub fn set_real(&mut self, vrs: Option<&[u32]>, values: Option<&[f64]>) -> Result<(), Fail> {
-        const F: &str = "fmi2SetReal";
-        self.allow(F, allowed::SET)?;
-        let (vrs, values) = self.both(F, vrs, values)?;
+    /// Sets Real variables (fmi2SetReal, fmi3SetFloat64): each finite, in its range, settable now.
+    pub fn write_reals(&mut self, f: &str, vrs: Option<&[u32]>, values: Option<&[f64]>) -> Result<(), Fail> {
+        self.allow(f, self.std.allowed.set)?;
+        let (vrs, values) = self.both(f, vrs, values)?;
         for (&vr, &v) in vrs.iter().zip(values) {
-            let var = self.var(F, vr, VarType::Real)?;
-            self.settable(F, var)?;
+            let var = self.var(f, vr, VarType::Real)?;
+            self.settable(f, var)?;
             let below = var.min.is_some_and(|lo| v < lo);
             let above = var.max.is_some_and(|hi| v > hi);
             if !v.is_finite() || below || above {
-                return Err(self.bad_real(F, var, v));
+                return Err(self.bad_real(f, var, v));
             }
             if let Err(m) = self.model.set_real(var, v) {
-                return Err(self.refused(F, var, v, m));
+                return Err(self.refused(f, var, v, m));
             }
         }
         Ok(())
@@ -360,87 +346,41 @@ impl<M: FmuModel> Instance<M> {
         self.fail(f, format_args!("{} = {v:?}: {m}", var.name))
     }
 
-    pub fn set_integer(&mut self, vrs: Option<&[u32]>, values: Option<&[i32]>) -> Result<(), Fail> {
-        const F: &str = "fmi2SetInteger";
-        self.allow(F, allowed::SET)?;
-        let (vrs, values) = self.both(F, vrs, values)?;
+    /// Sets Integer variables (fmi2SetInteger, fmi3SetInt32).
+    pub fn write_integers(&mut self, f: &str, vrs: Option<&[u32]>, values: Option<&[i32]>) -> Result<(), Fail> {
+        self.allow(f, self.std.allowed.set)?;
+        let (vrs, values) = self.both(f, vrs, values)?;
         for (&vr, &v) in vrs.iter().zip(values) {
-            let var = self.var(F, vr, VarType::Integer)?;
-            self.settable(F, var)?;
+            let var = self.var(f, vr, VarType::Integer)?;
+            self.settable(f, var)?;
             if let Err(m) = self.model.set_integer(var, v) {
-                return Err(self.fail(F, format_args!("{} = {v}: {m}", var.name)));
+                return Err(self.fail(f, format_args!("{} = {v}: {m}", var.name)));
             }
         }
         Ok(())
     }
 
-    pub fn set_real_input_derivatives(
+    /// The time derivatives of Real outputs (fmi2GetRealOutputDerivatives,
+    /// fmi3GetOutputDerivatives).
+    pub fn read_output_derivatives(
         &mut self,
-        vrs: Option<&[u32]>,
-        orders: Option<&[i32]>,
-        values: Option<&[f64]>,
-    ) -> Result<(), Fail> {
-        const F: &str = "fmi2SetRealInputDerivatives";
-        self.allow(F, allowed::SET_REAL_INPUT_DERIVATIVES)?;
-        let (vrs, orders) = self.both(F, vrs, orders)?;
-        let (vrs, values) = self.both(F, Some(vrs), values)?;
-        for ((&vr, &order), &v) in vrs.iter().zip(orders).zip(values) {
-            let var = self.var(F, vr, VarType::Real)?;
-            if var.causality != Causality::Input {
-                return Err(self.fail(F, format_args!("{} is not an input", var.name)));
-            }
-            if !v.is_finite() {
-                return Err(self.fail(
-                    F,
-                    format_args!("derivative of order {order} of {} = {v} is not finite", var.name),
-                ));
-            }
-            let max = M::INFO.capabilities.max_input_derivative_order as i32;
-            if !(1..=max).contains(&order) {
-                let accepted = match max {
-                    0 => "none: canInterpolateInputs = false".to_string(),
-                    1 => "order 1".to_string(),
-                    2 => "orders 1 and 2".to_string(),
-                    _ => format!("orders 1 to {max}"),
-                };
-                return Err(self.fail(
-                    F,
-                    format_args!(
-                        "{}, order {order}, value {v:?}: derivative order {order} is not accepted ({accepted})",
-                        var.name
-                    ),
-                ));
-            }
-            match self.model.set_input_derivative(var, order, v) {
-                Ok(Taken::Used) => {}
-                Ok(Taken::Ignored(why)) => self
-                    .log
-                    .trace(|| format!("{F}: {}, order {order}, value {v:?}: ignored ({why})", var.name)),
-                Err(m) => return Err(self.fail(F, format_args!("{}, order {order}, value {v:?}: {m}", var.name))),
-            }
-        }
-        Ok(())
-    }
-
-    pub fn get_real_output_derivatives(
-        &mut self,
+        f: &str,
         vrs: Option<&[u32]>,
         orders: Option<&[i32]>,
         out: Option<&mut [f64]>,
     ) -> Result<(), Fail> {
-        const F: &str = "fmi2GetRealOutputDerivatives";
-        self.allow(F, allowed::GET_REAL_OUTPUT_DERIVATIVES)?;
-        let (vrs, orders) = self.both(F, vrs, orders)?;
-        let (vrs, out) = self.both(F, Some(vrs), out)?;
+        self.allow(f, self.std.allowed.output_derivatives)?;
+        let (vrs, orders) = self.both(f, vrs, orders)?;
+        let (vrs, out) = self.both(f, Some(vrs), out)?;
         for ((&vr, &order), slot) in vrs.iter().zip(orders).zip(out.iter_mut()) {
-            let var = self.var(F, vr, VarType::Real)?;
+            let var = self.var(f, vr, VarType::Real)?;
             if var.causality != Causality::Output {
-                return Err(self.fail(F, format_args!("{} is not an output", var.name)));
+                return Err(self.fail(f, format_args!("{} is not an output", var.name)));
             }
             let max = M::INFO.capabilities.max_output_derivative_order as i32;
             if !(1..=max).contains(&order) {
                 return Err(self.fail(
-                    F,
+                    f,
                     format_args!(
                         "{}, order {order}: derivative order {order} is not provided (maxOutputDerivativeOrder = {max})",
                         var.name
@@ -449,37 +389,47 @@ impl<M: FmuModel> Instance<M> {
             }
             match self.model.output_derivative(var, order) {
                 Ok(v) if v.is_finite() => *slot = v,
-                Ok(v) => return Err(self.fail(F, format_args!("derivative of {} = {v} is not finite", var.name))),
-                Err(m) => return Err(self.fail(F, format_args!("{}, order {order}: {m}", var.name))),
+                Ok(v) => return Err(self.fail(f, format_args!("derivative of {} = {v} is not finite", var.name))),
+                Err(m) => return Err(self.fail(f, format_args!("{}, order {order}: {m}", var.name))),
             }
         }
         Ok(())
     }
 
-    pub fn get_directional_derivative(&mut self) -> Result<(), Fail> {
-        const F: &str = "fmi2GetDirectionalDerivative";
-        self.allow(F, allowed::GET_DIRECTIONAL_DERIVATIVE)?;
-        Err(self.fail(F, "not provided (providesDirectionalDerivative = false)"))
-    }
-
-    pub fn do_step(&mut self, tc: f64, h: f64) -> Result<(), Fail> {
-        const F: &str = "fmi2DoStep";
-        self.allow(F, allowed::DO_STEP)?;
+    /// A communication step from `tc` by `h` (fmi2DoStep, fmi3DoStep); with `early`, it ends at
+    /// the model's first event inside it ([`FmuModel::step_to_event`]). Returns the time of that
+    /// event, `None` when the step reached its end.
+    pub fn advance(&mut self, f: &str, tc: f64, h: f64, early: bool) -> Result<Option<f64>, Fail> {
+        self.allow(f, self.std.allowed.do_step)?;
         let plan = match self.clock.plan(tc, h) {
             Ok(p) => p,
-            Err(m) => return Err(self.fail(F, m)),
+            Err(m) => return Err(self.fail(f, m)),
         };
-        let result = self.model.do_step(self.clock.now, plan.0);
+        let now = self.clock.now;
+        let result = if early {
+            self.model.step_to_event(now, plan.0)
+        } else {
+            self.model.do_step(now, plan.0).map(|()| Reached::End)
+        };
         self.log_events();
         match result {
-            Ok(()) => {
+            Ok(Reached::End) => {
                 self.clock.commit(plan);
-                Ok(())
+                Ok(None)
             }
-            Err(m) => {
-                let now = self.clock.now;
-                Err(self.fail(F, format_args!("step from t = {now:?} to {:?} failed: {m}", plan.0)))
+            Ok(Reached::Event(te)) if now < te && te < plan.0 => {
+                // A step of its own from now to the event: the next one starts a new anchor.
+                self.clock.commit((te, te - now, 1));
+                Ok(Some(te))
             }
+            Ok(Reached::Event(te)) => Err(self.fail(
+                f,
+                format_args!(
+                    "the model stopped at t = {te:?}, outside the step from {now:?} to {:?}",
+                    plan.0
+                ),
+            )),
+            Err(m) => Err(self.fail(f, format_args!("step from t = {now:?} to {:?} failed: {m}", plan.0))),
         }
     }
 
@@ -493,42 +443,10 @@ impl<M: FmuModel> Instance<M> {
         });
     }
 
-    pub fn cancel_step(&mut self) -> Result<(), Fail> {
-        self.allow("fmi2CancelStep", allowed::CANCEL_STEP)
-    }
-
-    /// fmi2GetStatus: no step is ever pending, so there is no status to report.
-    pub fn get_status(&mut self, f: &str, kind: i32, has_value: bool) -> Result<(), Fail> {
-        self.allow(f, allowed::GET_STATUS)?;
-        if !has_value {
-            return Err(self.fail(f, "value is NULL"));
-        }
-        if !(0..=3).contains(&kind) {
-            return Err(self.fail(f, format_args!("unknown fmi2StatusKind {kind}")));
-        }
-        Err(self.discard(
-            f,
-            format_args!("no status of kind {kind} (steps are never asynchronous)"),
-        ))
-    }
-
-    /// fmi2GetRealStatus: fmi2LastSuccessfulTime is the current time.
-    pub fn get_real_status(&mut self, kind: i32, has_value: bool) -> Result<f64, Fail> {
-        const F: &str = "fmi2GetRealStatus";
-        if kind == crate::ffi::fmi2LastSuccessfulTime && has_value {
-            self.allow(F, allowed::GET_STATUS)?;
-            return Ok(self.clock.now);
-        }
-        self.get_status(F, kind, has_value).map(|_| 0.0)
-    }
-
-    /// fmi2GetBooleanStatus: fmi2Terminated is false (the FMU never ends a simulation itself).
-    pub fn get_boolean_status(&mut self, kind: i32, has_value: bool) -> Result<bool, Fail> {
-        const F: &str = "fmi2GetBooleanStatus";
-        if kind == crate::ffi::fmi2Terminated && has_value {
-            self.allow(F, allowed::GET_STATUS)?;
-            return Ok(false);
-        }
-        self.get_status(F, kind, has_value).map(|_| false)
+    /// The end of the run (fmi2Terminate, fmi3Terminate).
+    pub fn end(&mut self, f: &str) -> Result<(), Fail> {
+        self.allow(f, self.std.allowed.terminate)?;
+        self.life = LifeState::Terminated;
+        Ok(())
     }
 }

@@ -12,6 +12,8 @@
 //!
 //! * [`model`]: [`FmuModel`], what the layer needs from a model; [`bytes`]: the reader and writer
 //!   of a serialized state.
+//! * [`standard`]: what the instance's core takes from the standard it serves: FMI 2.0's here
+//!   ([`standard::FMI2`]); the crate `fmi3` serves FMI 3.0 from the same core.
 //!
 //! Nothing here knows what the model is: a model provides its table and implements [`FmuModel`].
 
@@ -29,11 +31,12 @@ pub mod logging;
 pub mod model;
 #[cfg(feature = "package")]
 pub mod package;
+pub mod standard;
 pub mod variables;
 pub mod xml;
 
 pub use bytes::{StateReader, StateWriter};
 pub use instance::Instance;
 pub use lifecycle::LifeState;
-pub use model::{FmuModel, Taken};
+pub use model::{FmuModel, Reached, Taken};
 pub use variables::{ModelInfo, Variable};

@@ -1,6 +1,6 @@
-//! The lifecycle of an instance: the states of the FMI 2.0 Co-Simulation state machine and, from
-//! the standard's state table (section 4.2.4), the states in which each function may be called
-//! and the variables that may be set in each.
+//! The lifecycle of an instance: the states of the FMI 2.0 Co-Simulation state machine (and the
+//! one state FMI 3.0 adds to them, event mode) and, from the FMI 2.0 state table (section 4.2.4),
+//! the states in which each function may be called and the variables that may be set in each.
 
 use crate::variables::{Causality, Initial, Variability, Variable};
 
@@ -20,6 +20,9 @@ pub enum LifeState {
     Terminated = 6,
     Error = 7,
     Fatal = 8,
+    /// FMI 3.0 only (section 2.3.6): between fmi3EnterEventMode (or fmi3ExitInitializationMode
+    /// with event mode used) and fmi3EnterStepMode. FMI 3.0's step mode is [`Self::StepComplete`].
+    EventMode = 9,
 }
 
 impl LifeState {
@@ -38,6 +41,7 @@ impl LifeState {
             Self::Terminated => "terminated",
             Self::Error => "error",
             Self::Fatal => "fatal",
+            Self::EventMode => "eventMode",
         }
     }
 
@@ -52,6 +56,7 @@ impl LifeState {
             6 => Self::Terminated,
             7 => Self::Error,
             8 => Self::Fatal,
+            9 => Self::EventMode,
             _ => return None,
         })
     }
@@ -88,6 +93,8 @@ pub mod allowed {
     pub const DO_STEP: u16 = SC;
     pub const CANCEL_STEP: u16 = SIP;
     pub const GET_STATUS: u16 = SC | SIP | SF | T;
+    /// The states of FMI 2.0's state machine (all but FMI 3.0's event mode).
+    pub const FMI2_STATES: u16 = I | IM | SC | SIP | SF | SCA | T | E | Fatal.bit();
 }
 
 /// Whether a variable may be set in state `life`: conditions 1, 3 and 6 of the Co-Simulation state
@@ -95,7 +102,9 @@ pub mod allowed {
 /// or approx; initialization mode: those with initial = exact, and inputs; stepComplete: inputs
 /// and tunable parameters (fixed parameters are fixed from then on). One leniency: inputs are
 /// accepted in the instantiated state too (the standard leaves them out because they have no
-/// initial attribute; FMPy sets input start values there).
+/// initial attribute; FMPy sets input start values there). FMI 3.0's rules are the same with its
+/// event mode as stepComplete (section 2.3.6: inputs and tunable parameters), and inputs, whose
+/// initial is exact there, settable when instantiated by the rule itself.
 #[inline]
 pub(crate) fn settable(life: LifeState, var: &Variable) -> bool {
     let exact_or_approx = matches!(var.initial, Some(Initial::Exact | Initial::Approx));
@@ -103,7 +112,7 @@ pub(crate) fn settable(life: LifeState, var: &Variable) -> bool {
         && match life {
             LifeState::Instantiated => exact_or_approx || var.causality == Causality::Input,
             LifeState::InitializationMode => var.initial == Some(Initial::Exact) || var.causality == Causality::Input,
-            LifeState::StepComplete => {
+            LifeState::StepComplete | LifeState::EventMode => {
                 var.causality == Causality::Input
                     || (var.causality == Causality::Parameter && var.variability == Variability::Tunable)
             }
@@ -111,13 +120,12 @@ pub(crate) fn settable(life: LifeState, var: &Variable) -> bool {
         }
 }
 
-/// Why `var` may not be set in state `life` (where [`settable`] is false).
-pub(crate) fn not_settable(life: LifeState, var: &Variable) -> String {
+/// Why `var` may not be set in the state called `state` (where [`settable`] is false).
+pub(crate) fn not_settable(state: &str, var: &Variable) -> String {
     format!(
-        "{} ({} {}) cannot be set in state {}",
+        "{} ({} {}) cannot be set in state {state}",
         var.name,
         var.variability.xml(),
         var.causality.xml(),
-        life.name()
     )
 }

@@ -1,5 +1,6 @@
 //! Logging through the importer's callback: the log categories an instance offers, which of
-//! them are on (fmi2SetDebugLogging), and one line per message.
+//! them are on (fmi2SetDebugLogging, fmi3SetDebugLogging), and one line per message, handed to
+//! the [`Sink`] of the standard in use (the importer's logger of FMI 2.0 or of FMI 3.0).
 
 use crate::ffi::{Logger, fmi2Status};
 use crate::variables::LOG_CATEGORIES;
@@ -33,19 +34,32 @@ pub const TEST_PANIC_CATEGORY: &str = "fmi2-test-panic";
 /// Messages about failed calls are delivered even when debug logging is off.
 const STATUS_CATEGORIES: u8 = 0b01_1110;
 
+/// Where the lines of an instance's log go: the importer's logger, called with the instance's
+/// name, the status (fmi2Status and fmi3Status number OK to Fatal alike), the category and the
+/// message. FMI 2.0's logger ([`Logger`]) is one; an FMI 3.0 layer brings its own.
+pub trait Sink: Send {
+    fn log(&self, instance_name: &CStr, status: fmi2Status, category: &CStr, message: &str);
+}
+
+impl Sink for Logger {
+    fn log(&self, instance_name: &CStr, status: fmi2Status, category: &CStr, message: &str) {
+        Logger::log(self, instance_name, status, category, message);
+    }
+}
+
 /// The log of one instance: its name, the importer's logger and the categories that are on.
 pub(crate) struct Log {
     name: CString,
-    logger: Logger,
+    sink: Box<dyn Sink>,
     categories: u8,
 }
 
 impl Log {
     /// A log with every category on (`logging_on`) or only the status categories.
-    pub(crate) fn new(name: CString, logger: Logger, logging_on: bool) -> Self {
+    pub(crate) fn new(name: CString, sink: Box<dyn Sink>, logging_on: bool) -> Self {
         Self {
             name,
-            logger,
+            sink,
             categories: if logging_on { ALL_CATEGORIES } else { STATUS_CATEGORIES },
         }
     }
@@ -57,7 +71,7 @@ impl Log {
     /// One line in category `c`, if it is on.
     pub(crate) fn line(&self, status: fmi2Status, c: Category, msg: &str) {
         if self.enabled(c) {
-            self.logger.log(&self.name, status, CATEGORY_NAMES[c as usize], msg);
+            self.sink.log(&self.name, status, CATEGORY_NAMES[c as usize], msg);
         }
     }
 

@@ -13,6 +13,16 @@ pub enum Taken {
     Ignored(&'static str),
 }
 
+/// Where a step that may stop at the model's first event ended ([`FmuModel::step_to_event`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Reached {
+    /// The end of the step.
+    End,
+    /// The model's first event after the step's start and before its end, at that time: the
+    /// model is there, the event carried out.
+    Event(f64),
+}
+
 /// What the FMI layer needs from a model.
 ///
 /// The layer checks value references, types, causality, the lifecycle and the time; the model
@@ -24,6 +34,9 @@ pub trait FmuModel: Clone + Send + Sized + 'static {
     const INFO: &'static ModelInfo;
     /// The GUID of the XML, derived from `INFO` by `build.rs` and embedded in the binary.
     const GUID: &'static str;
+    /// The instantiationToken of the FMI 3.0 modelDescription.xml (the GUID unless the model says
+    /// otherwise).
+    const TOKEN: &'static str = Self::GUID;
 
     /// A fresh model with every variable at its start value.
     fn new() -> Self;
@@ -64,6 +77,13 @@ pub trait FmuModel: Clone + Send + Sized + 'static {
     }
     /// Advances from `t` to `t_end` (> t; the layer keeps the time).
     fn do_step(&mut self, t: f64, t_end: f64) -> Result<(), String>;
+    /// As [`FmuModel::do_step`], but stops at the model's first event after `t`, if there is one
+    /// before `t_end`: FMI 3.0's early return (section 4.1.3). A model without events takes the
+    /// whole step (the default). An event at `t` itself, the step's start, is carried out there
+    /// and does not stop the step.
+    fn step_to_event(&mut self, t: f64, t_end: f64) -> Result<Reached, String> {
+        self.do_step(t, t_end).map(|()| Reached::End)
+    }
     /// Hands every model event since the last call to `sink` (one line each) and forgets it.
     fn drain_events(&mut self, sink: &mut dyn FnMut(&dyn std::fmt::Display));
     /// Appends the model's state in an explicit, versioned little-endian layout.
