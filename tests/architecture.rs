@@ -1,7 +1,7 @@
 //! ARCHITECTURE.md against the tree: the crates it names are the workspace's members with the
 //! dependencies it allows, every source file is listed in it and exists, each file refers only to
-//! the modules and crates its row allows, every `unsafe` is in the layer's two FFI files with its
-//! reason, the layer has no word of drilling, and no source file outside the tests is over 600
+//! the modules and crates its row allows, every `unsafe` is in the layers' FFI files with its
+//! reason, the layers have no word of drilling, and no source file outside the tests is over 600
 //! lines.
 
 use std::collections::BTreeSet;
@@ -189,6 +189,8 @@ fn unsafe_is_only_in_the_layers_ffi_files_each_with_its_reason() {
     let ffi = [
         "crates/fmi2/src/ffi.rs",
         "crates/fmi2/src/exports.rs",
+        "crates/fmi3/src/ffi.rs",
+        "crates/fmi3/src/exports.rs",
         "crates/cosim/src/ffi.rs",
     ];
     for f in &files {
@@ -219,8 +221,10 @@ fn unsafe_is_only_in_the_layers_ffi_files_each_with_its_reason() {
 #[test]
 fn the_layer_and_the_master_have_no_word_of_drilling() {
     let mut files = Vec::new();
-    rust_files("crates/fmi2/src", &mut files);
-    files.push("crates/fmi2/Cargo.toml".into());
+    for layer in ["fmi2", "fmi3"] {
+        rust_files(&format!("crates/{layer}/src"), &mut files);
+        files.push(format!("crates/{layer}/Cargo.toml"));
+    }
     let mut master = Vec::new();
     rust_files("crates/cosim/src", &mut master);
     master.push("crates/cosim/Cargo.toml".into());

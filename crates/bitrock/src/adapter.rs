@@ -107,6 +107,7 @@ impl RockFmu {
 impl FmuModel for RockFmu {
     const INFO: &'static ModelInfo = &MODEL_INFO;
     const GUID: &'static str = crate::GUID;
+    const TOKEN: &'static str = crate::TOKEN;
 
     fn new() -> Self {
         let mut u = [0.0; INPUTS.len()];

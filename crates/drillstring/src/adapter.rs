@@ -261,6 +261,7 @@ impl StringFmu {
 impl FmuModel for StringFmu {
     const INFO: &'static ModelInfo = &MODEL_INFO;
     const GUID: &'static str = crate::GUID;
+    const TOKEN: &'static str = crate::TOKEN;
 
     fn new() -> Self {
         let mut u = [0.0; INPUTS.len()];

@@ -27,6 +27,17 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
+/// An instance behind a C handle: what a caught panic does to it (it logs, and is lost).
+pub trait Guarded {
+    fn on_panic(&mut self, f: &str, what: &str) -> fmi2Status;
+}
+
+impl<M: FmuModel> Guarded for Instance<M> {
+    fn on_panic(&mut self, f: &str, what: &str) -> fmi2Status {
+        Instance::on_panic(self, f, what)
+    }
+}
+
 /// Runs `body` on the instance behind `c`; NULL gives fmi2Error (there is no logger to tell),
 /// a panic gives fmi2Fatal.
 ///
@@ -38,12 +49,27 @@ pub unsafe fn with<M: FmuModel>(
     f: &str,
     body: impl FnOnce(&mut Instance<M>) -> Result<(), Fail>,
 ) -> fmi2Status {
+    // SAFETY: this function's contract is guarded's, for T = Instance<M>.
+    unsafe { guarded(c, f, body) }
+}
+
+/// [`with`] for any instance type `T` behind a handle (FMI 3.0's too): NULL gives fmi2Error, a
+/// panic fmi2Fatal and a log line.
+///
+/// # Safety
+/// `c` is NULL or the handle of a live `T` made by this library (`Box::into_raw`) and not yet
+/// freed, and no other call on it runs at the same time.
+pub unsafe fn guarded<T: Guarded>(
+    c: *mut std::ffi::c_void,
+    f: &str,
+    body: impl FnOnce(&mut T) -> Result<(), Fail>,
+) -> fmi2Status {
     if c.is_null() {
         return fmi2Status::fmi2Error;
     }
-    // SAFETY: by this function's contract `c` points to a live Instance<M> created by
-    // `instantiate` (Box::into_raw) that no one else accesses during this call.
-    let inst = unsafe { &mut *(c as *mut Instance<M>) };
+    // SAFETY: by this function's contract `c` points to a live T created by its instantiate
+    // (Box::into_raw) that no one else accesses during this call.
+    let inst = unsafe { &mut *(c as *mut T) };
     match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
         Ok(r) => status(r),
         Err(payload) => {

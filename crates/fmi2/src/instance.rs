@@ -47,16 +47,10 @@ impl<M: FmuModel> Instance<M> {
     /// A new instance of `std` in state instantiated, its model at its start values and the
     /// default experiment's start time, logging to `sink` under `name`; `id` as for the field.
     /// The standard's instantiate has checked its arguments.
-    pub fn new(
-        std: &'static Standard,
-        id: &'static str,
-        name: &str,
-        sink: Box<dyn Sink>,
-        logging_on: bool,
-    ) -> Box<Self> {
+    pub fn new(std: &'static Standard, id: &'static str, name: &str, sink: Box<dyn Sink>, logging_on: bool) -> Self {
         let mut model = M::new();
         model.setup(M::INFO.default_start);
-        Box::new(Self {
+        Self {
             std,
             id,
             log: Log::new(CString::new(name).unwrap_or_default(), sink, logging_on),
@@ -65,7 +59,7 @@ impl<M: FmuModel> Instance<M> {
             model,
             states: States::new(),
             lookup: Lookup::new(M::INFO.variables),
-        })
+        }
     }
 
     pub fn life(&self) -> LifeState {
@@ -159,7 +153,8 @@ impl<M: FmuModel> Instance<M> {
     #[cold]
     #[inline(never)]
     fn bad_vr(&mut self, f: &str, vr: u32, ty: VarType) -> Fail {
-        let m = self.lookup.why_not(M::INFO.variables, vr, ty);
+        let std = self.std;
+        let m = self.lookup.why_not(M::INFO.variables, vr, ty, |t| std.type_name(t));
         self.fail(f, m)
     }
 
@@ -286,7 +281,11 @@ impl<M: FmuModel> Instance<M> {
                 let v = &vars[i];
                 self.fail(
                     f,
-                    format_args!("value reference {vr} is {} of type {}", v.name, v.ty.xml()),
+                    format_args!(
+                        "value reference {vr} is {} of type {}",
+                        v.name,
+                        self.std.type_name(v.ty)
+                    ),
                 )
             }
             None => self.fail(f, format_args!("unknown value reference {vr}")),

@@ -1,6 +1,7 @@
-//! Writing a `.fmu` archive (feature `package`), the same way for every FMU of the workspace:
-//! modelDescription.xml, one binary per platform (`binaries/linux64/<modelIdentifier>.so`,
-//! `binaries/win64/<modelIdentifier>.dll`, ...) and `documentation/`.
+//! Writing a `.fmu` archive (feature `package`), the same way for every FMU of the workspace and
+//! either standard: modelDescription.xml, one binary per platform (FMI 2.0's
+//! `binaries/linux64/<modelIdentifier>.so`, `binaries/win64/<modelIdentifier>.dll`, ...; FMI 3.0's
+//! platform tuples `binaries/x86_64-linux/...`, section 2.5.1.4) and `documentation/`.
 
 use crate::variables::ModelInfo;
 use crate::xml::esc;
@@ -51,9 +52,50 @@ pub const PLATFORMS: [Platform; 4] = [
     Platform::new("aarch64-linux", "so", Format::ElfAarch64),
 ];
 
+/// The platforms of an FMI 3.0 archive, by the platform tuples of FMI 3.0 (section 2.5.1.4):
+/// a universal macOS dylib serves both darwin tuples.
+pub const FMI3_PLATFORMS: [Platform; 5] = [
+    Platform::new("x86_64-linux", "so", Format::ElfX86_64),
+    Platform::new("x86_64-windows", "dll", Format::PeX86_64),
+    Platform::new("x86_64-darwin", "dylib", Format::MachO),
+    Platform::new("aarch64-darwin", "dylib", Format::MachO),
+    Platform::new("aarch64-linux", "so", Format::ElfAarch64),
+];
+
 /// The platform named `dir` (`linux64`, `win64`, `darwin64`, `aarch64-linux`).
 pub fn platform(dir: &str) -> Option<&'static Platform> {
     PLATFORMS.iter().find(|p| p.dir == dir)
+}
+
+/// The standard an archive is written for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Version {
+    Fmi2,
+    Fmi3,
+}
+
+impl Version {
+    /// Its name in a page ("FMI 2.0").
+    pub fn title(self) -> &'static str {
+        match self {
+            Version::Fmi2 => "FMI 2.0",
+            Version::Fmi3 => "FMI 3.0",
+        }
+    }
+
+    /// The platforms of `name` in this standard's archive: an FMI 2.0 name stands for the FMI 3.0
+    /// tuples of the same platform (darwin64, a universal dylib, for both of macOS's) in an
+    /// FMI 3.0 archive, so that one list of libraries serves both.
+    pub fn platforms(self, name: &str) -> Vec<&'static Platform> {
+        let tuples: &[&str] = match (self, name) {
+            (Version::Fmi2, _) => return platform(name).into_iter().collect(),
+            (Version::Fmi3, "linux64") => &["x86_64-linux"],
+            (Version::Fmi3, "win64") => &["x86_64-windows"],
+            (Version::Fmi3, "darwin64") => &["x86_64-darwin", "aarch64-darwin"],
+            (Version::Fmi3, n) => return FMI3_PLATFORMS.iter().filter(|p| p.dir == n).collect(),
+        };
+        FMI3_PLATFORMS.iter().filter(|p| tuples.contains(&p.dir)).collect()
+    }
 }
 
 /// The object format of a library from its header, if it is that of one of the [`PLATFORMS`].
@@ -99,10 +141,12 @@ pub struct Fmu<'a> {
     pub binaries: &'a [Binary<'a>],
     /// The documentation directory; without an index.html in it, [`minimal_index`] is shipped.
     pub documentation: Option<&'a Path>,
+    /// The standard of `model_description`.
+    pub version: Version,
 }
 
 /// An HTML page listing the variables of `info`: name, causality, unit and description.
-pub fn minimal_index(info: &ModelInfo) -> String {
+pub fn minimal_index(info: &ModelInfo, version: Version) -> String {
     let mut rows = String::new();
     for v in info.variables {
         rows.push_str(&format!(
@@ -115,11 +159,12 @@ pub fn minimal_index(info: &ModelInfo) -> String {
     }
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name} FMU</title></head><body>\n\
-         <h1>{name}, FMI 2.0 Co-Simulation</h1>\n<p>{description}</p>\n\
+         <h1>{name}, {version} Co-Simulation</h1>\n<p>{description}</p>\n\
          <table border=\"1\"><tr><th>name</th><th>causality</th><th>unit</th><th>description</th></tr>\n{rows}</table>\n\
          </body></html>\n",
         name = esc(info.model_name),
         description = esc(info.description),
+        version = version.title(),
     )
 }
 
@@ -203,31 +248,45 @@ pub fn write(fmu: &Fmu<'_>, out: &Path) -> Result<(), String> {
         }
     } else {
         zip.start_file("documentation/index.html", opts).map_err(err)?;
-        zip.write_all(minimal_index(fmu.info).as_bytes()).map_err(io)?;
+        zip.write_all(minimal_index(fmu.info, fmu.version).as_bytes())
+            .map_err(io)?;
     }
     zip.finish().map_err(err)?;
     Ok(())
 }
 
+/// One modelDescription.xml of a model and the GUID or instantiation token in it.
+pub struct Description<'a> {
+    pub version: Version,
+    pub text: &'a str,
+    pub guid: &'a str,
+}
+
 /// What a model crate's `package-fmu` binary knows of itself, for [`command_line`].
 pub struct Packager<'a> {
     pub info: &'a ModelInfo,
-    pub model_description: &'a str,
-    pub guid: &'a str,
+    /// Its FMI 2.0 description, and its FMI 3.0 one if it has one (written with `--fmi3`).
+    pub fmi2: Description<'a>,
+    pub fmi3: Option<Description<'a>>,
     /// The workspace root (where `target/` and `fmu/` are).
     pub root: &'a Path,
     /// The cargo package of the cdylib, built with `cargo build --release -p <package> --lib`.
     pub package: &'a str,
     /// The file name of the release cdylib under `target/release/` (`libasst.so`).
     pub library: &'a str,
-    /// The documentation directory relative to the root, used when it holds an index.html.
+    /// The documentation directory relative to the root, used when it holds an index.html (in
+    /// the FMI 2.0 archive; the FMI 3.0 one gets [`minimal_index`]).
     pub documentation: Option<&'a str>,
 }
 
-const USAGE: &str = "usage: package-fmu [--binary [PLATFORM=]PATH]... [--out PATH] [--doc DIR]
+const USAGE: &str = "usage: package-fmu [--fmi3] [--binary [PLATFORM=]PATH]... [--out PATH] [--doc DIR]
+  --fmi3         the FMI 3.0 archive (default fmu/fmi3/<modelIdentifier>.fmu) with the FMI 3.0
+                 modelDescription.xml and the same binaries under the FMI 3.0 platform tuples
   --binary PLATFORM=PATH  the cdylib to ship for PLATFORM, one of linux64, win64, darwin64 (a
                  universal x86_64 + arm64 dylib) and aarch64-linux, as
-                 binaries/PLATFORM/<modelIdentifier>.{so,dll,dylib}; repeat it for each platform
+                 binaries/PLATFORM/<modelIdentifier>.{so,dll,dylib} (with --fmi3 under the tuples
+                 x86_64-linux, x86_64-windows, x86_64-darwin and aarch64-darwin, aarch64-linux, which
+                 it also takes); repeat it for each platform
   --binary PATH  the same as --binary linux64=PATH (default: build the cdylib with `cargo build
                  --release -p <package> --lib` and ship target/release/<library> for linux64)
   --out PATH     the archive to write (default fmu/<modelIdentifier>.fmu)
@@ -250,30 +309,44 @@ pub fn command_line(p: &Packager<'_>, args: impl IntoIterator<Item = String>) ->
     }
 }
 
-/// The platform and path of a `--binary` value: `PLATFORM=PATH`, or a bare path for linux64.
-fn binary_arg(value: &str) -> Result<(&'static Platform, PathBuf), String> {
-    match value.split_once('=') {
-        Some((name, path)) if !name.contains(['/', '\\']) => match platform(name) {
-            Some(p) => Ok((p, PathBuf::from(path))),
-            None => Err(format!("unknown platform {name} in --binary {value}\n{USAGE}")),
-        },
-        _ => Ok((&PLATFORMS[0], PathBuf::from(value))),
+/// The platforms and path of a `--binary` value: `PLATFORM=PATH`, or a bare path for linux64.
+fn binary_arg(version: Version, value: &str) -> Result<(Vec<&'static Platform>, PathBuf), String> {
+    let (name, path) = match value.split_once('=') {
+        Some((name, path)) if !name.contains(['/', '\\']) => (name, path),
+        _ => ("linux64", value),
+    };
+    match version.platforms(name) {
+        p if p.is_empty() => Err(format!("unknown platform {name} in --binary {value}\n{USAGE}")),
+        p => Ok((p, PathBuf::from(path))),
     }
 }
 
 fn package(p: &Packager<'_>, args: impl IntoIterator<Item = String>) -> Result<String, String> {
     let id = p.info.model_identifier;
+    let mut args: Vec<String> = args.into_iter().collect();
+    let description = match args.iter().position(|a| a == "--fmi3") {
+        Some(i) => {
+            args.remove(i);
+            p.fmi3.as_ref().ok_or("this model has no FMI 3.0 description")?
+        }
+        None => &p.fmi2,
+    };
+    let version = description.version;
     let mut binaries = Vec::new();
-    let mut out = p.root.join(format!("fmu/{id}.fmu"));
+    let mut out = p.root.join(match version {
+        Version::Fmi2 => format!("fmu/{id}.fmu"),
+        Version::Fmi3 => format!("fmu/fmi3/{id}.fmu"),
+    });
     let mut doc = p
         .documentation
+        .filter(|_| version == Version::Fmi2)
         .map(|d| p.root.join(d))
         .filter(|d| d.join("index.html").is_file());
     let mut it = args.into_iter();
     while let Some(a) = it.next() {
         let mut value = || it.next().ok_or_else(|| format!("{a} needs a value\n{USAGE}"));
         match a.as_str() {
-            "--binary" => binaries.push(binary_arg(&value()?)?),
+            "--binary" => binaries.push(binary_arg(version, &value()?)?),
             "--out" => out = PathBuf::from(value()?),
             "--doc" => doc = Some(PathBuf::from(value()?)),
             "-h" | "--help" => return Err(USAGE.to_string()),
@@ -282,7 +355,8 @@ fn package(p: &Packager<'_>, args: impl IntoIterator<Item = String>) -> Result<S
     }
     if binaries.is_empty() {
         build_release(p)?;
-        binaries.push((&PLATFORMS[0], p.root.join("target/release").join(p.library)));
+        let path = p.root.join("target/release").join(p.library);
+        binaries.push((version.platforms("linux64"), path));
     }
     let bytes = binaries
         .iter()
@@ -291,24 +365,31 @@ fn package(p: &Packager<'_>, args: impl IntoIterator<Item = String>) -> Result<S
     let shipped: Vec<Binary<'_>> = binaries
         .iter()
         .zip(&bytes)
-        .map(|((platform, _), bytes)| Binary { platform, bytes })
+        .flat_map(|((platforms, _), bytes)| platforms.iter().map(move |platform| Binary { platform, bytes }))
         .collect();
     let fmu = Fmu {
         info: p.info,
-        model_description: p.model_description,
-        guid: p.guid,
+        model_description: description.text,
+        guid: description.guid,
         binaries: &shipped,
         documentation: doc.as_deref(),
+        version,
     };
     write(&fmu, &out)?;
-    let list: Vec<String> = binaries
+    let list: Vec<String> = shipped
         .iter()
-        .map(|(platform, path)| format!("{} {}", platform.dir, path.display()))
+        .map(|b| b.platform.dir)
+        .zip(binaries.iter().flat_map(|(ps, path)| ps.iter().map(move |_| path)))
+        .map(|(dir, path)| format!("{dir} {}", path.display()))
         .collect();
+    let what = match version {
+        Version::Fmi2 => "GUID",
+        Version::Fmi3 => "instantiationToken",
+    };
     Ok(format!(
-        "wrote {} (GUID {}, binaries: {})",
+        "wrote {} ({what} {}, binaries: {})",
         out.display(),
-        p.guid,
+        description.guid,
         list.join(", ")
     ))
 }

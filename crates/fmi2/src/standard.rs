@@ -5,6 +5,7 @@
 
 use crate::fmu_state::Frame;
 use crate::lifecycle::{LifeState, allowed};
+use crate::variables::VarType;
 
 /// The states (bit masks of [`LifeState::bit`]) in which each call of the core is legal.
 #[derive(Clone, Copy, Debug)]
@@ -34,6 +35,18 @@ pub struct Standard {
     pub frame: Frame,
     /// The names of the capabilities to get and set, and to serialize, FMU states.
     pub state_capabilities: [&'static str; 2],
+    /// The names of the types of Real and of Integer variables.
+    pub type_names: [&'static str; 2],
+}
+
+impl Standard {
+    /// The name of `ty` in this standard.
+    pub fn type_name(&self, ty: VarType) -> &'static str {
+        match ty {
+            VarType::Real => self.type_names[0],
+            VarType::Integer => self.type_names[1],
+        }
+    }
 }
 
 /// FMI 2.0 Co-Simulation: the state table of section 4.2.4 ([`allowed`]) and the layout of
@@ -60,4 +73,5 @@ pub const FMI2: Standard = Standard {
         held: allowed::FMI2_STATES & !(LifeState::Fatal.bit() | LifeState::StepInProgress.bit()),
     },
     state_capabilities: ["canGetAndSetFMUstate", "canSerializeFMUstate"],
+    type_names: [VarType::Real.xml(), VarType::Integer.xml()],
 };

@@ -537,16 +537,23 @@ impl Lookup {
         vars.get(i)
     }
 
-    /// What is wrong with `vr` as a variable of type `ty` (where [`Lookup::find`] finds none).
+    /// What is wrong with `vr` as a variable of type `ty` (where [`Lookup::find`] finds none),
+    /// with the types called by `name`.
     #[cold]
-    pub(crate) fn why_not(&self, vars: &'static [Variable], vr: u32, ty: VarType) -> String {
+    pub(crate) fn why_not(
+        &self,
+        vars: &'static [Variable],
+        vr: u32,
+        ty: VarType,
+        name: impl Fn(VarType) -> &'static str,
+    ) -> String {
         match self.variable(vars, vr) {
             None => format!("unknown value reference {vr}"),
             Some(v) => format!(
                 "value reference {vr} is {} of type {}, not {}",
                 v.name,
-                v.ty.xml(),
-                ty.xml()
+                name(v.ty),
+                name(ty)
             ),
         }
     }

@@ -1,12 +1,14 @@
-//! modelDescription.xml from the variable table (FMI 2.0, Co-Simulation).
+//! modelDescription.xml from the variable table (FMI 2.0, Co-Simulation), and the parts FMI 3.0's
+//! writer (crate `fmi3`) shares with it: escaping, numbers, the unit definitions, the log
+//! categories and GUIDs from a text.
 //!
 //! Compiled by `build.rs` as well as by the crate; it only uses [`super::variables`].
 
-use crate::variables::{Causality, LOG_CATEGORIES, ModelInfo, VarType, find_by_name};
+use crate::variables::{Causality, LOG_CATEGORIES, ModelInfo, Unit, VarType, find_by_name};
 use std::fmt::Write;
 
 /// `s` with the characters XML (and HTML) text or attributes may not hold raw, escaped.
-pub(crate) fn esc(s: &str) -> String {
+pub fn esc(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for ch in s.chars() {
         match ch {
@@ -22,7 +24,7 @@ pub(crate) fn esc(s: &str) -> String {
 }
 
 /// A real number as XML text that parses back to the same f64 ("{:?}" is the shortest round trip).
-fn num(v: f64, ty: VarType) -> String {
+pub fn num(v: f64, ty: VarType) -> String {
     match ty {
         VarType::Integer => format!("{}", v as i64),
         VarType::Real => format!("{v:?}"),
@@ -59,7 +61,11 @@ pub const fn fnv1a64(bytes: &[u8], seed: u64) -> u64 {
 
 /// A GUID in the usual 8-4-4-4-12 form, derived from the table content and the crate version.
 pub fn guid(info: &ModelInfo) -> String {
-    let seed = guid_seed(info);
+    guid_of(&guid_seed(info))
+}
+
+/// A GUID in the 8-4-4-4-12 form from the hashes of `seed`.
+pub fn guid_of(seed: &str) -> String {
     let a = fnv1a64(seed.as_bytes(), 0);
     let b = fnv1a64(seed.as_bytes(), 0x9e37_79b9_7f4a_7c15);
     let hex = format!("{a:016x}{b:016x}");
@@ -71,6 +77,32 @@ pub fn guid(info: &ModelInfo) -> String {
         &hex[16..20],
         &hex[20..32]
     )
+}
+
+/// The UnitDefinitions element (the same in FMI 2.0 and 3.0).
+pub fn unit_definitions(w: &mut String, units: &[Unit]) {
+    let _ = writeln!(w, "  <UnitDefinitions>");
+    for u in units {
+        let mut exps = String::new();
+        for (name, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
+            if e != 0 {
+                let _ = write!(exps, r#" {name}="{e}""#);
+            }
+        }
+        let _ = writeln!(w, r#"    <Unit name="{}">"#, esc(u.name));
+        let _ = writeln!(w, "      <BaseUnit{exps}/>");
+        let _ = writeln!(w, "    </Unit>");
+    }
+    let _ = writeln!(w, "  </UnitDefinitions>");
+}
+
+/// The LogCategories element (the same in FMI 2.0 and 3.0).
+pub fn log_categories(w: &mut String) {
+    let _ = writeln!(w, "  <LogCategories>");
+    for (name, d) in LOG_CATEGORIES {
+        let _ = writeln!(w, r#"    <Category name="{}" description="{}"/>"#, esc(name), esc(d));
+    }
+    let _ = writeln!(w, "  </LogCategories>");
 }
 
 /// The complete modelDescription.xml.
@@ -99,19 +131,7 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
         caps.get_and_set_state,
         caps.serialize_state,
     );
-    let _ = writeln!(w, "  <UnitDefinitions>");
-    for u in info.units {
-        let mut exps = String::new();
-        for (name, e) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
-            if e != 0 {
-                let _ = write!(exps, r#" {name}="{e}""#);
-            }
-        }
-        let _ = writeln!(w, r#"    <Unit name="{}">"#, esc(u.name));
-        let _ = writeln!(w, "      <BaseUnit{exps}/>");
-        let _ = writeln!(w, "    </Unit>");
-    }
-    let _ = writeln!(w, "  </UnitDefinitions>");
+    unit_definitions(w, info.units);
     let _ = writeln!(w, "  <TypeDefinitions>");
     for t in info.types {
         let _ = writeln!(
@@ -137,11 +157,7 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
         let _ = writeln!(w, "    </SimpleType>");
     }
     let _ = writeln!(w, "  </TypeDefinitions>");
-    let _ = writeln!(w, "  <LogCategories>");
-    for (name, d) in LOG_CATEGORIES {
-        let _ = writeln!(w, r#"    <Category name="{}" description="{}"/>"#, esc(name), esc(d));
-    }
-    let _ = writeln!(w, "  </LogCategories>");
+    log_categories(w);
     let _ = writeln!(
         w,
         r#"  <DefaultExperiment startTime="{:?}" stopTime="{:?}" stepSize="{:?}"/>"#,

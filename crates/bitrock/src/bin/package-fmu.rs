@@ -1,14 +1,24 @@
-//! Writes fmu/BitRock.fmu with the layer's `fmi2::package::command_line`:
-//! `cargo run -p bitrock --bin package-fmu-bitrock [-- --binary PATH --out PATH]`.
+//! Writes fmu/BitRock.fmu (with `--fmi3`, fmu/fmi3/BitRock.fmu) with the layer's
+//! `fmi2::package::command_line`:
+//! `cargo run -p bitrock --bin package-fmu-bitrock [-- [--fmi3] --binary PATH --out PATH]`.
 
 fn main() {
     // The workspace root, two levels above this crate.
     let manifest = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let root = manifest.ancestors().nth(2).unwrap_or(manifest);
+    use fmi2::package::{Description, Version};
     let packager = fmi2::package::Packager {
         info: &bitrock::MODEL_INFO,
-        model_description: bitrock::MODEL_DESCRIPTION,
-        guid: bitrock::GUID,
+        fmi2: Description {
+            version: Version::Fmi2,
+            text: bitrock::MODEL_DESCRIPTION,
+            guid: bitrock::GUID,
+        },
+        fmi3: Some(Description {
+            version: Version::Fmi3,
+            text: bitrock::MODEL_DESCRIPTION3,
+            guid: bitrock::TOKEN,
+        }),
         root,
         package: "bitrock",
         library: "libbitrock.so",

@@ -48,7 +48,7 @@ impl<M: FmuModel> Instance<M> {
             Some(g) => return refuse(format!("GUID {g:?} does not match this binary's GUID {:?}", M::GUID)),
             None => return refuse("fmuGUID is NULL".into()),
         }
-        let inst = Self::new(&FMI2, M::GUID, name, Box::new(logger), logging_on);
+        let inst = Box::new(Self::new(&FMI2, M::GUID, name, Box::new(logger), logging_on));
         inst.log
             .trace(|| format!("{F}: instance {name:?} of {} created", M::INFO.model_name));
         Some(inst)
