@@ -40,6 +40,7 @@ import numpy as np
 from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 
+import fmi3_slave
 import unpacked
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -178,23 +179,27 @@ class Unpacked:
         self.files.close()
 
 
+# The types of Real and Integer variables in FMI 2.0 and FMI 3.0.
+REAL, INTEGER = ("Real", "Float64"), ("Integer", "Int32")
+
+
 class Component:
     """One FMU instance with name-based access, made from an unpacked FMU (model description,
-    folder)."""
+    folder), FMI 2.0 or FMI 3.0."""
 
     def __init__(self, unpacked_fmu, name: str):
         self.md, self.unzip = unpacked_fmu
         self.vars = {v.name: v for v in self.md.modelVariables}
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzip,
-                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        # The FMI 3.0 FMUs of fmu/fmi3 behind FMU2Slave's calls (python/fmi3_slave.py).
+        self.fmu = fmi3_slave.slave(self.md, self.unzip, name, FMU2Slave)
         self.fmu.instantiate()
 
     def vr(self, name: str) -> int:
         return self.vars[name].valueReference
 
     def set(self, values: dict):
-        reals = [(self.vr(n), float(v)) for n, v in values.items() if self.vars[n].type == "Real"]
-        ints = [(self.vr(n), int(v)) for n, v in values.items() if self.vars[n].type == "Integer"]
+        reals = [(self.vr(n), float(v)) for n, v in values.items() if self.vars[n].type in REAL]
+        ints = [(self.vr(n), int(v)) for n, v in values.items() if self.vars[n].type in INTEGER]
         if reals:
             self.fmu.setReal([r for r, _ in reals], [v for _, v in reals])
         if ints:
@@ -204,7 +209,7 @@ class Component:
         out = []
         for n in names:
             v = self.vars[n]
-            out.append(self.fmu.getInteger([v.valueReference])[0] if v.type == "Integer"
+            out.append(self.fmu.getInteger([v.valueReference])[0] if v.type in INTEGER
                        else self.fmu.getReal([v.valueReference])[0])
         return out
 

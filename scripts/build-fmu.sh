@@ -3,6 +3,8 @@
 # release cdylibs cross-built with cargo-zigbuild for glibc 2.17, so that they load on enterprise
 # Linux back to glibc 2.17), each packaged by its package-fmu bin; ASST.fmu with the documentation
 # page generated from its modelDescription.xml. Then the coupled system fmu/DrillingSystem.ssp.
+# The same binaries with the FMI 3.0 descriptions make fmu/fmi3/ASST.fmu, DrillString.fmu,
+# BitRock.fmu and fmu/fmi3/DrillingSystem.ssp (docs/fmi3.md).
 #
 #   scripts/build-fmu.sh                   # binaries/linux64 only
 #   scripts/build-fmu.sh --all-platforms   # also win64, darwin64 (universal) and aarch64-linux,
@@ -43,11 +45,17 @@ binaries() {
         echo "--binary $p=target/cross/fmu/$p/$id.$ext"
     done
 }
-# shellcheck disable=SC2046 # the paths hold no spaces
-target/debug/package-fmu $(binaries ASST "$lib/libasst.so")
-# shellcheck disable=SC2046
-target/debug/package-fmu-drillstring $(binaries DrillString "$lib/libdrillstring.so")
-# shellcheck disable=SC2046
-target/debug/package-fmu-bitrock $(binaries BitRock "$lib/libbitrock.so")
+# Each FMU twice, FMI 2.0 and (--fmi3) FMI 3.0: one binary, both standards' symbols.
+for fmi in 2 3; do
+    version=()
+    [[ $fmi == 3 ]] && version=(--fmi3)
+    # shellcheck disable=SC2046 # the paths hold no spaces
+    target/debug/package-fmu "${version[@]}" $(binaries ASST "$lib/libasst.so")
+    # shellcheck disable=SC2046
+    target/debug/package-fmu-drillstring "${version[@]}" $(binaries DrillString "$lib/libdrillstring.so")
+    # shellcheck disable=SC2046
+    target/debug/package-fmu-bitrock "${version[@]}" $(binaries BitRock "$lib/libbitrock.so")
+done
 python python/ssp.py
-echo "built fmu/ASST.fmu, fmu/DrillString.fmu, fmu/BitRock.fmu and fmu/DrillingSystem.ssp"
+python python/ssp.py --fmu-dir fmu/fmi3 --out fmu/fmi3/DrillingSystem.ssp
+echo "built fmu/ASST.fmu, fmu/DrillString.fmu, fmu/BitRock.fmu and fmu/DrillingSystem.ssp, and their FMI 3.0 twins in fmu/fmi3/"
