@@ -1,4 +1,5 @@
-"""Checks of the shipped binary, binaries/linux64/ASST.so inside fmu/ASST.fmu (DESIGN.md pitfalls 1, 10)."""
+"""Checks of the shipped binary, binaries/linux64/ASST.so inside fmu/ASST.fmu (DESIGN.md pitfalls 1, 10),
+which fmu/fmi3/ASST.fmu ships too: the 34 functions of FMI 2.0 and the 75 of FMI 3.0."""
 
 import pathlib
 import re
@@ -19,6 +20,34 @@ FMI2_FUNCTIONS = {
     "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus",
     "fmi2GetStringStatus",
 }  # fmt: skip
+
+# Every function of FMI 3.0's fmi3Functions.h (section 2.5: an FMU implements all of them), which
+# the same binary exports for fmu/fmi3/ (docs/fmi3.md).
+FMI3_FUNCTIONS = {
+    "fmi3ActivateModelPartition", "fmi3CompletedIntegratorStep", "fmi3DeserializeFMUState",
+    "fmi3DoStep", "fmi3EnterConfigurationMode", "fmi3EnterContinuousTimeMode", "fmi3EnterEventMode",
+    "fmi3EnterInitializationMode", "fmi3EnterStepMode", "fmi3EvaluateDiscreteStates",
+    "fmi3ExitConfigurationMode", "fmi3ExitInitializationMode", "fmi3FreeFMUState",
+    "fmi3FreeInstance", "fmi3GetAdjointDerivative", "fmi3GetBinary", "fmi3GetBoolean",
+    "fmi3GetClock", "fmi3GetContinuousStateDerivatives", "fmi3GetContinuousStates",
+    "fmi3GetDirectionalDerivative", "fmi3GetEventIndicators", "fmi3GetFMUState", "fmi3GetFloat32",
+    "fmi3GetFloat64", "fmi3GetInt16", "fmi3GetInt32", "fmi3GetInt64", "fmi3GetInt8",
+    "fmi3GetIntervalDecimal", "fmi3GetIntervalFraction", "fmi3GetNominalsOfContinuousStates",
+    "fmi3GetNumberOfContinuousStates", "fmi3GetNumberOfEventIndicators",
+    "fmi3GetNumberOfVariableDependencies", "fmi3GetOutputDerivatives", "fmi3GetShiftDecimal",
+    "fmi3GetShiftFraction", "fmi3GetString", "fmi3GetUInt16", "fmi3GetUInt32", "fmi3GetUInt64",
+    "fmi3GetUInt8", "fmi3GetVariableDependencies", "fmi3GetVersion", "fmi3InstantiateCoSimulation",
+    "fmi3InstantiateModelExchange", "fmi3InstantiateScheduledExecution", "fmi3Reset",
+    "fmi3SerializeFMUState", "fmi3SerializedFMUStateSize", "fmi3SetBinary", "fmi3SetBoolean",
+    "fmi3SetClock", "fmi3SetContinuousStates", "fmi3SetDebugLogging", "fmi3SetFMUState",
+    "fmi3SetFloat32", "fmi3SetFloat64", "fmi3SetInt16", "fmi3SetInt32", "fmi3SetInt64",
+    "fmi3SetInt8", "fmi3SetIntervalDecimal", "fmi3SetIntervalFraction", "fmi3SetShiftDecimal",
+    "fmi3SetShiftFraction", "fmi3SetString", "fmi3SetTime", "fmi3SetUInt16", "fmi3SetUInt32",
+    "fmi3SetUInt64", "fmi3SetUInt8", "fmi3Terminate", "fmi3UpdateDiscreteStates",
+}  # fmt: skip
+assert len(FMI3_FUNCTIONS) == 75
+# What the one binary of each FMU exports: both standards' functions, nothing else.
+EXPORTED = FMI2_FUNCTIONS | FMI3_FUNCTIONS
 
 # glibc's own libraries and libgcc_s. Before glibc 2.34 the pthread and dl functions live in
 # libpthread.so.0 and libdl.so.2, which every glibc system has: a binary for glibc 2.17 that uses
@@ -42,14 +71,14 @@ def tool(*args) -> str:
 
 
 def check_glibc_library(so, allowed_needed=ALLOWED_NEEDED):
-    """The checks of a shipped ELF library in one: it defines exactly the 34 fmi2 functions, needs
-    no library outside `allowed_needed`, and no glibc symbol newer than MAX_GLIBC."""
+    """The checks of a shipped ELF library in one: it defines exactly the 34 fmi2 and the 75 fmi3
+    functions, needs no library outside `allowed_needed`, and no glibc symbol newer than MAX_GLIBC."""
     exported = {
         ln.split()[2].split("@")[0]
         for ln in tool("nm", "-D", "--defined-only", str(so)).splitlines()
         if len(ln.split()) >= 3 and ln.split()[1] == "T"
     }
-    assert exported == FMI2_FUNCTIONS, (sorted(FMI2_FUNCTIONS - exported), sorted(exported - FMI2_FUNCTIONS))
+    assert exported == EXPORTED, (sorted(EXPORTED - exported), sorted(exported - EXPORTED))
     needed = set(re.findall(r"\(NEEDED\)\s+Shared library: \[([^\]]+)\]", tool("readelf", "-d", str(so))))
     assert needed and needed <= allowed_needed, sorted(needed - allowed_needed)
     versions = {tuple(int(x) for x in m.groups() if x is not None)
@@ -57,20 +86,20 @@ def check_glibc_library(so, allowed_needed=ALLOWED_NEEDED):
     assert versions and all(v[:2] <= MAX_GLIBC for v in versions), sorted(versions)
 
 
-def test_exactly_the_34_fmi2_functions_are_exported(so):
+def test_exactly_the_34_fmi2_and_75_fmi3_functions_are_exported(so):
     assert len(FMI2_FUNCTIONS) == 34
     exported = set()
     for line in tool("nm", "-D", "--defined-only", str(so)).splitlines():
         parts = line.split()
         if len(parts) >= 3:
             exported.add(parts[2].split("@")[0])
-    assert exported == FMI2_FUNCTIONS, (
-        f"missing {sorted(FMI2_FUNCTIONS - exported)}, extra {sorted(exported - FMI2_FUNCTIONS)}"
+    assert exported == EXPORTED, (
+        f"missing {sorted(EXPORTED - exported)}, extra {sorted(exported - EXPORTED)}"
     )
     functions = {
         ln.split()[2] for ln in tool("nm", "-D", "--defined-only", str(so)).splitlines() if ln.split()[1] == "T"
     }
-    assert functions == FMI2_FUNCTIONS
+    assert functions == EXPORTED
 
 
 def test_only_glibc_and_libgcc_dynamic_dependencies(so):

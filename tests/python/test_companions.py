@@ -1,5 +1,5 @@
 """DrillString.fmu and BitRock.fmu pass the checks ASST.fmu passes: FMPy's validator, fmutool,
-libcosim, the shipped binary (34 exports, glibc 2.17, no other library), FMPy simulating with the
+libcosim, the shipped binary (the 34 fmi2 and 75 fmi3 exports, glibc 2.17, no other library), FMPy simulating with the
 defaults; and the coupled system fmu/DrillingSystem.ssp loads in libcosim."""
 
 import pathlib
@@ -37,7 +37,7 @@ def test_fmutool_check_exits_zero(companion):
     assert r.returncode == 0, r.stdout + r.stderr
 
 
-def test_binary_exports_the_34_functions_and_needs_only_glibc_2_17(companion):
+def test_binary_exports_the_fmi2_and_fmi3_functions_and_needs_only_glibc_2_17(companion):
     name, _, unzip = companion
     so = unzip / "binaries" / "linux64" / f"{name}.so"
     assert so.is_file()

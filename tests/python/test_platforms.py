@@ -18,7 +18,7 @@ import sys
 import numpy as np
 import pytest
 from conftest import unpacked
-from test_binary import ALLOWED_NEEDED, FMI2_FUNCTIONS, check_glibc_library, tool
+from test_binary import ALLOWED_NEEDED, EXPORTED, check_glibc_library, tool
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 HOST_C = ROOT / "tests" / "host" / "run_host.c"
@@ -208,19 +208,19 @@ def test_aarch64_linux_under_qemu_equals_linux64(fmu, aarch64_so, linux64_run, t
 # --- what the files say -------------------------------------------------------------------------
 
 
-def test_win64_dll_exports_the_34_functions_and_imports_only_system_dlls(win64_dll):
+def test_win64_dll_exports_the_fmi2_and_fmi3_functions_and_imports_only_system_dlls(win64_dll):
     import lief
 
     pe = lief.PE.parse(str(win64_dll))
     assert pe.header.machine == lief.PE.Header.MACHINE_TYPES.AMD64
     assert pe.header.has_characteristic(lief.PE.Header.CHARACTERISTICS.DLL)
     exported = {e.name for e in pe.get_export().entries}
-    assert exported == FMI2_FUNCTIONS, (sorted(FMI2_FUNCTIONS - exported), sorted(exported - FMI2_FUNCTIONS))
+    assert exported == EXPORTED, (sorted(EXPORTED - exported), sorted(exported - EXPORTED))
     imported = {i.name.lower() for i in pe.imports}
     assert imported and imported <= ALLOWED_DLLS, sorted(imported - ALLOWED_DLLS)
 
 
-def test_aarch64_linux_exports_the_34_functions_and_needs_only_glibc_2_17(aarch64_so):
+def test_aarch64_linux_exports_the_fmi2_and_fmi3_functions_and_needs_only_glibc_2_17(aarch64_so):
     so = aarch64_so
     assert "AArch64" in tool("readelf", "-h", str(so))
     check_glibc_library(so, (ALLOWED_NEEDED - {"ld-linux-x86-64.so.2"}) | {"ld-linux-aarch64.so.1"})
@@ -285,7 +285,7 @@ def test_darwin64_is_one_universal_binary_for_x86_64_and_arm64(darwin):
     assert sorted(int(b.header.cpu_type.value) for b in fat) == sorted(MIN_MACOS)
 
 
-def test_darwin64_slices_export_the_34_functions_and_load_only_libsystem(darwin):
+def test_darwin64_slices_export_the_fmi2_and_fmi3_functions_and_load_only_libsystem(darwin):
     import lief
 
     name, _, _, fat = darwin
@@ -295,7 +295,7 @@ def test_darwin64_slices_export_the_34_functions_and_load_only_libsystem(darwin)
         # What dyld can find in the image: its export trie.
         exported = {e.symbol.name for e in b.dyld_exports_trie.exports} if b.has_dyld_exports_trie else {
             e.symbol.name for e in b.dyld_info.exports}
-        assert exported == {"_" + f for f in FMI2_FUNCTIONS}, (arch, sorted(exported ^ {"_" + f for f in FMI2_FUNCTIONS}))
+        assert exported == {"_" + f for f in EXPORTED}, (arch, sorted(exported ^ {"_" + f for f in EXPORTED}))
         loads = {lib.name for lib in b.libraries if lib.command != lief.MachO.LoadCommand.TYPE.ID_DYLIB}
         assert loads == {LIB_SYSTEM}, (arch, loads)
         assert not b.has_rpath, f"{arch}: an LC_RPATH"
