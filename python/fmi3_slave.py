@@ -35,7 +35,7 @@ class FMU3AsFMU2:
     def exitInitializationMode(self):
         self.fmu.exitInitializationMode()
         if self.event_mode:
-            # Event mode after initialization (FMI 3.0, section 2.3.4): nothing to update.
+            # Event mode after initialization (FMI 3.0, section 2.3.3): nothing to update.
             while self.fmu.updateDiscreteStates()[0]:
                 pass
             self.fmu.enterStepMode()

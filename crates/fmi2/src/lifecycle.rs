@@ -20,7 +20,7 @@ pub enum LifeState {
     Terminated = 6,
     Error = 7,
     Fatal = 8,
-    /// FMI 3.0 only (section 2.3.6): between fmi3EnterEventMode (or fmi3ExitInitializationMode
+    /// FMI 3.0 only (section 2.3.5): between fmi3EnterEventMode (or fmi3ExitInitializationMode
     /// with event mode used) and fmi3EnterStepMode. FMI 3.0's step mode is [`Self::StepComplete`].
     EventMode = 9,
 }
@@ -103,7 +103,7 @@ pub mod allowed {
 /// and tunable parameters (fixed parameters are fixed from then on). One leniency: inputs are
 /// accepted in the instantiated state too (the standard leaves them out because they have no
 /// initial attribute; FMPy sets input start values there). FMI 3.0's rules are the same with its
-/// event mode as stepComplete (section 2.3.6: inputs and tunable parameters), and inputs, whose
+/// event mode as stepComplete (section 2.3.5: inputs and tunable parameters), and inputs, whose
 /// initial is exact there, settable when instantiated by the rule itself.
 #[inline]
 pub(crate) fn settable(life: LifeState, var: &Variable) -> bool {

@@ -1,7 +1,7 @@
 //! One FMI 3.0 Co-Simulation instance, on the core of the FMI 2.0 layer ([`fmi2::Instance`]),
 //! which checks, dispatches, steps and keeps the FMU states as for FMI 2.0, under FMI 3.0's
 //! names and state table ([`FMI3`]). Here is what FMI 3.0 adds: fmi3InstantiateCoSimulation's
-//! arguments, initialization with the experiment's times, event mode (sections 2.3.6, 4.2.1),
+//! arguments, initialization with the experiment's times, event mode (sections 2.3.5, 4.2.1),
 //! early return at the model's first event inside a step (section 4.1.3), the independent
 //! variable `time` ([`TIME_VR`]), and the typed calls' `nValues`.
 //!

@@ -24,7 +24,7 @@ pub const SET: u16 = I | IM | EM | SM;
 pub const ANY: u16 = SETTABLE;
 /// fmi3EnterEventMode and fmi3DoStep: step mode (section 4.2.1).
 pub const STEP_MODE: u16 = SM;
-/// fmi3EnterStepMode and fmi3UpdateDiscreteStates: event mode (sections 2.3.6, 4.2.1).
+/// fmi3EnterStepMode and fmi3UpdateDiscreteStates: event mode (sections 2.3.5, 4.2.1).
 pub const EVENT_MODE: u16 = EM;
 /// fmi3GetDirectionalDerivative and fmi3GetAdjointDerivative (not provided): where they would be
 /// legal.
@@ -54,10 +54,10 @@ pub const FMI3: Standard = Standard {
         exit_initialization: IM,
         get: GET,
         set: SET,
-        // Section 4.2.1: in step mode, and terminated (section 2.3.9).
+        // Section 4.2.1: in step mode, and terminated (section 2.3.8).
         output_derivatives: SM | T,
         do_step: STEP_MODE,
-        // The super state Initialized (section 2.3.5).
+        // The super state Initialized (section 2.3.4).
         terminate: EM | SM,
         reset: SETTABLE,
         fmu_state: SETTABLE,
