@@ -594,6 +594,19 @@ fn every_bad_call_is_refused_in_one_line_and_leaves_the_instance_terminated() {
         "fmi3DoStep",
         &["illegal call in state Instantiated"],
     );
+    // Error lines reach the logger with every category switched off (section 2.3.1).
+    let silenced = |i: &Inst3| assert_eq!(unsafe { fmi3SetDebugLogging(i.c, fmi3False, 0, null()) }, OK);
+    refused(silenced, |i| i.step(0.0, 0.1).status, "fmi3DoStep", &["Instantiated"]);
+    let no_errors = |i: &Inst3| unsafe {
+        let cats = [c"logStatusError".as_ptr(), c"logStatusFatal".as_ptr()];
+        assert_eq!(fmi3SetDebugLogging(i.c, fmi3False, 2, cats.as_ptr()), OK);
+    };
+    refused(
+        no_errors,
+        |i| i.set(&["T_b"], &[f64::NAN]),
+        "fmi3SetFloat64",
+        &["T_b = NaN"],
+    );
     refused(
         stepping,
         |i| i.step(0.5, 0.1).status,
@@ -891,4 +904,39 @@ fn bad_instantiations_are_null_with_one_line_and_a_null_instance_is_an_error() {
         fmi3FreeInstance(c);
         assert_eq!(CStr::from_ptr(fmi3GetVersion()).to_str(), Ok("3.0"));
     }
+}
+
+#[path = "../fuzz/src/interp3.rs"]
+mod interp3;
+
+/// The FMI 3.0 fuzz interpreter (fuzz/src/interp3.rs, the target api_sequence3) on stable Rust:
+/// its committed seeds and 300 pseudo-random inputs from a fixed seed, every oracle holding.
+#[test]
+fn the_fmi3_fuzz_seeds_and_random_sequences_keep_every_oracle() {
+    let n_vr = VARIABLES.iter().map(|v| v.vr).max().unwrap() + 1;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/api_sequence3");
+    let mut seeds: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    seeds.sort();
+    assert!(!seeds.is_empty());
+    let mut calls = 0;
+    for p in &seeds {
+        let mut it = interp3::Interp::new(TOKEN, n_vr);
+        it.run(&std::fs::read(p).unwrap());
+        calls += it.calls;
+    }
+    let mut x = 0x9e37_79b9_7f4a_7c15u64;
+    for _ in 0..300 {
+        let bytes: Vec<u8> = (0..512)
+            .map(|_| {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                (x >> 24) as u8
+            })
+            .collect();
+        let mut it = interp3::Interp::new(TOKEN, n_vr);
+        it.run(&bytes);
+        calls += it.calls;
+    }
+    assert!(calls > 10_000, "{calls}");
 }

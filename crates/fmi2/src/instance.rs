@@ -53,7 +53,14 @@ impl<M: FmuModel> Instance<M> {
         Self {
             std,
             id,
-            log: Log::new(CString::new(name).unwrap_or_default(), sink, logging_on),
+            log: {
+                let log = Log::new(CString::new(name).unwrap_or_default(), sink, logging_on);
+                if std.errors_always_logged {
+                    log.with_errors_always()
+                } else {
+                    log
+                }
+            },
             life: LifeState::Instantiated,
             clock: Clock::new(M::INFO.default_start),
             model,

@@ -47,11 +47,13 @@ impl Sink for Logger {
     }
 }
 
-/// The log of one instance: its name, the importer's logger and the categories that are on.
+/// The log of one instance: its name, the importer's logger, the categories that are on and
+/// those that no fmi2SetDebugLogging can switch off.
 pub(crate) struct Log {
     name: CString,
     sink: Box<dyn Sink>,
     categories: u8,
+    always: u8,
 }
 
 impl Log {
@@ -61,11 +63,20 @@ impl Log {
             name,
             sink,
             categories: if logging_on { ALL_CATEGORIES } else { STATUS_CATEGORIES },
+            always: 0,
         }
     }
 
+    /// The same log with the lines of fmi2Error and fmi2Fatal (fmi3Error, fmi3Fatal) delivered
+    /// whatever the categories: FMI 3.0 asks it ("error logging is always enabled unless the
+    /// logMessage callback function pointer is NULL", section 2.3.1).
+    pub(crate) fn with_errors_always(mut self) -> Self {
+        self.always = (1 << Category::Error as u8) | (1 << Category::Fatal as u8);
+        self
+    }
+
     pub(crate) fn enabled(&self, c: Category) -> bool {
-        self.categories & (1 << c as u8) != 0
+        (self.categories | self.always) & (1 << c as u8) != 0
     }
 
     /// One line in category `c`, if it is on.

@@ -37,6 +37,9 @@ pub struct Standard {
     pub state_capabilities: [&'static str; 2],
     /// The names of the types of Real and of Integer variables.
     pub type_names: [&'static str; 2],
+    /// Whether the lines of a failed call reach the logger whatever the debug logging (FMI 3.0);
+    /// FMI 2.0 lets fmi2SetDebugLogging switch them off.
+    pub errors_always_logged: bool,
 }
 
 impl Standard {
@@ -74,4 +77,5 @@ pub const FMI2: Standard = Standard {
     },
     state_capabilities: ["canGetAndSetFMUstate", "canSerializeFMUstate"],
     type_names: [VarType::Real.xml(), VarType::Integer.xml()],
+    errors_always_logged: false,
 };

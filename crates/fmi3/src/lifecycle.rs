@@ -70,4 +70,6 @@ pub const FMI3: Standard = Standard {
     },
     state_capabilities: ["canGetAndSetFMUState", "canSerializeFMUState"],
     type_names: ["Float64", "Int32"],
+    // Section 2.3.1: error logging is always enabled.
+    errors_always_logged: true,
 };
