@@ -4,7 +4,7 @@
 //!
 //! Compiled by `build.rs` as well as by the crate; it only uses [`super::variables`].
 
-use crate::variables::{Causality, LOG_CATEGORIES, ModelInfo, Unit, VarType, find_by_name};
+use crate::variables::{Causality, LOG_CATEGORIES, ModelInfo, Unit, VarType, Variable, find_by_name};
 use std::fmt::Write;
 
 /// `s` with the characters XML (and HTML) text or attributes may not hold raw, escaped.
@@ -77,6 +77,41 @@ pub fn guid_of(seed: &str) -> String {
         &hex[16..20],
         &hex[20..32]
     )
+}
+
+/// The attributes of a variable that both standards' variable elements have: name, value
+/// reference, description, causality, variability and initial.
+pub fn variable_attributes(v: &Variable) -> String {
+    let mut head = format!(
+        r#"name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
+        esc(v.name),
+        v.vr,
+        esc(v.description),
+        v.causality.xml(),
+        v.variability.xml()
+    );
+    if let Some(init) = v.initial {
+        let _ = write!(head, r#" initial="{}""#, init.xml());
+    }
+    head
+}
+
+/// The attributes of a variable's value, each with a space before it: declared type, unit (Real
+/// only), range and start (FMI 2.0's `<Real>` element, FMI 3.0's `<Float64>` itself).
+pub fn value_attributes(v: &Variable) -> String {
+    let mut attrs = String::new();
+    if !v.declared_type.is_empty() {
+        let _ = write!(attrs, r#" declaredType="{}""#, esc(v.declared_type));
+    }
+    if !v.unit.is_empty() && v.ty == VarType::Real {
+        let _ = write!(attrs, r#" unit="{}""#, esc(v.unit));
+    }
+    for (name, value) in [("min", v.min), ("max", v.max), ("start", v.start)] {
+        if let Some(x) = value {
+            let _ = write!(attrs, r#" {name}="{}""#, num(x, v.ty));
+        }
+    }
+    attrs
 }
 
 /// The UnitDefinitions element (the same in FMI 2.0 and 3.0).
@@ -166,35 +201,8 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
     let _ = writeln!(w, "  <ModelVariables>");
     for (i, v) in info.variables.iter().enumerate() {
         let _ = writeln!(w, "    <!-- index {} -->", i + 1);
-        let mut head = format!(
-            r#"    <ScalarVariable name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
-            esc(v.name),
-            v.vr,
-            esc(v.description),
-            v.causality.xml(),
-            v.variability.xml()
-        );
-        if let Some(init) = v.initial {
-            let _ = write!(head, r#" initial="{}""#, init.xml());
-        }
-        let _ = writeln!(w, "{head}>");
-        let mut attrs = String::new();
-        if !v.declared_type.is_empty() {
-            let _ = write!(attrs, r#" declaredType="{}""#, esc(v.declared_type));
-        }
-        if !v.unit.is_empty() && v.ty == VarType::Real {
-            let _ = write!(attrs, r#" unit="{}""#, esc(v.unit));
-        }
-        if let Some(m) = v.min {
-            let _ = write!(attrs, r#" min="{}""#, num(m, v.ty));
-        }
-        if let Some(m) = v.max {
-            let _ = write!(attrs, r#" max="{}""#, num(m, v.ty));
-        }
-        if let Some(s) = v.start {
-            let _ = write!(attrs, r#" start="{}""#, num(s, v.ty));
-        }
-        let _ = writeln!(w, "      <{}{attrs}/>", v.ty.xml());
+        let _ = writeln!(w, "    <ScalarVariable {}>", variable_attributes(v));
+        let _ = writeln!(w, "      <{}{}/>", v.ty.xml(), value_attributes(v));
         let _ = writeln!(w, "    </ScalarVariable>");
     }
     let _ = writeln!(w, "  </ModelVariables>");

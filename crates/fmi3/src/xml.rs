@@ -9,7 +9,7 @@
 
 use crate::TIME_VR;
 use fmi2::variables::{Causality, ModelInfo, VarType, Variable, find_by_name};
-use fmi2::xml::{esc, guid_of, log_categories, num, unit_definitions};
+use fmi2::xml::{esc, guid_of, log_categories, num, unit_definitions, value_attributes, variable_attributes};
 use std::fmt::Write;
 
 /// What the FMI 3.0 description says about a model beyond its table.
@@ -39,29 +39,13 @@ fn references(info: &ModelInfo, names: &[&str]) -> String {
 }
 
 fn variable(w: &mut String, v: &Variable) {
-    let mut attrs = format!(
-        r#"name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
-        esc(v.name),
-        v.vr,
-        esc(v.description),
-        v.causality.xml(),
-        v.variability.xml()
+    let _ = writeln!(
+        w,
+        "    <{} {}{}/>",
+        type_name(v.ty),
+        variable_attributes(v),
+        value_attributes(v)
     );
-    if let Some(init) = v.initial {
-        let _ = write!(attrs, r#" initial="{}""#, init.xml());
-    }
-    if !v.declared_type.is_empty() {
-        let _ = write!(attrs, r#" declaredType="{}""#, esc(v.declared_type));
-    }
-    if !v.unit.is_empty() && v.ty == VarType::Real {
-        let _ = write!(attrs, r#" unit="{}""#, esc(v.unit));
-    }
-    for (name, value) in [("min", v.min), ("max", v.max), ("start", v.start)] {
-        if let Some(x) = value {
-            let _ = write!(attrs, r#" {name}="{}""#, num(x, v.ty));
-        }
-    }
-    let _ = writeln!(w, "    <{} {attrs}/>", type_name(v.ty));
 }
 
 /// The complete FMI 3.0 modelDescription.xml with instantiation token `token`.
