@@ -940,3 +940,28 @@ fn the_fmi3_fuzz_seeds_and_random_sequences_keep_every_oracle() {
     }
     assert!(calls > 10_000, "{calls}");
 }
+
+/// An internal panic (the debug builds' test category of crates/fmi2/src/logging.rs) is
+/// fmi3Fatal with one line at fmi3Fatal, never an unwind into the host; the instance is lost.
+#[test]
+fn a_panic_inside_is_fmi3_fatal_and_the_instance_refuses_everything_after() {
+    let i = Inst3::new(false, false);
+    let cats = [CString::new(fmi2::logging::TEST_PANIC_CATEGORY).unwrap()];
+    let ptrs = [cats[0].as_ptr()];
+    assert_eq!(
+        unsafe { fmi3SetDebugLogging(i.c, fmi3True, 1, ptrs.as_ptr()) },
+        fmi3Status::fmi3Fatal
+    );
+    let lines = i.lines();
+    assert_eq!(lines.len(), 1);
+    assert_eq!(
+        (lines[0].0, lines[0].1.as_str()),
+        (fmi3Status::fmi3Fatal, "logStatusFatal")
+    );
+    assert!(
+        lines[0].2.starts_with("fmi3SetDebugLogging: internal error (panic"),
+        "{lines:?}"
+    );
+    assert_eq!(unsafe { fmi3Reset(i.c) }, ERR);
+    assert!(i.lines()[0].2.contains("fatal"));
+}
