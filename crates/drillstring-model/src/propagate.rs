@@ -132,7 +132,7 @@ pub fn gemv(m: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
     for j in 1..cols {
         let col = &s[j * rows..(j + 1) * rows];
         for i in 0..rows {
-            y[i] = col[i] * x[j] + y[i];
+            y[i] += col[i] * x[j];
         }
     }
 }
