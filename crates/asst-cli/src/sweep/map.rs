@@ -242,41 +242,6 @@ pub fn is_log_axis(manifest: &str, name: &str) -> bool {
         .is_some_and(|object| object.contains("\"spacing\": \"log\""))
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    const CSV: &str = "index,P,mu,max_stroke,status\n\
-        0,1e4,1e-1,2e-2,ok\n1,1e4,1e-1,4e-2,ok\n2,1e4,2e-1,,\"error: x, y\"\n3,2e4,1e-1,6e-2,ok\n";
-
-    #[test]
-    fn cells_average_runs_that_share_them_and_skip_failures() {
-        let spec = MapSpec {
-            metric: "max_stroke".into(),
-            x: "P".into(),
-            y: Some("mu".into()),
-            ..MapSpec::default()
-        };
-        let c = cells(CSV, &spec).unwrap();
-        assert_eq!(c, vec![(1e4, 0.1, 0.03), (2e4, 0.1, 0.06)]);
-        let bad = MapSpec {
-            metric: "nothing".into(),
-            ..spec.clone()
-        };
-        assert!(cells(CSV, &bad).unwrap_err().contains("no column 'nothing'"));
-        assert!(map_png(CSV, &spec).unwrap().starts_with(b"\x89PNG"));
-    }
-
-    #[test]
-    fn log_axes_are_read_from_the_manifest() {
-        let m = "\"grid\": [{\"name\": \"P\", \"lo\": 1e4, \"hi\": 2e4, \"n\": 3, \"spacing\": \"linear\"}, \
-                 {\"name\": \"K_b\", \"lo\": 1e5, \"hi\": 1e6, \"n\": 3, \"spacing\": \"log\"}]";
-        assert!(is_log_axis(m, "K_b"));
-        assert!(!is_log_axis(m, "P"));
-        assert!(!is_log_axis(m, "mu"));
-    }
-}
-
 /// Parses the `--mark NAME=V1,V2,...` options.
 pub fn parse_marks(texts: &[String]) -> Result<Vec<(String, Vec<f64>)>, String> {
     texts
@@ -345,4 +310,39 @@ pub fn write_map(
     let path = png.unwrap_or_else(|| dir.join(format!("map_{metric}.png")));
     super::write_atomically(&path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CSV: &str = "index,P,mu,max_stroke,status\n\
+        0,1e4,1e-1,2e-2,ok\n1,1e4,1e-1,4e-2,ok\n2,1e4,2e-1,,\"error: x, y\"\n3,2e4,1e-1,6e-2,ok\n";
+
+    #[test]
+    fn cells_average_runs_that_share_them_and_skip_failures() {
+        let spec = MapSpec {
+            metric: "max_stroke".into(),
+            x: "P".into(),
+            y: Some("mu".into()),
+            ..MapSpec::default()
+        };
+        let c = cells(CSV, &spec).unwrap();
+        assert_eq!(c, vec![(1e4, 0.1, 0.03), (2e4, 0.1, 0.06)]);
+        let bad = MapSpec {
+            metric: "nothing".into(),
+            ..spec.clone()
+        };
+        assert!(cells(CSV, &bad).unwrap_err().contains("no column 'nothing'"));
+        assert!(map_png(CSV, &spec).unwrap().starts_with(b"\x89PNG"));
+    }
+
+    #[test]
+    fn log_axes_are_read_from_the_manifest() {
+        let m = "\"grid\": [{\"name\": \"P\", \"lo\": 1e4, \"hi\": 2e4, \"n\": 3, \"spacing\": \"linear\"}, \
+                 {\"name\": \"K_b\", \"lo\": 1e5, \"hi\": 1e6, \"n\": 3, \"spacing\": \"log\"}]";
+        assert!(is_log_axis(m, "K_b"));
+        assert!(!is_log_axis(m, "P"));
+        assert!(!is_log_axis(m, "mu"));
+    }
 }
