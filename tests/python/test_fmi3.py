@@ -59,6 +59,17 @@ def test_fmpy_validate_reports_no_problems(name):
 
 
 @pytest.mark.parametrize("name", NAMES)
+def test_fmutool_finds_the_archives_compliant_with_fmi3(name):
+    """fmu-manipulation-toolbox's checker, a second reading of the standard's schema and rules."""
+    r = subprocess.run([BIN / "fmutool", "-input", str(archive(name)), "-check"], capture_output=True, text=True,
+                       timeout=300)
+    out = r.stdout + r.stderr
+    # fmutool's exit code is its error count.
+    assert r.returncode == 0, out
+    assert "compliant with FMI-3.0" in out and "No semantic error against the FMI-3 standard" in out, out
+
+
+@pytest.mark.parametrize("name", NAMES)
 def test_the_description_serves_the_same_table_as_fmi2(name, unzipped):
     """The same variables (name, value reference, causality, variability, start, unit) plus the
     independent time; the same binary under the FMI 3.0 platform tuple; the FMI 3.0 capabilities."""
@@ -294,3 +305,19 @@ def test_figure7_through_fmi3_keeps_the_error_bounds_of_values_only(unzipped, ex
     ref, events = exact("figure7", H)
     res = fmpy_run(Unzipped, sc, False, monkeypatch)
     compare(res, ref, events, sc, "hold")
+
+
+def test_the_measuring_script_shows_the_held_loads_events_and_figure7s_offsets():
+    """python/fmi3_events.py, whose table docs/fmi3.md quotes: under the mean loads every exact
+    event instant has its early return within 1e-12 s; on Figure 7's harmonic loads, which the
+    FMU sees as values at 0.1 s, none has (the input model is first order)."""
+    r = subprocess.run([sys.executable, str(ROOT / "python" / "fmi3_events.py"), "--asst", asst_cli()[0]],
+                       capture_output=True, text=True, timeout=600, check=True)
+    rows = [line.split(" | ") for line in r.stdout.splitlines() if line.startswith("figure7")]
+    assert len(rows) == 4, r.stdout
+    for case, _mode, instants, returns, worst, missed in rows:
+        if case.startswith("figure7, mean loads"):
+            assert int(instants) >= 8 and returns == instants, r.stdout
+            assert float(worst) <= 1e-12 and missed.split()[0] == "0", r.stdout
+        else:
+            assert int(missed.split()[0]) == int(instants) and float(worst) > 1e-3, r.stdout
