@@ -941,6 +941,109 @@ fn the_fmi3_fuzz_seeds_and_random_sequences_keep_every_oracle() {
     assert!(calls > 10_000, "{calls}");
 }
 
+/// The FMI 3.0 deserializer target (fuzz/src/state3.rs, deserialize_state3) on stable Rust: its
+/// committed seeds (FMU states the FMU serialized, which it must accept) and 300 mutations of
+/// them with the framing written over (so that the body's parser is reached), every oracle holding.
+#[test]
+fn the_fmi3_deserializer_seeds_and_their_mutations_keep_every_oracle() {
+    let n_vr = VARIABLES.iter().map(|v| v.vr).max().unwrap() + 1;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/deserialize_state3");
+    let mut seeds: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    seeds.sort();
+    let seeds: Vec<Vec<u8>> = seeds.iter().map(|p| std::fs::read(p).unwrap()).collect();
+    let serialized: Vec<&Vec<u8>> = seeds
+        .iter()
+        .filter(|b| b.len() > 9 && &b[1..9] == b"FMI3STAT")
+        .collect();
+    assert!(serialized.len() >= 3, "{} serialized states", serialized.len());
+    for b in &seeds {
+        let accepted = interp3::deserialize_target(TOKEN, n_vr, b);
+        assert_eq!(
+            accepted,
+            b.len() > 9 && &b[1..9] == b"FMI3STAT",
+            "seed of {} bytes",
+            b.len()
+        );
+    }
+    let mut x = 0x2545_f491_4f6c_dd1du64;
+    let mut next = || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        x
+    };
+    let (mut accepted, mut refused) = (0, 0);
+    for _ in 0..300 {
+        let mut b = serialized[next() as usize % serialized.len()].clone();
+        b[0] = 1 | (next() as u8 & 6);
+        for _ in 0..1 + next() % 4 {
+            // A byte of the body: past the flag byte and the 28 bytes of the header.
+            let i = 29 + next() as usize % (b.len() - 29 - 8);
+            b[i] ^= (next() as u8) | 1;
+        }
+        if interp3::deserialize_target(TOKEN, n_vr, &b) {
+            accepted += 1;
+        } else {
+            refused += 1;
+        }
+    }
+    assert!(accepted > 0 && refused > 0, "{accepted} accepted, {refused} refused");
+}
+
+/// Writes fuzz/seeds/deserialize_state3/: FMU states this FMU serialized in step mode along
+/// Figure 7 at 0.1 s, each behind the target's flag byte (bit 0 framing, bit 1 event mode, bit 2
+/// early return), and a framed block of zeros. `cargo test -p asst --test fmi3 -- --ignored
+/// write_deserialize_state3_seeds`.
+#[test]
+#[ignore = "writes the committed seeds"]
+fn write_deserialize_state3_seeds() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds/deserialize_state3");
+    std::fs::create_dir_all(&dir).unwrap();
+    let loading = HarmonicLoading::paper();
+    for (name, flags, t_end) in [
+        ("step-mode-0.3s", 0u8, 0.3),
+        ("step-mode-2s", 0, 2.0),
+        ("framed-step-mode-0.6s", 1, 0.6),
+        ("event-mode-early-return-1s", 6, 1.0),
+    ] {
+        let (event_mode, early_return) = (flags & 2 != 0, flags & 4 != 0);
+        let i = Inst3::new(event_mode, early_return);
+        i.start(5.0);
+        if event_mode {
+            assert_eq!(unsafe { fmi3EnterStepMode(i.c) }, OK);
+        }
+        let mut t: f64 = 0.0;
+        while t < t_end - 1e-9 {
+            assert_eq!(i.set(&INPUTS, &sample(&loading, t)), OK);
+            let s = i.step(t, 0.1);
+            assert_eq!(s.status, OK);
+            if s.event {
+                unsafe {
+                    assert_eq!(fmi3EnterEventMode(i.c), OK);
+                    assert_eq!(fmi3EnterStepMode(i.c), OK);
+                }
+            }
+            t = s.last;
+        }
+        let mut state: fmi3FMUState = null_mut();
+        let mut size = 0;
+        unsafe {
+            assert_eq!(fmi3GetFMUState(i.c, &mut state), OK);
+            assert_eq!(fmi3SerializedFMUStateSize(i.c, state, &mut size), OK);
+        }
+        let mut bytes = vec![flags; size + 1];
+        assert_eq!(
+            unsafe { fmi3SerializeFMUState(i.c, state, bytes[1..].as_mut_ptr(), size) },
+            OK
+        );
+        std::fs::write(dir.join(name), &bytes).unwrap();
+        unsafe { fmi3FreeFMUState(i.c, &mut state) };
+    }
+    let mut zeros = vec![0u8; 41];
+    zeros[0] = 1;
+    std::fs::write(dir.join("framed-zeros"), &zeros).unwrap();
+}
+
 /// An internal panic (the debug builds' test category of crates/fmi2/src/logging.rs) is
 /// fmi3Fatal with one line at fmi3Fatal, never an unwind into the host; the instance is lost.
 #[test]

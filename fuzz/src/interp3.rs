@@ -29,6 +29,9 @@ pub use input::Input;
 mod c3;
 use c3::*;
 
+mod state3;
+pub use state3::deserialize_target;
+
 const OK: c_int = 0;
 const ERROR: c_int = 3;
 const FATAL: c_int = 4;
