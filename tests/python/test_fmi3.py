@@ -308,16 +308,21 @@ def test_figure7_through_fmi3_keeps_the_error_bounds_of_values_only(unzipped, ex
 
 
 def test_the_measuring_script_shows_the_held_loads_events_and_figure7s_offsets():
-    """python/fmi3_events.py, whose table docs/fmi3.md quotes: under the mean loads every exact
-    event instant has its early return within 1e-12 s; on Figure 7's harmonic loads, which the
-    FMU sees as values at 0.1 s, none has (the input model is first order)."""
-    r = subprocess.run([sys.executable, str(ROOT / "python" / "fmi3_events.py"), "--asst", asst_cli()[0]],
-                       capture_output=True, text=True, timeout=600, check=True)
-    rows = [line.split(" | ") for line in r.stdout.splitlines() if line.startswith("figure7")]
-    assert len(rows) == 4, r.stdout
+    """python/fmi3_events.py, whose table docs/fmi3.md quotes, over the scenarios of Section 4:
+    under the mean loads every exact event instant has its early return within 1e-12 s; on the
+    harmonic loads, which the FMU sees as values at 0.1 s, none has (the input model is first
+    order)."""
+    scenarios = ["figure7", "figure8a", "figure8c", "figure9"]
+    r = subprocess.run([sys.executable, str(ROOT / "python" / "fmi3_events.py"), "--asst", asst_cli()[0],
+                        "--scenario", *scenarios], capture_output=True, text=True, timeout=600, check=True)
+    rows = [line.split(" | ") for line in r.stdout.splitlines() if line.startswith("figure")]
+    assert len(rows) == 4 * len(scenarios), r.stdout
+    held = 0
     for case, _mode, instants, returns, worst, missed in rows:
-        if case.startswith("figure7, mean loads"):
-            assert int(instants) >= 8 and returns == instants, r.stdout
-            assert float(worst) <= 1e-12 and missed.split()[0] == "0", r.stdout
+        if "mean loads" in case:
+            assert returns == instants and float(worst) <= 1e-12 and missed.split()[0] == "0", r.stdout
+            held += int(instants)
         else:
-            assert int(missed.split()[0]) == int(instants) and float(worst) > 1e-3, r.stdout
+            assert int(instants) > 0 and int(missed.split()[0]) == int(instants) and float(worst) > 1e-3, r.stdout
+    # Not a vacuous check: dozens of instants (turns, returns, reactivations) in each mode.
+    assert held >= 2 * 40, r.stdout
