@@ -957,7 +957,7 @@ fn the_fmi3_deserializer_seeds_and_their_mutations_keep_every_oracle() {
         .collect();
     assert!(serialized.len() >= 3, "{} serialized states", serialized.len());
     for b in &seeds {
-        let accepted = interp3::deserialize_target(TOKEN, n_vr, b);
+        let accepted = interp3::state3::deserialize_target(TOKEN, n_vr, b);
         assert_eq!(
             accepted,
             b.len() > 9 && &b[1..9] == b"FMI3STAT",
@@ -981,7 +981,7 @@ fn the_fmi3_deserializer_seeds_and_their_mutations_keep_every_oracle() {
             let i = 29 + next() as usize % (b.len() - 29 - 8);
             b[i] ^= (next() as u8) | 1;
         }
-        if interp3::deserialize_target(TOKEN, n_vr, &b) {
+        if interp3::state3::deserialize_target(TOKEN, n_vr, &b) {
             accepted += 1;
         } else {
             refused += 1;

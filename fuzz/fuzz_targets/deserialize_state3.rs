@@ -11,5 +11,5 @@ mod interp3;
 
 fuzz_target!(|data: &[u8]| {
     let n_vr = asst::VARIABLES.iter().map(|v| v.vr).max().unwrap_or(0) + 1;
-    let _ = interp3::deserialize_target(asst::TOKEN, n_vr, data);
+    let _ = interp3::state3::deserialize_target(asst::TOKEN, n_vr, data);
 });

@@ -29,8 +29,7 @@ pub use input::Input;
 mod c3;
 use c3::*;
 
-mod state3;
-pub use state3::deserialize_target;
+pub mod state3;
 
 const OK: c_int = 0;
 const ERROR: c_int = 3;

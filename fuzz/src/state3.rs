@@ -1,13 +1,13 @@
-//! The FMI 3.0 deserializer target (`fuzz/fuzz_targets/deserialize_state3.rs`, replayed by
-//! `tests/fmi3.rs`): an instance in step mode (made with or without event mode and early return,
-//! bits 1 and 2 of the first byte), then the rest of the bytes to fmi3DeserializeFMUState; when
-//! bit 0 is set, the outer framing is written over them first (magic `FMI3STAT`, format version
-//! 1, the hash of the instantiation token, the total length, the FNV-1a checksum; from the layout
-//! of crates/fmi2/src/fmu_state.rs), so that the fuzzer reaches the parser of the lifecycle state,
-//! the clock and the model's own section. If the bytes are accepted, the state is set, stepped
-//! and every value reference read, under the oracles of [`Interp::checked`](super::Interp): no
-//! fmi3Fatal, one error line naming the function for each fmi3Error, no Float64 that is NaN or
-//! infinite, an early return only where allowed.
+//! The FMI 3.0 deserializer target (`fuzz/fuzz_targets/deserialize_state3.rs`; `tests/fmi3.rs`
+//! replays it as `interp3::state3`): an instance in step mode (made with or without event mode and
+//! early return, bits 1 and 2 of the first byte), then the rest of the bytes to
+//! fmi3DeserializeFMUState; when bit 0 is set, the outer framing is written over them first (magic
+//! `FMI3STAT`, format version 1, the hash of the instantiation token, the total length, the FNV-1a
+//! checksum; from the layout of crates/fmi2/src/fmu_state.rs), so that the fuzzer reaches the
+//! parser of the lifecycle state, the clock and the model's own section. If the bytes are
+//! accepted, the state is set, stepped and every value reference read, under the oracles of
+//! [`Interp::checked`](super::Interp): no fmi3Fatal, one error line naming the function for each
+//! fmi3Error, no Float64 that is NaN or infinite, an early return only where allowed.
 
 use super::*;
 
