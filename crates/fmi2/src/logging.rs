@@ -68,8 +68,10 @@ impl Log {
     }
 
     /// The same log with the lines of fmi2Error and fmi2Fatal (fmi3Error, fmi3Fatal) delivered
-    /// whatever the categories: FMI 3.0 asks it ("error logging is always enabled unless the
-    /// logMessage callback function pointer is NULL", section 2.3.1).
+    /// whatever the categories: the FMI 3.0 standard's development version asks it ("error
+    /// logging is always enabled unless the logMessage callback function pointer is NULL",
+    /// section 2.3.1 since modelica/fmi-standard#2097, after 3.0.2, whose text still disables all
+    /// logging with loggingOn = fmi3False); docs/fmi3.md says why the FMUs follow it.
     pub(crate) fn with_errors_always(mut self) -> Self {
         self.always = (1 << Category::Error as u8) | (1 << Category::Fatal as u8);
         self

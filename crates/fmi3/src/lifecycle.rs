@@ -70,6 +70,7 @@ pub const FMI3: Standard = Standard {
     },
     state_capabilities: ["canGetAndSetFMUState", "canSerializeFMUState"],
     type_names: ["Float64", "Int32"],
-    // Section 2.3.1: error logging is always enabled.
+    // Error logging always enabled: section 2.3.1 of the standard after 3.0.2
+    // (modelica/fmi-standard#2097); docs/fmi3.md, the state machine.
     errors_always_logged: true,
 };
