@@ -189,6 +189,8 @@ fn unsafe_is_only_in_the_layers_ffi_files_each_with_its_reason() {
     let ffi = [
         "crates/fmi2/src/ffi.rs",
         "crates/fmi2/src/exports.rs",
+        "crates/fmi3/src/ffi.rs",
+        "crates/fmi3/src/exports.rs",
         "crates/cosim/src/ffi.rs",
     ];
     for f in &files {
@@ -223,8 +225,10 @@ fn unsafe_is_only_in_the_layers_ffi_files_each_with_its_reason() {
 #[test]
 fn the_layer_the_master_and_the_host_have_no_word_of_drilling() {
     let mut files = Vec::new();
-    rust_files("crates/fmi2/src", &mut files);
-    files.push("crates/fmi2/Cargo.toml".into());
+    for layer in ["fmi2", "fmi3"] {
+        rust_files(&format!("crates/{layer}/src"), &mut files);
+        files.push(format!("crates/{layer}/Cargo.toml"));
+    }
     let mut master = Vec::new();
     rust_files("crates/cosim/src", &mut master);
     master.push("crates/cosim/Cargo.toml".into());

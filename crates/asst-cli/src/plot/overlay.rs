@@ -60,6 +60,9 @@ fn summary(r: &RunResult) -> String {
     )
 }
 
+/// A value drawn against `x`: of a run, at one of its rows.
+type Signal<'a> = &'a dyn Fn(&RunResult, &Outputs) -> f64;
+
 /// One panel: `y` of every run against `x` (time unless a portrait), with `extra` lines dashed.
 #[allow(clippy::too_many_arguments)]
 fn panel(
@@ -69,8 +72,8 @@ fn panel(
     y_desc: &str,
     runs: &[RunResult],
     x: fn(&Outputs) -> f64,
-    y: &dyn Fn(&RunResult, &Outputs) -> f64,
-    extra: Option<&dyn Fn(&RunResult, &Outputs) -> f64>,
+    y: Signal<'_>,
+    extra: Option<Signal<'_>>,
 ) -> Res<()> {
     let all = || runs.iter().flat_map(|r| r.rows.iter().map(move |o| (r, o)));
     let xr = span_pad(all().map(|(_, o)| x(o)), 0.02, 0.02);
