@@ -26,9 +26,8 @@ from dataclasses import replace
 from fmpy import read_model_description
 from fmpy.fmi3 import FMU3Slave
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from asst_fmu import SCENARIOS, paper_start_values  # noqa: E402
-from unpacked import Unpacked  # noqa: E402
+from asst_oracle import SCENARIOS, paper_start_values
+from unpacked import Unpacked
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 TOL = 1e-12

@@ -18,9 +18,9 @@ from fmpy import read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 
-sys.path.insert(0, str(ROOT / "python"))
-import drilling_system as ds  # noqa: E402
-from asst_fmu import INPUTS, INT_OUTPUTS, REAL_OUTPUTS, SCENARIOS, Loading, paper_start_values  # noqa: E402
+import drilling_system as ds
+from asst_fmu import INPUTS, INT_OUTPUTS, REAL_OUTPUTS
+from asst_oracle import SCENARIOS, Loading, paper_start_values
 
 BIN = pathlib.Path(sys.executable).parent
 FMI3 = ROOT / "fmu" / "fmi3"
