@@ -23,12 +23,13 @@ scripts/setup-system.sh
 
 failed=()
 stage() {
-    local name=$1
+    local name=$1 started=$SECONDS
     shift
     echo "== $name"
     if ! "$@"; then
         failed+=("$name")
     fi
+    echo "== $name: $((SECONDS - started)) s"
 }
 
 if $quick; then
@@ -42,8 +43,8 @@ if $quick; then
 fi
 
 # The debug cdylib and bins first: the Rust importer tests load target/debug/libasst.so.
-cargo build --workspace --locked
-scripts/build-fmu.sh
+stage "cargo build (workspace, debug)" cargo build --workspace --locked
+stage "scripts/build-fmu.sh (the release FMUs)" scripts/build-fmu.sh
 
 stage "cargo test (workspace)" cargo test --workspace --locked
 
