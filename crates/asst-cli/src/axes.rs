@@ -117,7 +117,8 @@ fn step(span: f64) -> f64 {
 
 /// Ticks at round values within `lo..=hi` (in the axis's own values).
 pub fn linear_ticks(lo: f64, hi: f64) -> Vec<f64> {
-    if !(hi > lo) {
+    // Also a NaN end: no span to tick.
+    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
         return vec![lo];
     }
     let s = step(hi - lo);
