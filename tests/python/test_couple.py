@@ -168,9 +168,9 @@ BAD = [
     (["couple", SSP, "--set", "tool.K_B=1"], "--set tool.K_B: tool has no variable K_B: did you mean 'tool.K_b'?"),
     (["couple", SSP, "--t-end", "1", "--h", "0.3"], "not a whole number of steps"),
     (["couple", SSP, "--master", "newton"], "allowed gauss-seidel, jacobi"),
-    # An explicit loop far beyond its step limit: the rock's loads diverge until the tool refuses
-    # them, where the run stops.
-    (["couple", SSP, "--t-end", "20", "--h", "0.05"], "at t = "),
+    # A loop far beyond its step limit: the loads diverge until an FMU refuses them, where the run
+    # stops. (With the rock's slopes taken implicitly 50 ms runs the 20 s; 0.1 s stops at 0.8 s.)
+    (["couple", SSP, "--t-end", "20", "--h", "0.1"], "at t = "),
     (["sweep", "--ssp", SSP, "--grid", "tool.Q=1:2:2"], "tool has no variable Q"),
     (["sweep", "--ssp", SSP, "--grid", "string.N=2:5:3"], "no Integer value"),
     (["sweep", "figure7", "--ssp", SSP, "--grid", "tool.P=1:2:2"], "give no scenario"),
