@@ -73,6 +73,21 @@ darwin_sdk() {
         "$zig_lib/libSystem.tbd" >"$sdk/usr/lib/libSystem.tbd"
     ln -sf libSystem.tbd "$sdk/usr/lib/libc.tbd"
     ln -sf libSystem.tbd "$sdk/usr/lib/libm.tbd"
+    # The libc crate links libiconv on Apple targets (`#[link(name = "iconv")]` on its deprecated
+    # iconv functions), which no code of ours calls: a stub of Apple's libiconv.2.dylib lets the
+    # linker resolve the name, and -dead_strip_dylibs (below) drops the unused load command.
+    cat >"$sdk/usr/lib/libiconv.tbd" <<'TBD'
+--- !tapi-tbd
+tbd-version:     4
+targets:         [ x86_64-macos, arm64-macos ]
+install-name:    '/usr/lib/libiconv.2.dylib'
+current-version: 7
+compatibility-version: 7
+exports:
+  - targets:         [ x86_64-macos, arm64-macos ]
+    symbols:         [ _iconv, _iconv_close, _iconv_open ]
+...
+TBD
     cp "$zig_lib/SDKSettings.json" "$sdk/"
     # rustc strips a Mach-O with rust-objcopy, which is llvm-objcopy.
     mkdir -p target/cross/tools
@@ -93,7 +108,7 @@ darwin64() {
             PATH="$root/target/cross/tools:$PATH" SDKROOT=$sdk MACOSX_DEPLOYMENT_TARGET=${target#*:} \
                 "$cargo" rustc --release --locked --target "${target%:*}" -p "$package" --lib --crate-type cdylib \
                 "${build_std[@]}" -- -C linker=ld64.lld-14 -C linker-flavor=darwin-lld \
-                -C link-arg=-install_name -C link-arg="@rpath/$id.dylib"
+                -C link-arg=-install_name -C link-arg="@rpath/$id.dylib" -C link-arg=-dead_strip_dylibs
             slices+=("target/cross/${target%:*}/release/lib$stem.dylib")
         done
         llvm-lipo-14 -create -output "$out/darwin64/$id.dylib" "${slices[@]}"
