@@ -2,7 +2,7 @@
 //! the get/set dispatch of the FMU (src/adapter). Each variable is declared once: an input,
 //! output or calculated parameter by one line below, whose getter is part of the line; a
 //! physical parameter by its declaration in the model (`asst_model::PARAMETERS`: name, unit,
-//! Table 2 value, range, description), at the value reference [`PARAMETER_VRS`] gives it. build.rs
+//! Table 2 value, range, description), at the value reference `PARAMETER_VRS` gives it. build.rs
 //! compiles this very file as a module (with the layer and the model as build-dependencies), so
 //! it uses nothing of this crate.
 //!
@@ -286,7 +286,7 @@ const fn own_parameter(
     Variable::parameter(vr, name, ty, unit, 0.0, None, None, description)
 }
 
-/// The value reference of the model parameter called `name` ([`PARAMETER_VRS`]).
+/// The value reference of the model parameter called `name` (`PARAMETER_VRS`).
 pub const fn parameter_vr(name: &str) -> u32 {
     let mut i = 0;
     while i < PARAMETER_VRS.len() {

@@ -65,10 +65,10 @@ enum Cmd {
         /// Output directory (created if missing).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
-        /// Output step [s]; rows at i * dt for i = 0, 1, ... while i * dt <= t_end.
+        /// Output step \[s\]; rows at i * dt for i = 0, 1, ... while i * dt <= t_end.
         #[arg(long, default_value_t = 1e-3, value_parser = positive, allow_hyphen_values = true)]
         dt: f64,
-        /// End time [s] (default: the scenario's, 5 s).
+        /// End time \[s\] (default: the scenario's, 5 s).
         #[arg(long, value_parser = positive, allow_hyphen_values = true)]
         t_end: Option<f64>,
         /// Override a parameter (M_b I_b K_b D_b theta P r_s mu g friction_model stroke e_stroke
@@ -108,16 +108,16 @@ enum Cmd {
         /// Repeatable.
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
-        /// Output step [s] of each run (the step at which peak_T_i is sampled; default 1e-3).
+        /// Output step \[s\] of each run (the step at which peak_T_i is sampled; default 1e-3).
         #[arg(long, value_parser = positive, allow_hyphen_values = true)]
         dt: Option<f64>,
-        /// With --ssp: the communication step [s] of each coupled run.
+        /// With --ssp: the communication step \[s\] of each coupled run.
         #[arg(long, default_value_t = 1e-3, value_parser = positive, allow_hyphen_values = true)]
         h: f64,
         /// With --ssp: the master's algorithm, gauss-seidel or jacobi.
         #[arg(long, default_value = "gauss-seidel")]
         master: String,
-        /// End time of each run [s] (default: the scenario's, 5 s; the SSP's default experiment).
+        /// End time of each run \[s\] (default: the scenario's, 5 s; the SSP's default experiment).
         #[arg(long, value_parser = positive, allow_hyphen_values = true)]
         t_end: Option<f64>,
         /// Threads (default: all cores).
@@ -146,10 +146,10 @@ enum Cmd {
         /// Output directory (created if missing).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
-        /// End time [s] (default: the SSP's default experiment).
+        /// End time \[s\] (default: the SSP's default experiment).
         #[arg(long, value_parser = positive, allow_hyphen_values = true)]
         t_end: Option<f64>,
-        /// Communication step [s].
+        /// Communication step \[s\].
         #[arg(long, default_value_t = 1e-3, value_parser = positive, allow_hyphen_values = true)]
         h: f64,
         /// The algorithm: gauss-seidel (the string's end with its derivatives to the tool, the

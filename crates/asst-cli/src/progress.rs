@@ -14,7 +14,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 pub enum Unit {
     /// Runs of a sweep.
     Points,
-    /// Communication steps of length h [s]: shown as simulated seconds.
+    /// Communication steps of length h \[s\]: shown as simulated seconds.
     Steps { h: f64 },
 }
 

@@ -199,7 +199,7 @@ pub fn loading_get(l: &HarmonicLoading, name: &str) -> Option<f64> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RunSpec {
     pub scenario: Scenario,
-    /// Output step [s].
+    /// Output step \[s\].
     pub dt: f64,
     /// Number of output steps: rows are at i * dt for i in 0..=n.
     pub n: u64,

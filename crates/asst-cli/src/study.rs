@@ -15,7 +15,7 @@ use plotters::prelude::*;
 /// The regimes, in the order of the map's legend.
 pub const REGIMES: [&str; 5] = ["never activates", "locks", "ratchets", "oscillates", "cycles"];
 
-/// Length of a run and the start of the part classified [s].
+/// Length of a run and the start of the part classified \[s\].
 const T_END: f64 = 20.0;
 const T_SETTLED: f64 = 10.0;
 
@@ -57,16 +57,16 @@ pub fn regime(events: &[Event]) -> usize {
 /// One point's settled behaviour, per period of the loading (1 s).
 pub struct Settled {
     pub regime: usize,
-    /// The largest contraction dU over the last ten periods [m].
+    /// The largest contraction dU over the last ten periods \[m\].
     pub stroke: f64,
     /// Fractions of time in the four states of Table 1.
     pub time_in: [f64; 4],
-    /// Energy the spline's friction dissipates per period [J] (the paper's model can give less than
+    /// Energy the spline's friction dissipates per period \[J\] (the paper's model can give less than
     /// zero in compression: this is the net over a period).
     pub friction_per_period: f64,
-    /// Its negative part: the work friction does per period (0 with the screw model) [J].
+    /// Its negative part: the work friction does per period (0 with the screw model) \[J\].
     pub friction_work_per_period: f64,
-    /// The longest lasting transient equilibrium [s].
+    /// The longest lasting transient equilibrium \[s\].
     pub longest_hold: f64,
 }
 
@@ -105,7 +105,7 @@ pub fn settle(p: Params) -> Res<Settled> {
     })
 }
 
-/// The pre-loads P [N] and friction coefficients of the map, and the regime code of each point
+/// The pre-loads P \[N\] and friction coefficients of the map, and the regime code of each point
 /// (`map[mu index][P index]`).
 pub type RegimeMap = (Vec<f64>, Vec<f64>, Vec<Vec<usize>>);
 

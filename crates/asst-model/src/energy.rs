@@ -31,7 +31,7 @@ use crate::inputs::Signal;
 use crate::segment::Segment;
 use crate::tool::Tool;
 
-/// The energy tallies since the start [J].
+/// The energy tallies since the start \[J\].
 #[allow(non_snake_case)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Energy {
@@ -97,7 +97,7 @@ pub(crate) enum Piece<'a> {
 }
 
 impl Tool {
-    /// E_kin + E_spring at the current time [J].
+    /// E_kin + E_spring at the current time \[J\].
     pub fn stored_energy(&self) -> f64 {
         let tau = self.t - self.t_in;
         let [omega_t, v_t] = [self.inputs.Phi_t.eval(tau)[1], self.inputs.U_t.eval(tau)[1]];

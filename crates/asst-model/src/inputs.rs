@@ -236,11 +236,11 @@ pub(crate) fn polynomial_integral(c: &[f64; 3], tau_a: f64, tau_b: f64) -> f64 {
 #[allow(non_snake_case)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Inputs {
-    /// Rotation of the top section Phi_t [rad].
+    /// Rotation of the top section Phi_t \[rad\].
     pub Phi_t: Signal,
-    /// Axial displacement of the top section U_t [m], positive downwards.
+    /// Axial displacement of the top section U_t \[m\], positive downwards.
     pub U_t: Signal,
-    /// Weight on bit W_b [N], the axial load of the rock on the bit, positive upwards on the bit.
+    /// Weight on bit W_b \[N\], the axial load of the rock on the bit, positive upwards on the bit.
     pub W_b: Signal,
     /// Torque on bit T_b [N m], the rock's resisting torque.
     pub T_b: Signal,

@@ -8,7 +8,7 @@
 //!   with the relative motion.
 //! * The solver: [`oscillator`] (the closed form of Eq 9), [`roots`] (the root search),
 //!   [`segment`] (one activated stretch), [`tool`] (the event driver, [`Tool`]) and [`outputs`].
-//! * [`drive`]: the one driving loop; [`scenario`]: the scenarios of Section 4.
+//! * [`drive`](mod@drive): the one driving loop; [`scenario`](mod@scenario): the scenarios of Section 4.
 
 #![forbid(unsafe_code)]
 

@@ -21,9 +21,9 @@ pub struct Outputs {
     pub v_t: f64,
     pub W_b: f64,
     pub T_b: f64,
-    /// Rotation of the lower part Phi_b = Phi_t - dPhi [rad].
+    /// Rotation of the lower part Phi_b = Phi_t - dPhi \[rad\].
     pub Phi_b: f64,
-    /// Axial displacement of the lower part U_b = U_t - dU [m], positive downwards.
+    /// Axial displacement of the lower part U_b = U_t - dU \[m\], positive downwards.
     pub U_b: f64,
     /// Angular velocity of the lower part [rad/s].
     pub omega_b: f64,
@@ -45,14 +45,14 @@ pub struct Outputs {
     /// (Eq 7) [N m], positive in the sense of rotation. The lower part acts on the top with its
     /// opposite.
     pub T_top: f64,
-    /// Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6) [N],
+    /// Axial force the top section passes to the lower part, M_b U_b'' - M_b g + W_b (Eq 6) \[N\],
     /// positive downwards. The lower part acts on the top with its opposite.
     pub F_top: f64,
     /// The part of T_top that does not depend on the top's accelerations:
     /// T_top = T_top0 + J_tt Phi_t'' + J_tu U_t'' in the state holding [N m].
     pub T_top0: f64,
     /// The part of F_top that does not depend on the top's accelerations:
-    /// F_top = F_top0 + J_ut Phi_t'' + J_uu U_t'' [N].
+    /// F_top = F_top0 + J_ut Phi_t'' + J_uu U_t'' \[N\].
     pub F_top0: f64,
     /// The interface inertia: how T_top and F_top depend on the top's angular and axial
     /// accelerations, [J_tt, J_tu, J_ut, J_uu] [kg m^2, kg m, kg m, kg] ([`interface_inertia`]).
@@ -75,7 +75,7 @@ pub struct Outputs {
     pub state: ToolState,
     /// The energy tallies since the start (zero unless `energy` = 1).
     pub energy: Energy,
-    /// The change of E_kin + E_spring since the start (zero unless `energy` = 1) [J].
+    /// The change of E_kin + E_spring since the start (zero unless `energy` = 1) \[J\].
     pub dE_stored: f64,
 }
 
@@ -106,7 +106,7 @@ impl Outputs {
 
 impl Outputs {
     /// The energy columns of a time history with `energy` = 1 (docs/physics.md, "Energy"): the
-    /// work done on the tool and where it went since the start [J].
+    /// work done on the tool and where it went since the start \[J\].
     pub const ENERGY_COLUMNS: [Column; 7] = [
         ("W_top", |o| o.energy.W_top),
         ("W_bit", |o| o.energy.W_bit),
@@ -133,7 +133,7 @@ pub struct Rates {
     pub T_top0: f64,
     /// dF_top0/dt [N/s].
     pub F_top0: f64,
-    /// The rates of the energy tallies in the order of [`Outputs::ENERGY_COLUMNS`] [W]: the
+    /// The rates of the energy tallies in the order of [`Outputs::ENERGY_COLUMNS`] \[W\]: the
     /// powers P_top, P_bit, P_g, d/dt (E_kin + E_spring), P_friction, P_damper (module
     /// [`crate::energy`]) and 0 for the impacts, which change their tally only at an instant.
     /// All zero unless `energy` = 1.

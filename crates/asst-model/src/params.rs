@@ -81,9 +81,9 @@ impl std::error::Error for ParamError {}
 pub struct Derived {
     /// Constraint constant alpha = r_s tan(theta) [m/rad] (Eq 1, Table 2's 0.081 m).
     pub alpha: f64,
-    /// Friction angle phi_mu = atan(mu) [rad] (Eq 4).
+    /// Friction angle phi_mu = atan(mu) \[rad\] (Eq 4).
     pub phi_mu: f64,
-    /// Effective radius of the internal constraint r_i = r_s tan(theta - phi_mu) [m] (Eq 8).
+    /// Effective radius of the internal constraint r_i = r_s tan(theta - phi_mu) \[m\] (Eq 8).
     pub r_i: f64,
     /// Equivalent inertia M_eq = M_b alpha r_i + I_b [kg m^2] (Eq 9).
     pub M_eq: f64,
@@ -104,12 +104,12 @@ pub struct Derived {
     /// Damping ratio c / (2 sqrt(k M_eq)) [-].
     pub zeta: f64,
     /// The spline's effective radius while the torque drives it (compression with the load on
-    /// its usual flank) [m]: r_s tan(theta + phi_mu) with the screw model, r_i with the paper's.
+    /// its usual flank) \[m\]: r_s tan(theta + phi_mu) with the screw model, r_i with the paper's.
     pub r_c: f64,
-    /// The spline's effective radius while the spring drives it back [m]: r_s tan(theta - phi_mu)
+    /// The spline's effective radius while the spring drives it back \[m\]: r_s tan(theta - phi_mu)
     /// in both models (the paper's r_i).
     pub r_e: f64,
-    /// The deflection at the end stop, stroke / alpha [rad] (infinite for an unlimited stroke).
+    /// The deflection at the end stop, stroke / alpha \[rad\] (infinite for an unlimited stroke).
     pub x_max: f64,
     /// The screw friction model (`friction_model` = 1): r_c and r_e differ, the tool can stick.
     pub screw: bool,

@@ -57,12 +57,12 @@ use crate::tool::Tool;
 pub struct Slopes {
     /// dW_b/dPhi_b [N/rad], dW_b/domega_b [N s/rad], dW_b/dU_b [N/m], dW_b/dv_b [N s/m].
     pub W_b: [f64; 4],
-    /// dT_b/dPhi_b [N m/rad], dT_b/domega_b [N m s/rad], dT_b/dU_b [N], dT_b/dv_b [N s].
+    /// dT_b/dPhi_b [N m/rad], dT_b/domega_b [N m s/rad], dT_b/dU_b \[N\], dT_b/dv_b [N s].
     pub T_b: [f64; 4],
 }
 
-/// The share of the loads linear in the relative motion: W_b = W_free - k[0] x - c[0] x',
-/// T_b = T_free - k[1] x - c[1] x' (module documentation).
+/// The share of the loads linear in the relative motion: W_b = W_free - k\[0\] x - c\[0\] x',
+/// T_b = T_free - k\[1\] x - c\[1\] x' (module documentation).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Relative {
     /// [k_W, k_T] [N/rad, N m/rad].

@@ -11,7 +11,7 @@ pub struct Scenario {
     pub description: &'static str,
     pub params: Params,
     pub loading: HarmonicLoading,
-    /// End time [s]; the paper shows 0 to 5 s.
+    /// End time \[s\]; the paper shows 0 to 5 s.
     pub t_end: f64,
 }
 

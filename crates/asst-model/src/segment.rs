@@ -123,7 +123,7 @@ impl Tool {
         })
     }
 
-    /// How close to dPhi = 0 a turn from expansion counts as touching the stop [rad].
+    /// How close to dPhi = 0 a turn from expansion counts as touching the stop \[rad\].
     pub(crate) fn grazing(&self, seg: &Segment) -> f64 {
         GRAZING * self.closed(seg).scale
     }
@@ -155,7 +155,7 @@ impl Tool {
         seg
     }
 
-    /// The reach of a segment's Taylor series from its start [s].
+    /// The reach of a segment's Taylor series from its start \[s\].
     pub(crate) fn taylor_reach(&self) -> f64 {
         TAYLOR_REACH / self.omega_max
     }

@@ -80,12 +80,12 @@ impl EventKind {
 #[allow(non_snake_case)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Event {
-    /// Exact time of the event [s].
+    /// Exact time of the event \[s\].
     pub t: f64,
     pub kind: EventKind,
     pub from: ToolState,
     pub to: ToolState,
-    /// dPhi at the event [rad] (for a turn: the extreme deflection reached).
+    /// dPhi at the event \[rad\] (for a turn: the extreme deflection reached).
     pub dPhi: f64,
     /// dPhi_dot just before the event [rad/s] (for a return: the speed the plastic stop removes).
     pub dPhi_dot: f64,

@@ -58,7 +58,7 @@ pub enum SolveError {
 }
 
 impl SolveError {
-    /// The longest interval one advance takes at this cell size [s].
+    /// The longest interval one advance takes at this cell size \[s\].
     pub fn longest_step(cell: f64) -> f64 {
         MAX_CELLS_PER_ADVANCE * cell
     }
@@ -133,27 +133,27 @@ pub struct Tool {
     pub(crate) p: Params,
     pub(crate) d: Derived,
     pub(crate) free: Free,
-    /// Current time [s].
+    /// Current time \[s\].
     pub(crate) t: f64,
     /// Anchor time of `inputs`, `forcing` and `part` (tau = t - t_in).
     pub(crate) t_in: f64,
     pub(crate) inputs: Inputs,
     pub(crate) forcing: Forcing,
     pub(crate) part: Particular,
-    /// Grid cell for bracketing roots [s].
+    /// Grid cell for bracketing roots \[s\].
     pub(crate) cell: f64,
     /// The fastest rate of the motion and the forcing [rad/s].
     pub(crate) omega_max: f64,
     /// The interface inertia while sliding under the law in force ([`crate::interface_inertia`]).
     pub(crate) j_slide: [f64; 4],
     pub(crate) active: bool,
-    /// dPhi [rad].
+    /// dPhi \[rad\].
     pub(crate) x: f64,
     /// dPhi_dot [rad/s].
     pub(crate) v: f64,
     /// Held with dPhi_dot = 0 at dPhi > 0 (a stick, or riding the end stop): `active` too.
     pub(crate) held: bool,
-    /// The gap to the end stop x_max - dPhi [rad], carried as its own number: near the stop x is
+    /// The gap to the end stop x_max - dPhi \[rad\], carried as its own number: near the stop x is
     /// large and the bounces on it small, below ulp(x), so x alone could not place them.
     pub(crate) gap: f64,
     /// The law in force is the compression law r_c (the screw model; see [`crate::law`]).

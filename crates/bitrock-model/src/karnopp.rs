@@ -28,12 +28,12 @@ pub fn dmu_b(p: &Params, w: f64) -> f64 {
 }
 
 /// The rock spring's force before the unilateral contact: W_ob + k_rock (U - U_0 - rop (t - t_0))
-/// + c_rock (v - rop) [N]; the bit is off bottom where it is <= 0.
+/// + c_rock (v - rop) \[N\]; the bit is off bottom where it is <= 0.
 pub fn contact_force(p: &Params, t0: f64, U_0: f64, t: f64, bit: &Bit) -> f64 {
     p.W_ob + p.k_rock * (bit.U - U_0 - p.rop * (t - t0)) + p.c_rock * (bit.v - p.rop)
 }
 
-/// W_b = max(0, contact force) [N].
+/// W_b = max(0, contact force) \[N\].
 pub fn W_b(p: &Params, t0: f64, U_0: f64, t: f64, bit: &Bit) -> f64 {
     contact_force(p, t0, U_0, t, bit).max(0.0)
 }
@@ -72,7 +72,7 @@ pub fn ddT_b_domega2(p: &Params, W_b: f64, omega: f64, sigma: f64) -> f64 {
     W_b * p.R_b * sigma * (ddmu_b(p, a) * s(a, e) + 2.0 * dmu_b(p, a) * ds(a, e) + mu_b(p, a) * dds(a, e))
 }
 
-/// dT_b/dW_b = R_b mu_b(|omega|) s(omega) [m].
+/// dT_b/dW_b = R_b mu_b(|omega|) s(omega) \[m\].
 pub fn dT_b_dW_b(p: &Params, omega: f64) -> f64 {
     p.R_b * mu_b(p, omega) * s(omega, p.omega_eps)
 }

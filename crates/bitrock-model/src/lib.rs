@@ -32,11 +32,11 @@ pub use surface::Surface;
 /// The bit's motion.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Bit {
-    /// Angle [rad], cumulative (not wrapped).
+    /// Angle \[rad\], cumulative (not wrapped).
     pub Phi: f64,
     /// Angular speed [rad/s].
     pub omega: f64,
-    /// Axial position [m], positive downward.
+    /// Axial position \[m\], positive downward.
     pub U: f64,
     /// Axial velocity [m/s], positive downward.
     pub v: f64,
@@ -45,11 +45,11 @@ pub struct Bit {
 /// The loads of the rock on the bit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Loads {
-    /// Weight on bit [N], pushing the bit up.
+    /// Weight on bit \[N\], pushing the bit up.
     pub W_b: f64,
     /// Torque on bit [N m], resisting forward rotation.
     pub T_b: f64,
-    /// Depth of cut per revolution [m] (law 1; 0 for law 0). Signed: negative off bottom, where
+    /// Depth of cut per revolution \[m\] (law 1; 0 for law 0). Signed: negative off bottom, where
     /// the bit is -d / n above the rock the previous blade left.
     pub d: f64,
 }
@@ -71,7 +71,7 @@ pub struct Derivatives {
     pub dT_b_dPhi: f64,
     /// dT_b/domega [N m s/rad].
     pub dT_b_domega: f64,
-    /// dT_b/dU [N].
+    /// dT_b/dU \[N\].
     pub dT_b_dU: f64,
     /// dT_b/dv [N s].
     pub dT_b_dv: f64,
@@ -263,7 +263,7 @@ impl BitRock {
 }
 
 /// The smallest omega_eps for which the explicit coupling of the law to an inertia is stable,
-/// under a weight on bit W_b [N], for an inertia [kg m^2] and a communication step h [s].
+/// under a weight on bit W_b \[N\], for an inertia [kg m^2] and a communication step h \[s\].
 ///
 /// Near omega = 0 the regularized law is a viscous damper of slope c_eq = dT_b/domega(0), the
 /// steepest of the law (the Stribeck decay only lowers it elsewhere): law 0

@@ -106,7 +106,7 @@ impl Params {
         self.n_blades as u32
     }
 
-    /// The blade pitch 2 pi / n [rad]: the angle between two blades.
+    /// The blade pitch 2 pi / n \[rad\]: the angle between two blades.
     pub fn pitch(&self) -> f64 {
         2.0 * PI / self.n_blades
     }

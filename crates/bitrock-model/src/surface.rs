@@ -32,15 +32,15 @@ pub const RESOLUTION: usize = 1024;
 /// The largest number of stored points.
 pub const MAX_POINTS: usize = RESOLUTION + 2;
 
-/// The rock surface S(Phi) [m, positive down] against the bit's cumulative angle [rad].
+/// The rock surface S(Phi) [m, positive down] against the bit's cumulative angle \[rad\].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Surface {
     points: VecDeque<(f64, f64)>,
-    /// Blade pitch 2 pi / n [rad].
+    /// Blade pitch 2 pi / n \[rad\].
     pitch: f64,
     /// Number of blades n.
     n: f64,
-    /// Depth of cut per revolution of the helix below the first point [m].
+    /// Depth of cut per revolution of the helix below the first point \[m\].
     d0: f64,
 }
 
@@ -119,7 +119,7 @@ impl Surface {
         self.points.is_empty()
     }
 
-    /// The largest angle reached, Phi_max [rad].
+    /// The largest angle reached, Phi_max \[rad\].
     pub fn phi_max(&self) -> f64 {
         self.last().0
     }
@@ -147,7 +147,7 @@ impl Surface {
         s0 + (s1 - s0) * (phi - p0) / (p1 - p0)
     }
 
-    /// The depth of cut per revolution d = n [U - S(max(Phi, Phi_max) - 2 pi / n)] [m] and its
+    /// The depth of cut per revolution d = n [U - S(max(Phi, Phi_max) - 2 pi / n)] \[m\] and its
     /// derivative dd/dU, for the bit at angle Phi and position U (the chord to the bit beyond
     /// Phi_max).
     pub fn depth(&self, Phi: f64, U: f64) -> (f64, f64) {

@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use cosim::{Algorithm, Experiment, System};
 
-/// CPU time of this process [s] (user + system), from /proc/self/stat's utime and stime.
+/// CPU time of this process \[s\] (user + system), from /proc/self/stat's utime and stime.
 fn cpu() -> f64 {
     let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
     let fields: Vec<&str> = stat.rsplit(')').next().unwrap_or("").split_whitespace().collect();

@@ -1,6 +1,6 @@
 //! The importer's side of the FMI 2.0 C API, and the only `unsafe` of the crate: an FMU's shared
 //! library loaded with its functions resolved, one instance of it with safe calls, and the logger
-//! every instance is given (`logger.c` formats, [`cosim_log_sink`] keeps the text).
+//! every instance is given (`logger.c` formats, `cosim_log_sink` keeps the text).
 //!
 //! A call that returns fmi2Discard, fmi2Error or fmi2Fatal is an [`FmiError`] that carries the
 //! lines the instance logged with it, so that a master can say what the FMU said.

@@ -62,12 +62,12 @@ pub struct Inputs {
     pub T_td: Linear,
     /// Hook speed, downward [m/s], imposed with `hook_mode` 0 (speed).
     pub v_hook: Linear,
-    /// Hook force, an upward pull on the top axial mass [N], with `hook_mode` 1 (load).
+    /// Hook force, an upward pull on the top axial mass \[N\], with `hook_mode` 1 (load).
     pub F_hook: Linear,
     /// The tool's torque on the string's lower end at zero acceleration [N m]: it acts as
     /// -T_top0 on the lowest torsional element.
     pub T_top0: Linear,
-    /// The tool's force on the string's lower end at zero acceleration [N], upward: it acts as
+    /// The tool's force on the string's lower end at zero acceleration \[N\], upward: it acts as
     /// -F_top0 (down-positive) on the lowest axial element.
     pub F_top0: Linear,
     /// The tool's interface inertia [J_tt, J_tu, J_ut, J_uu] (kg m^2, kg m, kg m, kg): the tool
@@ -119,11 +119,11 @@ impl Interface {
 #[allow(non_snake_case)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct End {
-    /// Angle [rad].
+    /// Angle \[rad\].
     pub Phi: f64,
     /// Angular speed [rad/s].
     pub omega: f64,
-    /// Axial position, downward [m].
+    /// Axial position, downward \[m\].
     pub U: f64,
     /// Axial velocity, downward [m/s].
     pub v: f64,

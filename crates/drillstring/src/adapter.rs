@@ -8,12 +8,12 @@
 //! in the steady state of the inputs as set; a set before the first step makes it again.
 //!
 //! The momentum exchanged with the tool: over a step the string gives the tool T_top0 + J alpha
-//! (and F_top0 + J a), so it passes it h mean(T_top0) + J [omega_end] (and likewise axially).
+//! (and F_top0 + J a), so it passes it h mean(T_top0) + J \[omega_end\] (and likewise axially).
 //! The tool took what it reports as h T_top_mean, its stops' impulses included. When the master
 //! sets T_top_mean or F_top_mean after a step, the difference is given back to the string's lower
 //! end as an impulse at the start of the next step ([`DrillString::apply_impulse`]), shared with
 //! the tool through M + J, so that no momentum is lost between the two (the split form
-//! alone misses the stops'). The tool's share J [jump] counts as given to it over that next step,
+//! alone misses the stops'). The tool's share J \[jump\] counts as given to it over that next step,
 //! in which the tool follows the jump: a correction is not corrected again.
 //!
 //! The tool's interface damping and stiffness (inputs C_tt ... K_uu: the rock's slopes while the
@@ -80,7 +80,7 @@ const BASE_PRODUCTS: f64 = 26.0;
 const MAX_SQUARINGS: f64 = 96.0;
 
 /// What the string gave the tool over the last step: its length, the momentum of the split
-/// loads h mean(T_top0) + J [omega_end] (angular) and likewise axially (T_top0 carried to the
+/// loads h mean(T_top0) + J \[omega_end\] (angular) and likewise axially (T_top0 carried to the
 /// lower end's motion by the interface), what that carrying added to it, h times the shift, and
 /// what the interface added over the step, h^2 r / 2 for the rates r of
 /// [`DrillString::step_with`].

@@ -1,4 +1,4 @@
-//! The variable table of an FMU as Markdown (docs/variables/<model>.md): every variable with its
+//! The variable table of an FMU as Markdown (`docs/variables/<model>.md`): every variable with its
 //! value reference, causality, variability, type, unit, start and range, and its description, in
 //! the order of the table, so that the documentation is generated from the same declaration as
 //! modelDescription.xml and cannot drift from it.

@@ -78,15 +78,15 @@ pub fn words(name: &str) -> Option<&'static str> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Metrics {
     pub counts: EventCounts,
-    /// Time in each state of Table 1, by its code [s].
+    /// Time in each state of Table 1, by its code \[s\].
     pub time_in: [f64; 4],
-    /// The largest relative rotation dPhi [rad].
+    /// The largest relative rotation dPhi \[rad\].
     pub max_dPhi: f64,
-    /// The largest contraction dU = alpha dPhi [m] (Eq 1).
+    /// The largest contraction dU = alpha dPhi \[m\] (Eq 1).
     pub max_stroke: f64,
     /// The largest |T_i| at the output steps [N m].
     pub peak_T_i: f64,
-    /// Energy dissipated by the spline's friction, and by friction, damper and stops together [J];
+    /// Energy dissipated by the spline's friction, and by friction, damper and stops together \[J\];
     /// `None` without the accounting.
     pub D_friction: Option<f64>,
     pub D_total: Option<f64>,

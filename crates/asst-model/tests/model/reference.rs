@@ -7,7 +7,7 @@ use crate::common::{hand, paper_params, run_stepped};
 use asst_model::*;
 use std::f64::consts::PI;
 
-/// Output step of the comparison [s].
+/// Output step of the comparison \[s\].
 const DT: f64 = 0.01;
 const T_END: f64 = 5.0;
 

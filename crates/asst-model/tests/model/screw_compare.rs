@@ -26,11 +26,11 @@ use std::f64::consts::PI;
 
 const DT: f64 = 0.01;
 const T_END: f64 = 10.0;
-/// Event times [s], the bound against the second method.
+/// Event times \[s\], the bound against the second method.
 const EVENT_TOL: f64 = 1e-9;
-/// dPhi [rad] and dPhi_dot [rad/s].
+/// dPhi \[rad\] and dPhi_dot [rad/s].
 const X_TOL: f64 = 1e-9;
-/// Bounces closer than this to the end of their Zeno sequence are not compared one by one [s].
+/// Bounces closer than this to the end of their Zeno sequence are not compared one by one \[s\].
 const ZENO_WINDOW: f64 = 1e-6;
 
 /// The model's parameters; the struct update keeps this compiling if `Params` gains fields.

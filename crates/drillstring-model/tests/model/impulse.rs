@@ -1,5 +1,5 @@
 //! `DrillString::apply_impulse`: the momentum a master gives the lower end, shared with the tool
-//! through the interface inertia, against the momentum balance (M + J) [jump] = impulse, M the lowest element's inertia and mass from the sources and the geometry.
+//! through the interface inertia, against the momentum balance (M + J) \[jump\] = impulse, M the lowest element's inertia and mass from the sources and the geometry.
 #![allow(non_snake_case)]
 
 use drillstring_model::{DrillString, Inputs, Params};

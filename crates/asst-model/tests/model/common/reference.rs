@@ -30,7 +30,7 @@ use std::f64::consts::PI;
 
 /// Taylor order.
 const ORDER: usize = 32;
-/// Local truncation error bound per step [rad].
+/// Local truncation error bound per step \[rad\].
 const TOL: f64 = 1e-19;
 /// Samples per step to bracket event roots.
 const SAMPLES: usize = 24;

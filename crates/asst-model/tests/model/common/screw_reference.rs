@@ -90,17 +90,17 @@ use std::f64::consts::PI;
 
 /// Taylor order.
 pub const ORDER: usize = 32;
-/// Local truncation error bound per step [rad].
+/// Local truncation error bound per step \[rad\].
 pub const TOL: f64 = 1e-19;
 /// Cells per step to bracket event roots.
 pub const SAMPLES: usize = 24;
 /// Cells per loading period to bracket the sign changes of G in a held phase.
 pub const HELD_CELLS_PER_PERIOD: f64 = 64.0;
-/// A Zeno sequence of bounces is summed up when its predicted remaining duration is below this [s].
+/// A Zeno sequence of bounces is summed up when its predicted remaining duration is below this \[s\].
 pub const ZENO_TAIL: f64 = 1e-13;
 
 /// The constants of the model as plain numbers (the fields of `asst_model::Params` of the same
-/// names; `screw` is friction_model 1, `stroke` [m] with 0 = unlimited).
+/// names; `screw` is friction_model 1, `stroke` \[m\] with 0 = unlimited).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ScrewParams {
     pub M_b: f64,
@@ -265,9 +265,9 @@ pub struct RefSample {
 /// One summed-up Zeno sequence.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Zeno {
-    /// Time of the last simulated bounce [s].
+    /// Time of the last simulated bounce \[s\].
     pub t_last: f64,
-    /// The accumulation point [s].
+    /// The accumulation point \[s\].
     pub t_inf: f64,
     pub q: f64,
     /// Bounces simulated in this sequence.
@@ -388,7 +388,7 @@ pub struct ScrewReference {
     pub zeno: Vec<Zeno>,
     pub steps: usize,
     pub onset_conflicts: usize,
-    /// The Zeno threshold in force [s] ([`ZENO_TAIL`] unless a test changes it).
+    /// The Zeno threshold in force \[s\] ([`ZENO_TAIL`] unless a test changes it).
     pub zeno_threshold: f64,
     /// Bounces since the last impact-free motion (the current bounce sequence).
     bounce_run: usize,
