@@ -17,7 +17,7 @@ use std::hint::black_box;
 
 use asst_model::{EventKind, HarmonicLoading, Inputs, Loading, Params, Tool, drive, scenario};
 
-/// Output (communication) step of the benchmark [s].
+/// Output (communication) step of the benchmark \[s\].
 const DT_OUT: f64 = 1e-3;
 /// Issue 2's target: at most 100 ns of CPU per 1 ms output step (0.5 ms for the 5 s scenario).
 const TARGET_NS_PER_STEP: f64 = 100.0;
@@ -27,7 +27,7 @@ const TARGET_EVENT_ERR: f64 = 1e-12;
 // ------------------------------------------------------------------------------------------------
 // Timing
 
-/// CPU time of the calling thread [s].
+/// CPU time of the calling thread \[s\].
 fn cpu_seconds() -> f64 {
     let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
     // SAFETY: clock_gettime only writes one timespec into `ts`, a valid and exclusively borrowed

@@ -23,7 +23,7 @@ pub struct Drill {
     pub k_t: f64,
     pub c_t: f64,
     pub omega_td: f64,
-    /// Axial spring and damper from the hook, which moves down at `rop` from `u_h0` [m].
+    /// Axial spring and damper from the hook, which moves down at `rop` from `u_h0` \[m\].
     pub k_a: f64,
     pub c_a: f64,
     pub rop: f64,
@@ -44,7 +44,7 @@ pub struct Drill {
 
 /// Table 2's lower part: M_b [kg].
 const M_B: f64 = 1.11e4;
-/// The weight on bit the loop starts from [N].
+/// The weight on bit the loop starts from \[N\].
 pub const W_0: f64 = 1e5;
 
 impl Drill {
