@@ -47,6 +47,7 @@ stage "cargo build (workspace, debug)" cargo build --workspace --locked
 stage "scripts/build-fmu.sh (the release FMUs)" scripts/build-fmu.sh
 
 stage "cargo test (workspace)" cargo test --workspace --locked
+stage "cargo doc (workspace, no warning)" env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked
 
 # Further test steps of other parts (e.g. fuzz corpus replay): every scripts/test-*.sh, in order.
 for extra in scripts/test-*.sh; do
