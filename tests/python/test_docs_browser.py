@@ -92,13 +92,19 @@ def test_the_page_renders_its_images_load_and_nothing_fails(browser, page, tmp_p
 def test_the_page_draws_as_a_page_with_its_figure(browser, page, tmp_path):
     from PIL import Image
 
+    # The page's height at this width, as the browser lays it out, so that the shot holds all of it.
+    done = chromium(browser, tmp_path, "--window-size=1280,1000", "--dump-dom", page.as_uri())
+    import html
+
+    height = json.loads(html.unescape(re.search(r'<pre id="__check">(.*?)</pre>', done.stdout, re.S).group(1)))["height"]
+    tall = height + 200
     shot = tmp_path / "page.png"
-    chromium(browser, tmp_path, f"--screenshot={shot}", "--window-size=1280,9000", "--hide-scrollbars", page.as_uri())
+    chromium(browser, tmp_path, f"--screenshot={shot}", f"--window-size=1280,{tall}", "--hide-scrollbars", page.as_uri())
     image = Image.open(shot).convert("RGB")
-    assert image.size == (1280, 9000)
+    assert image.size == (1280, tall)
     colours = image.getcolors(maxcolors=1 << 20) or []
-    # The whole page (8000 pixels tall at this width): text and tables in black and grey on white,
-    # and at its end the plot, whose state shadings and curves are in colour.
+    # The whole page: text and tables in black and grey on white, and at its end the plot, whose
+    # state shadings and curves are in colour.
     inked = sum(n for n, (r, g, b) in colours if (r, g, b) != (255, 255, 255))
     coloured = sum(n for n, (r, g, b) in colours if max(r, g, b) - min(r, g, b) > 60)
-    assert inked > 0.02 * 1280 * 9000 and coloured > 20_000, (inked, coloured)
+    assert inked > 0.02 * 1280 * tall and coloured > 20_000, (height, inked, coloured)
