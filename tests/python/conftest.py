@@ -15,6 +15,16 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU = pathlib.Path(os.environ.get("ASST_FMU", ROOT / "fmu" / "ASST.fmu"))
 
 
+def sigint_as_at_a_terminal():
+    """For `preexec_fn` of a child a test interrupts with SIGINT: the default disposition, as a
+    process started at a terminal has. A child inherits an ignored SIGINT (a test run started in
+    the background by a non-interactive shell ignores it), and Python then installs no
+    KeyboardInterrupt handler, so the interrupt the test sends would never arrive."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def asst_cli() -> list[str]:
     """The `asst` command line of the model library: $ASST_BIN, else built from these sources."""
     if os.environ.get("ASST_BIN"):

@@ -20,7 +20,7 @@ import pytest
 from fmpy.fmi1 import FMICallException
 
 import drilling_system as ds
-from conftest import ROOT, asst_cli
+from conftest import ROOT, asst_cli, sigint_as_at_a_terminal
 
 SHORT = replace(ds.CASES["pendulum"], t_end=0.05)
 
@@ -75,7 +75,8 @@ def test_an_interrupted_run_leaves_no_folder(tmp):
     """A run of 60 s in another process, interrupted by SIGINT (Ctrl-C) once it has unpacked."""
     code = "import drilling_system as ds; ds.run_fmpy(ds.CASES['pendulum'])"
     env = dict(os.environ, TMPDIR=str(tmp))
-    p = subprocess.Popen([sys.executable, "-c", code], env=env, stderr=subprocess.PIPE, text=True)
+    p = subprocess.Popen([sys.executable, "-c", code], env=env, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=sigint_as_at_a_terminal)
     try:
         deadline = time.monotonic() + 60
         while not contents(tmp) and time.monotonic() < deadline and p.poll() is None:

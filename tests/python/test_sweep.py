@@ -13,7 +13,7 @@ import distributed
 import pytest
 
 import asst_sweep
-from conftest import asst_cli
+from conftest import asst_cli, sigint_as_at_a_terminal
 
 DESIGN = ["--t-end", "0.5", "--grid", "P=2e4:1.5e5:6", "--random", "mu=0.1:0.3", "--samples", "20", "--seed", "5"]
 
@@ -209,7 +209,8 @@ def test_ctrl_c_keeps_the_chunks_says_so_and_the_same_command_resumes(local, tmp
     args = [*DESIGN, "--out", str(out), "--local", "2", "--chunk", "1"]
     env = dict(os.environ, ASST_BIN=asst_cli()[0])
     child = subprocess.Popen([sys.executable, "-m", "asst_sweep", *args], stdout=subprocess.PIPE,
-                             stderr=subprocess.PIPE, text=True, env=env, start_new_session=True)
+                             stderr=subprocess.PIPE, text=True, env=env, start_new_session=True,
+                             preexec_fn=sigint_as_at_a_terminal)
     deadline = time.monotonic() + 120
     while len(list((out / "chunks").glob("*.csv"))) < 3:
         assert time.monotonic() < deadline and child.poll() is None, "no chunk kept"
