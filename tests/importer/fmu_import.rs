@@ -324,31 +324,13 @@ fn serialized_state_continues_identically_in_another_process() {
     assert_eq!(theirs, encode(&mine));
 }
 
-/// Every function of FMI 3.0's fmi3Functions.h (section 2.5), which the same binary exports for
-/// fmu/fmi3/ASST.fmu.
-#[rustfmt::skip]
-const FMI3_FUNCTIONS: [&str; 75] = [
-    "fmi3ActivateModelPartition", "fmi3CompletedIntegratorStep", "fmi3DeserializeFMUState",
-    "fmi3DoStep", "fmi3EnterConfigurationMode", "fmi3EnterContinuousTimeMode", "fmi3EnterEventMode",
-    "fmi3EnterInitializationMode", "fmi3EnterStepMode", "fmi3EvaluateDiscreteStates",
-    "fmi3ExitConfigurationMode", "fmi3ExitInitializationMode", "fmi3FreeFMUState",
-    "fmi3FreeInstance", "fmi3GetAdjointDerivative", "fmi3GetBinary", "fmi3GetBoolean",
-    "fmi3GetClock", "fmi3GetContinuousStateDerivatives", "fmi3GetContinuousStates",
-    "fmi3GetDirectionalDerivative", "fmi3GetEventIndicators", "fmi3GetFMUState", "fmi3GetFloat32",
-    "fmi3GetFloat64", "fmi3GetInt16", "fmi3GetInt32", "fmi3GetInt64", "fmi3GetInt8",
-    "fmi3GetIntervalDecimal", "fmi3GetIntervalFraction", "fmi3GetNominalsOfContinuousStates",
-    "fmi3GetNumberOfContinuousStates", "fmi3GetNumberOfEventIndicators",
-    "fmi3GetNumberOfVariableDependencies", "fmi3GetOutputDerivatives", "fmi3GetShiftDecimal",
-    "fmi3GetShiftFraction", "fmi3GetString", "fmi3GetUInt16", "fmi3GetUInt32", "fmi3GetUInt64",
-    "fmi3GetUInt8", "fmi3GetVariableDependencies", "fmi3GetVersion", "fmi3InstantiateCoSimulation",
-    "fmi3InstantiateModelExchange", "fmi3InstantiateScheduledExecution", "fmi3Reset",
-    "fmi3SerializeFMUState", "fmi3SerializedFMUStateSize", "fmi3SetBinary", "fmi3SetBoolean",
-    "fmi3SetClock", "fmi3SetContinuousStates", "fmi3SetDebugLogging", "fmi3SetFMUState",
-    "fmi3SetFloat32", "fmi3SetFloat64", "fmi3SetInt16", "fmi3SetInt32", "fmi3SetInt64",
-    "fmi3SetInt8", "fmi3SetIntervalDecimal", "fmi3SetIntervalFraction", "fmi3SetShiftDecimal",
-    "fmi3SetShiftFraction", "fmi3SetString", "fmi3SetTime", "fmi3SetUInt16", "fmi3SetUInt32",
-    "fmi3SetUInt64", "fmi3SetUInt8", "fmi3Terminate", "fmi3UpdateDiscreteStates",
-];
+/// The functions a standard's header declares, as tests/standard/<header>.txt lists them (the
+/// FMI 2.0 and 3.0 lists that tests/python/test_binary.py reads too).
+fn functions(list: &'static str) -> impl Iterator<Item = &'static str> {
+    list.lines().filter(|l| !l.is_empty() && !l.starts_with('#'))
+}
+const FMI2_FUNCTIONS: &str = include_str!("../standard/fmi2Functions.txt");
+const FMI3_FUNCTIONS: &str = include_str!("../standard/fmi3Functions.txt");
 
 /// The 34 functions of the FMI 2.0 common and Co-Simulation API, the 75 of FMI 3.0's
 /// fmi3Functions.h, and nothing else, are exported.
@@ -365,44 +347,10 @@ fn exactly_the_34_fmi2_and_75_fmi3_functions_are_exported() {
         .filter_map(|l| l.split_whitespace().nth(2).map(str::to_string))
         .collect();
     syms.sort();
-    let mut want = vec![
-        "fmi2GetTypesPlatform",
-        "fmi2GetVersion",
-        "fmi2SetDebugLogging",
-        "fmi2Instantiate",
-        "fmi2FreeInstance",
-        "fmi2SetupExperiment",
-        "fmi2EnterInitializationMode",
-        "fmi2ExitInitializationMode",
-        "fmi2Terminate",
-        "fmi2Reset",
-        "fmi2GetReal",
-        "fmi2GetInteger",
-        "fmi2GetBoolean",
-        "fmi2GetString",
-        "fmi2SetReal",
-        "fmi2SetInteger",
-        "fmi2SetBoolean",
-        "fmi2SetString",
-        "fmi2GetFMUstate",
-        "fmi2SetFMUstate",
-        "fmi2FreeFMUstate",
-        "fmi2SerializedFMUstateSize",
-        "fmi2SerializeFMUstate",
-        "fmi2DeSerializeFMUstate",
-        "fmi2GetDirectionalDerivative",
-        "fmi2SetRealInputDerivatives",
-        "fmi2GetRealOutputDerivatives",
-        "fmi2DoStep",
-        "fmi2CancelStep",
-        "fmi2GetStatus",
-        "fmi2GetRealStatus",
-        "fmi2GetIntegerStatus",
-        "fmi2GetBooleanStatus",
-        "fmi2GetStringStatus",
-    ];
+    let mut want: Vec<&str> = functions(FMI2_FUNCTIONS).collect();
     assert_eq!(want.len(), 34);
-    want.extend(FMI3_FUNCTIONS);
+    want.extend(functions(FMI3_FUNCTIONS));
+    assert_eq!(want.len(), 34 + 75);
     want.sort();
     assert_eq!(syms, want);
 }
